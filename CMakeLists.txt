@@ -1,0 +1,39 @@
+cmake_minimum_required(VERSION 3.25)
+project(tsp VERSION 0.1.0 LANGUAGES CXX
+        DESCRIPTION "Target state estimation and prediction, offline")
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(TSP_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(TSP_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+
+# Every dependency comes from a Debian package (scripts/setup installs them).
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
+if(TSP_BUILD_TESTS)
+  find_package(GTest REQUIRED)
+  # Ceres is needed by the tests now (Jet instantiation) and by tsp-tune later.
+  find_package(Ceres 2.1 REQUIRED)
+endif()
+if(TSP_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+endif()
+
+# Warnings on and clean, for our own targets only.
+add_library(tsp_warnings INTERFACE)
+target_compile_options(tsp_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow
+                                              -Wnon-virtual-dtor -Wconversion-null)
+
+add_subdirectory(lib)
+add_subdirectory(apps)
+if(TSP_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

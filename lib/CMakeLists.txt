@@ -1,0 +1,8 @@
+# One target per concern, each linked only to what it uses. The data flow
+# reads one way: io -> filter (models) -> prediction -> files.
+add_subdirectory(core)
+add_subdirectory(io)
+add_subdirectory(models)
+add_subdirectory(filter)
+add_subdirectory(prediction)
+add_subdirectory(simulate)

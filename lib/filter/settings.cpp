@@ -1,0 +1,81 @@
+#include "filter/settings.hpp"
+
+#include <charconv>
+#include <cmath>
+#include <sstream>
+
+#include "core/error.hpp"
+
+namespace tsp {
+
+int SampleSpan::samples(double dt, int min) const {
+  const double n = seconds ? value / dt : value;
+  const long r = std::lround(n);
+  return r < min ? min : static_cast<int>(r);
+}
+
+std::string SampleSpan::str() const {
+  std::ostringstream os;
+  os << value;
+  if (seconds) os << 's';
+  return os.str();
+}
+
+SampleSpan SampleSpan::parse(const std::string& text, const std::string& key) {
+  SampleSpan span;
+  std::string s = text;
+  span.seconds = !s.empty() && s.back() == 's';
+  if (span.seconds) s.pop_back();
+  const char* end = s.data() + s.size();
+  auto res = std::from_chars(s.data(), end, span.value);
+  const bool whole = std::abs(span.value - std::round(span.value)) == 0.0;
+  if (s.empty() || res.ec != std::errc() || res.ptr != end || !std::isfinite(span.value) ||
+      !(span.value > 0) || (!span.seconds && !whole))
+    throw ConfigError(key + ": expected a whole number of samples (\"10\") or seconds (\"0.5s\"), got '" +
+                      text + "'");
+  return span;
+}
+
+namespace {
+bool positive_definite(const Mat2& M) {
+  return M(0, 0) > 0 && M(1, 1) > 0 && M(0, 0) * M(1, 1) - M(0, 1) * M(1, 0) > 0 &&
+         M(0, 1) == M(1, 0) && M.allFinite();
+}
+bool positive_semidefinite(const Mat2& M) {
+  return M(0, 0) >= 0 && M(1, 1) >= 0 && M(0, 0) * M(1, 1) - M(0, 1) * M(1, 0) >= 0 &&
+         M(0, 1) == M(1, 0) && M.allFinite();
+}
+}  // namespace
+
+void FilterSettings::validate() const {
+  if (!positive_semidefinite(Q))
+    throw ConfigError("q_ee, q_en, q_nn: process noise must be symmetric positive semi-definite");
+  if (!positive_definite(R))
+    throw ConfigError("r_ee, r_en, r_nn: measurement noise must be symmetric positive definite");
+  if (!P0.isZero() && !positive_definite(P0))
+    throw ConfigError("p0_ee, p0_en, p0_nn: initial covariance must be positive definite (or all 0)");
+  if (min_pairs < 0) throw ConfigError("min-pairs must be >= 0");
+  if (!(min_turn_rate >= 0) || !std::isfinite(min_turn_rate))
+    throw ConfigError("min-turn-rate must be a finite number >= 0 rad/s");
+  if (!(max_gap > 0) || !std::isfinite(max_gap))
+    throw ConfigError("max-gap must be a finite number of seconds > 0");
+  if (!(gate >= 0) || !std::isfinite(gate)) throw ConfigError("gate must be >= 0 (0: no gate)");
+  if (!(max_gated > 0) || !std::isfinite(max_gated))
+    throw ConfigError("max-gated must be a finite number of seconds > 0");
+  if (horizons.empty()) throw ConfigError("horizons: give at least one prediction horizon");
+  for (double h : horizons)
+    if (!(h > 0) || !std::isfinite(h))
+      throw ConfigError("horizons: each horizon must be a finite number of seconds > 0");
+  if (predict_every < 1) throw ConfigError("predict-every must be >= 1");
+}
+
+FilterSettings paper_settings() {
+  FilterSettings s;
+  s.baseline = {1, false};
+  s.predictor_baseline = {1, false};
+  s.heading = HeadingFrom::LastDifference;
+  s.fit_source = FitSource::Measurements;
+  return s;
+}
+
+}  // namespace tsp

@@ -1,0 +1,82 @@
+#include "filter/tracker.hpp"
+
+#include <algorithm>
+#include <string>
+
+#include "core/error.hpp"
+
+namespace tsp {
+
+const char* to_string(TrackStatus s) {
+  switch (s) {
+    case TrackStatus::Updated: return "updated";
+    case TrackStatus::Predicted: return "predicted";
+    case TrackStatus::Gated: return "gated";
+    case TrackStatus::Reset: return "reset";
+    case TrackStatus::Lost: return "lost";
+  }
+  return "?";
+}
+
+const char* to_string(ResetCause c) {
+  switch (c) {
+    case ResetCause::None: return "";
+    case ResetCause::FirstFix: return "first-fix";
+    case ResetCause::Gap: return "gap";
+    case ResetCause::Gated: return "gated";
+    case ResetCause::Numerical: return "numerical";
+  }
+  return "?";
+}
+
+namespace {
+
+double median_interval(const PositionLog& log) {
+  if (log.rows.size() < 2) return 0.0;
+  std::vector<double> dt(log.rows.size() - 1);
+  for (std::size_t i = 1; i < log.rows.size(); ++i) dt[i - 1] = log.rows[i].t - log.rows[i - 1].t;
+  auto mid = dt.begin() + static_cast<std::ptrdiff_t>(dt.size() / 2);
+  std::nth_element(dt.begin(), mid, dt.end());
+  return *mid;
+}
+
+// A fit spanning `span` positions with differences `b` apart has span - 2b pairs.
+CircleFitSettings fit_settings(const FilterSettings& s, const SampleSpan& span_s,
+                               const SampleSpan& baseline_s, double dt, const char* span_key,
+                               const char* baseline_key) {
+  CircleFitSettings f;
+  f.baseline = baseline_s.samples(dt);
+  const int span = span_s.samples(dt);
+  if (span < 2 * f.baseline + 1)
+    throw ConfigError(std::string(span_key) + " (" + span_s.str() + " = " + std::to_string(span) +
+                      " samples) must span at least 2 x " + baseline_key + " + 1 = " +
+                      std::to_string(2 * f.baseline + 1) + " samples (" + baseline_key + " " +
+                      baseline_s.str() + " = " + std::to_string(f.baseline) + " samples)");
+  f.window = span - 2 * f.baseline;
+  f.min_pairs = s.min_pairs;
+  f.min_turn_rate = s.min_turn_rate;
+  f.heading = s.heading;
+  return f;
+}
+
+}  // namespace
+
+ResolvedSettings resolve(const FilterSettings& s, const PositionLog& log) {
+  s.validate();
+  ResolvedSettings rs;
+  rs.settings = s;
+  rs.median_dt = median_interval(log);
+  const double dt = rs.median_dt > 0 ? rs.median_dt : 1.0;
+  rs.fit = fit_settings(s, s.fit_window, s.baseline, dt, "fit-window", "baseline");
+  rs.observer = fit_settings(s, s.observation_window, s.predictor_baseline, dt,
+                             "observation-window", "predictor-baseline");
+  if (s.speed_source == SpeedSource::Column && !log.has_speed)
+    throw ConfigError(log.path + ": speed-source is 'column' but the log has no speed column");
+  rs.speed_from_column = s.speed_source == SpeedSource::Column ||
+                         (s.speed_source == SpeedSource::Auto && log.has_speed);
+  return rs;
+}
+
+template class Tracker<double>;
+
+}  // namespace tsp

@@ -1,0 +1,63 @@
+#pragma once
+// Outputs are written whole or not at all: each file goes to a temporary in
+// its destination folder and is renamed into place only when every file of
+// the set has been written. Inputs are never written to.
+
+#include <filesystem>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace tsp {
+
+/// A set of output files that appear together or not at all.
+///
+///   OutputSet out("run1", {log_path});
+///   out.stage("track.csv", track_text);     // written to a temporary
+///   out.stage("summary.json", summary);
+///   out.commit();                            // all renamed into place
+///
+/// If commit() is never reached (an exception, an early return) the
+/// destructor removes the temporaries, and the folder too if it created it.
+class OutputSet {
+ public:
+  /// `dir` is created if missing. Throws OutputError when it cannot be
+  /// created or written, or is an existing file.
+  /// `inputs` are files that no output may replace.
+  OutputSet(std::filesystem::path dir, std::vector<std::filesystem::path> inputs = {});
+  ~OutputSet();
+  OutputSet(const OutputSet&) = delete;
+  OutputSet& operator=(const OutputSet&) = delete;
+
+  /// The final path of output `name` inside the folder.
+  std::filesystem::path path_of(const std::string& name) const { return dir_ / name; }
+  /// Writes `content` to a temporary beside `name`; throws OutputError.
+  void stage(const std::string& name, std::string_view content);
+  /// Renames every staged file into place; throws OutputError.
+  void commit();
+
+ private:
+  struct Staged {
+    std::filesystem::path temp, final;
+  };
+  void discard() noexcept;
+  std::filesystem::path dir_;
+  std::vector<std::filesystem::path> inputs_;
+  std::vector<Staged> staged_;
+  bool created_dir_ = false;
+  bool committed_ = false;
+};
+
+/// Writes one file whole or not at all (temporary + rename). Throws
+/// OutputError, naming the file, when it cannot; refuses to replace any of
+/// `inputs`.
+void write_file_atomically(const std::filesystem::path& path, std::string_view content,
+                           const std::vector<std::filesystem::path>& inputs = {});
+
+/// Reads a whole file; throws InputError naming it when it cannot.
+std::string read_file(const std::filesystem::path& path);
+
+/// True when a and b name the same file (existing or not).
+bool same_file(const std::filesystem::path& a, const std::filesystem::path& b);
+
+}  // namespace tsp

@@ -1,0 +1,38 @@
+#pragma once
+// Reads a position log of the data contract (README, "Data contract"):
+// CSV, a header row, comma separated, '#' comment lines; seconds, metres,
+// local east-north-up.
+
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "core/measurement.hpp"
+
+namespace tsp {
+
+/// Which header names feed which field. An empty name means "use the
+/// contract's name and its aliases" (t: time, timestamp; pe: x, east;
+/// pn: y, north). A non-empty name replaces the defaults for that field.
+struct ColumnMap {
+  std::string t, pe, pn, pu, speed, sigma, r_ee, r_en, r_nn, truth_pe, truth_pn;
+  /// Header names to skip without complaint.
+  std::vector<std::string> ignore;
+  /// Skip every column that is not part of the contract instead of failing.
+  bool ignore_unknown = false;
+};
+
+/// Parses `text` (the content of the file called `name`, used in messages).
+/// Throws InputError "name:line:col: ..." on anything outside the contract:
+/// a missing required column, an unknown or duplicated column, a row with the
+/// wrong number of fields, a malformed number, NaN or infinity, a negative
+/// sigma or a covariance that is not positive definite, an empty file, a
+/// header with no rows, timestamps that go backwards or repeat.
+/// A row whose pe and pn are both empty is a gap row (has_position = false).
+PositionLog parse_position_log(std::string_view text, const std::string& name,
+                               const ColumnMap& map = {});
+
+/// Reads and parses the file at `path` (InputError if missing/unreadable).
+PositionLog read_position_log(const std::string& path, const ColumnMap& map = {});
+
+}  // namespace tsp

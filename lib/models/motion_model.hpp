@@ -1,0 +1,123 @@
+#pragma once
+// The target's motion between measurements: the paper's circular-motion
+// model (eq. 9-12), its constant-velocity limit on straight segments
+// (METHOD.md item 2), and "still" before any motion has been fitted.
+// Generic over the scalar so ceres::Jet runs through it for tuning.
+
+#include <Eigen/Core>
+#include <cmath>
+
+#include "core/types.hpp"
+
+namespace tsp {
+
+/// Which velocity field drives the state between measurements.
+enum class MotionKind : unsigned char {
+  Still,     ///< nothing fitted yet: random walk, x' = 0
+  Straight,  ///< |turn rate| below threshold: x' = Va * heading
+  Circle,    ///< eq. 10 with turn direction: x' = s Va / rho * J (x - c)
+};
+
+const char* to_string(MotionKind kind);
+
+/// The input u = [Va, pe0, pn0] of eq. 3, plus what the fit adds: turn
+/// direction s = sign(delta) (METHOD.md item 1) and the heading used on
+/// straight segments.
+template <typename T>
+struct MotionInput {
+  MotionKind kind = MotionKind::Still;
+  T speed = T(0);                   ///< Va [m/s]
+  Vec2T<T> centre = Vec2T<T>::Zero();   ///< [pe0, pn0] [m], Circle only
+  Vec2T<T> heading = Vec2T<T>::UnitX(); ///< unit tangent, Straight (and reported)
+  T turn_rate = T(0);               ///< signed, + counter-clockwise [rad/s]
+  T radius = T(0);                  ///< fitted radius of curvature [m], Circle only
+  int direction = 1;                ///< s: +1 counter-clockwise, -1 clockwise
+};
+
+/// J = [0 -1; 1 0], the rotation by +90 degrees.
+template <typename T>
+Vec2T<T> perp(const Vec2T<T>& v) {
+  return Vec2T<T>(-v.y(), v.x());
+}
+
+/// R(theta), the planar rotation.
+template <typename T>
+Mat2T<T> rotation(const T& theta) {
+  using std::cos;
+  using std::sin;
+  const T c = cos(theta), s = sin(theta);
+  Mat2T<T> R;
+  R << c, -s, s, c;
+  return R;
+}
+
+/// eq. 10 with the turn direction: F(x, u) = s Va/rho [-(pn - pn0), pe - pe0].
+template <typename T>
+Vec2T<T> circle_velocity(const Vec2T<T>& x, const MotionInput<T>& u) {
+  using std::sqrt;
+  const Vec2T<T> r = x - u.centre;
+  const T rho = sqrt(r.squaredNorm());
+  return (T(u.direction) * u.speed / rho) * perp(r);
+}
+
+/// eq. 12: A = dF/dx = s Va/rho^3 [dn de, -de^2; dn^2, -de dn], de = pe - pe0,
+/// dn = pn - pn0. Trace and determinant are zero: A is nilpotent.
+template <typename T>
+Mat2T<T> circle_jacobian(const Vec2T<T>& x, const MotionInput<T>& u) {
+  using std::sqrt;
+  const Vec2T<T> r = x - u.centre;
+  const T rho2 = r.squaredNorm();
+  const T k = T(u.direction) * u.speed / (rho2 * sqrt(rho2));
+  const T de = r.x(), dn = r.y();
+  Mat2T<T> A;
+  A << dn * de, -de * de, dn * dn, -de * dn;
+  return k * A;
+}
+
+/// The exact flow of x' = F(x, u) over dt and its state-transition matrix
+/// Phi = d x(dt) / d x(0), which solves Phi' = A Phi (so Phi P Phi^T solves
+/// eq. 13 without Q). On the circle the flow is a rotation about the centre
+/// by s Va dt / rho; rho depends on x, which gives Phi its shear term:
+/// Phi = R(theta) (I - s Va dt / rho^3 J r r^T), r = x - c.
+template <typename T>
+struct Flow {
+  Vec2T<T> x;
+  Mat2T<T> Phi;
+};
+
+template <typename T>
+Flow<T> flow(const Vec2T<T>& x, const MotionInput<T>& u, const T& dt) {
+  using std::cos;
+  using std::sin;
+  using std::sqrt;
+  Flow<T> f;
+  switch (u.kind) {
+    case MotionKind::Still:
+      f.x = x;
+      f.Phi.setIdentity();
+      break;
+    case MotionKind::Straight:
+      f.x = x + u.speed * dt * u.heading;
+      f.Phi.setIdentity();
+      break;
+    case MotionKind::Circle: {
+      const Vec2T<T> r = x - u.centre;
+      const T rho2 = r.squaredNorm();
+      const T rho = sqrt(rho2);
+      const T sv_dt = T(u.direction) * u.speed * dt;
+      const T theta = sv_dt / rho;
+      const T c = cos(theta), s = sin(theta);
+      const Vec2T<T> rr(c * r.x() - s * r.y(), s * r.x() + c * r.y());
+      f.x = u.centre + rr;
+      // Phi = R(theta) - (sv_dt / rho^3) J R(theta) r r^T, using R J = J R.
+      const T k = sv_dt / (rho2 * rho);
+      Mat2T<T> Rot;
+      Rot << c, -s, s, c;
+      f.Phi = Rot - k * perp(rr) * r.transpose();
+      break;
+    }
+  }
+  return f;
+}
+
+}  // namespace tsp
