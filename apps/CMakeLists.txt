@@ -1,4 +1,5 @@
 # One folder per tool; each main() parses options, calls the library, writes
-# results, and that is all.
+# results, and that is all. common/ holds the option table the tools share.
+add_subdirectory(common)
 add_subdirectory(tsp-filter)
 add_subdirectory(tsp-simulate)

@@ -27,10 +27,14 @@ class InputError : public std::runtime_error {
  private:
   static std::string format(const std::string& file, std::size_t line, std::size_t col,
                             const std::string& message) {
-    std::string s = file;
-    if (line > 0) s += ":" + std::to_string(line);
-    if (line > 0 && col > 0) s += ":" + std::to_string(col);
-    return s + ": " + message;
+    // Appends, not operator+ chains: g++ 12 warns falsely (-Wrestrict) on those.
+    std::string s;
+    s.reserve(file.size() + message.size() + 32);
+    s.append(file);
+    if (line > 0) s.append(":").append(std::to_string(line));
+    if (line > 0 && col > 0) s.append(":").append(std::to_string(col));
+    s.append(": ").append(message);
+    return s;
   }
   std::string file_;
   std::size_t line_;

@@ -56,9 +56,9 @@ Innovation<T> innovation(const Belief<T>& b, const Vec2T<T>& y, const Mat2T<T>& 
   const T det = s00 * s11 - s01 * s01;
   if (!(s00 > T(0)) || !(det > T(0))) return in;
   // v^T S^-1 v = (s11 v0^2 - 2 s01 v0 v1 + s00 v1^2) / det
-  in.nis = (s11 * in.v.x() * in.v.x() - T(2) * s01 * in.v.x() * in.v.y() +
-            s00 * in.v.y() * in.v.y()) /
-           det;
+  in.nis =
+      (s11 * in.v.x() * in.v.x() - T(2) * s01 * in.v.x() * in.v.y() + s00 * in.v.y() * in.v.y()) /
+      det;
   in.ok = true;
   return in;
 }

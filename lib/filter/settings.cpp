@@ -31,7 +31,8 @@ SampleSpan SampleSpan::parse(const std::string& text, const std::string& key) {
   const bool whole = std::abs(span.value - std::round(span.value)) == 0.0;
   if (s.empty() || res.ec != std::errc() || res.ptr != end || !std::isfinite(span.value) ||
       !(span.value > 0) || (!span.seconds && !whole))
-    throw ConfigError(key + ": expected a whole number of samples (\"10\") or seconds (\"0.5s\"), got '" +
+    throw ConfigError(key +
+                      ": expected a whole number of samples (\"10\") or seconds (\"0.5s\"), got '" +
                       text + "'");
   return span;
 }
@@ -53,7 +54,8 @@ void FilterSettings::validate() const {
   if (!positive_definite(R))
     throw ConfigError("r_ee, r_en, r_nn: measurement noise must be symmetric positive definite");
   if (!P0.isZero() && !positive_definite(P0))
-    throw ConfigError("p0_ee, p0_en, p0_nn: initial covariance must be positive definite (or all 0)");
+    throw ConfigError(
+        "p0_ee, p0_en, p0_nn: initial covariance must be positive definite (or all 0)");
   if (min_pairs < 0) throw ConfigError("min-pairs must be >= 0");
   if (!(min_turn_rate >= 0) || !std::isfinite(min_turn_rate))
     throw ConfigError("min-turn-rate must be a finite number >= 0 rad/s");

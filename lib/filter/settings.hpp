@@ -37,29 +37,29 @@ struct SampleSpan {
 
 struct FilterSettings {
   // Noise (the quantities tsp-tune estimates).
-  Mat2 Q = Mat2::Identity() * 1.0;   ///< process noise PSD of xi (eq. 9) [m^2/s]
+  Mat2 Q = Mat2::Identity() * 0.5;   ///< process noise PSD of xi (eq. 9) [m^2/s]
   Mat2 R = Mat2::Identity() * 0.25;  ///< measurement noise when a row has none [m^2]
   Mat2 P0 = Mat2::Zero();            ///< initial covariance; zero: the first fix's R
 
   // Motion input fit (eq. 4-8).
-  SampleSpan fit_window{2.0, true};   ///< positions the fit spans (>= 2 baselines + 1)
-  SampleSpan baseline{0.5, true};     ///< span of one difference (1 sample = the paper)
-  int min_pairs = 0;                  ///< pairs before the circle is used; 0 = full window
-  double min_turn_rate = 1e-3;        ///< [rad/s] below: straight (METHOD.md item 2)
+  SampleSpan fit_window{2.0, true};  ///< positions the fit spans (>= 2 baselines + 1)
+  SampleSpan baseline{0.5, true};    ///< span of one difference (1 sample = the paper)
+  int min_pairs = 0;                 ///< pairs before the circle is used; 0 = full window
+  double min_turn_rate = 1e-3;       ///< [rad/s] below: straight (METHOD.md item 2)
   HeadingFrom heading = HeadingFrom::Window;
   FitSource fit_source = FitSource::Measurements;
   SpeedSource speed_source = SpeedSource::Auto;
 
   // Robustness.
-  double max_gap = 3.0;     ///< [s] without a fix: the track is lost; a fix then restarts it
-  double gate = 0.0;        ///< NIS above this is rejected (0: no gate); chi2(2) 99.9% = 13.8
-  double max_gated = 1.0;   ///< [s] of consecutive rejections before a restart
+  double max_gap = 3.0;    ///< [s] without a fix: the track is lost; a fix then restarts it
+  double gate = 0.0;       ///< NIS above this is rejected (0: no gate); chi2(2) 99.9% = 13.8
+  double max_gated = 1.0;  ///< [s] of consecutive rejections before a restart
 
   // Prediction (eq. 19-21).
   SampleSpan observation_window{2.0, true};  ///< filtered states the predictor fits (eq. 19)
   SampleSpan predictor_baseline{0.5, true};  ///< difference span of the predictor's fit
   std::vector<double> horizons{0.5, 1.0, 2.0, 3.0};  ///< [s]
-  int predict_every = 1;  ///< predict at every n-th updated state
+  int predict_every = 1;                             ///< predict at every n-th updated state
 
   /// Throws ConfigError naming the first setting out of range.
   void validate() const;

@@ -9,22 +9,32 @@ namespace tsp {
 
 const char* to_string(TrackStatus s) {
   switch (s) {
-    case TrackStatus::Updated: return "updated";
-    case TrackStatus::Predicted: return "predicted";
-    case TrackStatus::Gated: return "gated";
-    case TrackStatus::Reset: return "reset";
-    case TrackStatus::Lost: return "lost";
+    case TrackStatus::Updated:
+      return "updated";
+    case TrackStatus::Predicted:
+      return "predicted";
+    case TrackStatus::Gated:
+      return "gated";
+    case TrackStatus::Reset:
+      return "reset";
+    case TrackStatus::Lost:
+      return "lost";
   }
   return "?";
 }
 
 const char* to_string(ResetCause c) {
   switch (c) {
-    case ResetCause::None: return "";
-    case ResetCause::FirstFix: return "first-fix";
-    case ResetCause::Gap: return "gap";
-    case ResetCause::Gated: return "gated";
-    case ResetCause::Numerical: return "numerical";
+    case ResetCause::None:
+      return "";
+    case ResetCause::FirstFix:
+      return "first-fix";
+    case ResetCause::Gap:
+      return "gap";
+    case ResetCause::Gated:
+      return "gated";
+    case ResetCause::Numerical:
+      return "numerical";
   }
   return "?";
 }
@@ -34,7 +44,8 @@ namespace {
 double median_interval(const PositionLog& log) {
   if (log.rows.size() < 2) return 0.0;
   std::vector<double> dt(log.rows.size() - 1);
-  for (std::size_t i = 1; i < log.rows.size(); ++i) dt[i - 1] = log.rows[i].t - log.rows[i - 1].t;
+  for (std::size_t i = 1; i < log.rows.size(); ++i)
+    dt[i - 1] = log.rows[i].t - log.rows[i - 1].t;
   auto mid = dt.begin() + static_cast<std::ptrdiff_t>(dt.size() / 2);
   std::nth_element(dt.begin(), mid, dt.end());
   return *mid;
@@ -49,9 +60,9 @@ CircleFitSettings fit_settings(const FilterSettings& s, const SampleSpan& span_s
   const int span = span_s.samples(dt);
   if (span < 2 * f.baseline + 1)
     throw ConfigError(std::string(span_key) + " (" + span_s.str() + " = " + std::to_string(span) +
-                      " samples) must span at least 2 x " + baseline_key + " + 1 = " +
-                      std::to_string(2 * f.baseline + 1) + " samples (" + baseline_key + " " +
-                      baseline_s.str() + " = " + std::to_string(f.baseline) + " samples)");
+                      " samples) must span at least 2 x " + baseline_key +
+                      " + 1 = " + std::to_string(2 * f.baseline + 1) + " samples (" + baseline_key +
+                      " " + baseline_s.str() + " = " + std::to_string(f.baseline) + " samples)");
   f.window = span - 2 * f.baseline;
   f.min_pairs = s.min_pairs;
   f.min_turn_rate = s.min_turn_rate;

@@ -45,7 +45,7 @@ struct NoiseModel {
 /// Settings resolved against a log: spans in samples, the speed source.
 struct ResolvedSettings {
   FilterSettings settings;
-  double median_dt = 0;       ///< [s] of the log's rows
+  double median_dt = 0;        ///< [s] of the log's rows
   CircleFitSettings fit;       ///< for the filter's motion input
   CircleFitSettings observer;  ///< for the predictor
   bool speed_from_column = false;
@@ -61,11 +61,11 @@ struct TrackPoint {
   double t = 0;
   TrackStatus status = TrackStatus::Lost;
   ResetCause reset = ResetCause::None;
-  Belief<T> belief;                 ///< after this row (prior for Predicted/Gated)
+  Belief<T> belief;  ///< after this row (prior for Predicted/Gated)
   Vec2T<T> innovation = Vec2T<T>::Constant(T(std::numeric_limits<double>::quiet_NaN()));
-  Mat2T<T> S = Mat2T<T>::Zero();    ///< innovation covariance
+  Mat2T<T> S = Mat2T<T>::Zero();  ///< innovation covariance
   T nis = T(std::numeric_limits<double>::quiet_NaN());
-  MotionInput<T> model;             ///< the input fitted after this row
+  MotionInput<T> model;  ///< the input fitted after this row
 };
 
 /// Counts over a run.
@@ -93,11 +93,11 @@ class Tracker {
   NoiseModel<T> noise_;
   CircleFit<T> fit_;
   TrackPoint<T> point_;
-  bool tracking_ = false;  // there is an estimate
-  bool started_ = false;   // there has been one
-  double t_row_ = 0;        // time of the previous row
-  double t_fix_ = 0;        // time of the last accepted measurement
-  double gated_since_ = -1; // time of the first of consecutive gated rows, <0: none
+  bool tracking_ = false;    // there is an estimate
+  bool started_ = false;     // there has been one
+  double t_row_ = 0;         // time of the previous row
+  double t_fix_ = 0;         // time of the last accepted measurement
+  double gated_since_ = -1;  // time of the first of consecutive gated rows, <0: none
   double speed_ = std::numeric_limits<double>::quiet_NaN();  // last logged speed
   TrackStats stats_;
 };
@@ -122,11 +122,20 @@ void Tracker<T>::restart(const Measurement& m, const Mat2T<T>& R, ResetCause cau
   gated_since_ = -1;
   fit_.push(m.t, point_.belief.x);
   switch (cause) {
-    case ResetCause::FirstFix: ++stats_.resets_first; break;
-    case ResetCause::Gap: ++stats_.resets_gap; break;
-    case ResetCause::Gated: ++stats_.resets_gated; break;
-    case ResetCause::Numerical: ++stats_.resets_numerical; break;
-    case ResetCause::None: break;
+    case ResetCause::FirstFix:
+      ++stats_.resets_first;
+      break;
+    case ResetCause::Gap:
+      ++stats_.resets_gap;
+      break;
+    case ResetCause::Gated:
+      ++stats_.resets_gated;
+      break;
+    case ResetCause::Numerical:
+      ++stats_.resets_numerical;
+      break;
+    case ResetCause::None:
+      break;
   }
 }
 
@@ -172,9 +181,15 @@ const TrackPoint<T>& Tracker<T>::step(const Measurement& m) {
   // Propagate over the actual time since the previous row (item 6).
   const MotionInput<T> u = motion_for(point_.belief, &m);
   switch (u.kind) {
-    case MotionKind::Circle: ++stats_.circle; break;
-    case MotionKind::Straight: ++stats_.straight; break;
-    case MotionKind::Still: ++stats_.still; break;
+    case MotionKind::Circle:
+      ++stats_.circle;
+      break;
+    case MotionKind::Straight:
+      ++stats_.straight;
+      break;
+    case MotionKind::Still:
+      ++stats_.still;
+      break;
   }
   propagate(point_.belief, u, T(m.t - t_prev), noise_.Q);
   if (std::isfinite(m.speed)) speed_ = m.speed;
@@ -211,7 +226,7 @@ const TrackPoint<T>& Tracker<T>::step(const Measurement& m) {
   ++stats_.updated;
   t_fix_ = m.t;
   fit_.push(m.t, rs_.settings.fit_source == FitSource::Measurements ? Vec2T<T>(m.z.cast<T>())
-                                                                     : point_.belief.x);
+                                                                    : point_.belief.x);
   point_.model = fit_.input();
   return point_;
 }

@@ -35,9 +35,9 @@ enum class HeadingFrom : unsigned char {
 };
 
 struct CircleFitSettings {
-  int window = 20;    ///< pairs of differences in the fit (eq. 6), >= 1
-  int baseline = 10;  ///< samples spanned by one difference, >= 1 (1 = the paper)
-  int min_pairs = 0;  ///< pairs needed before the circle is used; 0 = a full window
+  int window = 20;              ///< pairs of differences in the fit (eq. 6), >= 1
+  int baseline = 10;            ///< samples spanned by one difference, >= 1 (1 = the paper)
+  int min_pairs = 0;            ///< pairs needed before the circle is used; 0 = a full window
   double min_turn_rate = 1e-3;  ///< [rad/s]; below it the motion is straight (item 2)
   HeadingFrom heading = HeadingFrom::Window;
   /// Empty when valid, else what is wrong, naming the setting.
@@ -71,7 +71,7 @@ class CircleFit {
     double dt;     // t(k) - t(k-b)
     double mid_t;  // (t(k) + t(k-b)) / 2, when its direction is the tangent's
   };
-  struct Pair {  // d(k-b), d(k): one block of rows of eq. 6
+  struct Pair {                        // d(k-b), d(k): one block of rows of eq. 6
     T dot, cross, weight, weight_tau;  // weight = |d(k-b)|^2, tau = time between mid points
   };
   struct Sums {

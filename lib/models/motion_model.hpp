@@ -26,12 +26,12 @@ const char* to_string(MotionKind kind);
 template <typename T>
 struct MotionInput {
   MotionKind kind = MotionKind::Still;
-  T speed = T(0);                   ///< Va [m/s]
-  Vec2T<T> centre = Vec2T<T>::Zero();   ///< [pe0, pn0] [m], Circle only
-  Vec2T<T> heading = Vec2T<T>::UnitX(); ///< unit tangent, Straight (and reported)
-  T turn_rate = T(0);               ///< signed, + counter-clockwise [rad/s]
-  T radius = T(0);                  ///< fitted radius of curvature [m], Circle only
-  int direction = 1;                ///< s: +1 counter-clockwise, -1 clockwise
+  T speed = T(0);                        ///< Va [m/s]
+  Vec2T<T> centre = Vec2T<T>::Zero();    ///< [pe0, pn0] [m], Circle only
+  Vec2T<T> heading = Vec2T<T>::UnitX();  ///< unit tangent, Straight (and reported)
+  T turn_rate = T(0);                    ///< signed, + counter-clockwise [rad/s]
+  T radius = T(0);                       ///< fitted radius of curvature [m], Circle only
+  int direction = 1;                     ///< s: +1 counter-clockwise, -1 clockwise
 };
 
 /// J = [0 -1; 1 0], the rotation by +90 degrees.

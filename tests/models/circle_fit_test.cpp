@@ -33,7 +33,8 @@ TEST_P(CircleFitOnCircles, RecoversDeltaSpeedCentreAndDirectionExactly) {
   const Circle circle{Vec2(120.0, -40.0), 25.0, c.omega, 0.3};
   CircleFit<double> fit({.window = c.window, .baseline = c.baseline, .heading = c.heading});
   const int n = c.window + 2 * c.baseline + 37;  // window full, then some
-  for (int k = 0; k < n; ++k) fit.push(k / c.rate, circle.at(k / c.rate));
+  for (int k = 0; k < n; ++k)
+    fit.push(k / c.rate, circle.at(k / c.rate));
   const MotionInput<double> u = fit.input();
   const double dt = 1.0 / c.rate;
   ASSERT_EQ(u.kind, MotionKind::Circle);
@@ -45,20 +46,21 @@ TEST_P(CircleFitOnCircles, RecoversDeltaSpeedCentreAndDirectionExactly) {
   EXPECT_EQ(u.direction, c.omega > 0 ? 1 : -1);
   // The heading is the tangent at the latest sample.
   const double t = (n - 1) * dt;
-  const Vec2 tangent = (c.omega > 0 ? 1 : -1) * perp<double>((circle.at(t) - circle.centre).normalized());
+  const Vec2 tangent =
+      (c.omega > 0 ? 1 : -1) * perp<double>((circle.at(t) - circle.centre).normalized());
   EXPECT_NEAR((u.heading - tangent).norm(), 0.0, 1e-10);
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    RatesBaselinesDirections, CircleFitOnCircles,
-    ::testing::Values(Case{10, 1, 5, 0.2, HeadingFrom::LastDifference},  // the paper
-                      Case{10, 1, 5, -0.2, HeadingFrom::LastDifference},
-                      Case{20, 10, 20, 0.18, HeadingFrom::Window},
-                      Case{20, 10, 20, -0.18, HeadingFrom::Window},
-                      Case{30, 15, 30, 0.5, HeadingFrom::Window},
-                      Case{60, 30, 40, -0.05, HeadingFrom::Window},
-                      Case{100, 3, 200, 1.5, HeadingFrom::Window},
-                      Case{100, 50, 7, -1.5, HeadingFrom::LastDifference}));
+INSTANTIATE_TEST_SUITE_P(RatesBaselinesDirections, CircleFitOnCircles,
+                         ::testing::Values(Case{10, 1, 5, 0.2,
+                                                HeadingFrom::LastDifference},  // the paper
+                                           Case{10, 1, 5, -0.2, HeadingFrom::LastDifference},
+                                           Case{20, 10, 20, 0.18, HeadingFrom::Window},
+                                           Case{20, 10, 20, -0.18, HeadingFrom::Window},
+                                           Case{30, 15, 30, 0.5, HeadingFrom::Window},
+                                           Case{60, 30, 40, -0.05, HeadingFrom::Window},
+                                           Case{100, 3, 200, 1.5, HeadingFrom::Window},
+                                           Case{100, 50, 7, -1.5, HeadingFrom::LastDifference}));
 
 // Ring buffers and running sums stay exact over a long run (the sums are
 // recomputed once a window; without that they drift).
@@ -67,7 +69,8 @@ TEST(CircleFit, RunningSumsStayAccurateOverALongRun) {
   CircleFit<double> fit({.window = 40, .baseline = 10});
   const double rate = 50;
   const int n = 400000;
-  for (int k = 0; k < n; ++k) fit.push(k / rate, circle.at(k / rate));
+  for (int k = 0; k < n; ++k)
+    fit.push(k / rate, circle.at(k / rate));
   const MotionInput<double> u = fit.input();
   EXPECT_NEAR(u.turn_rate, -0.15, 1e-9);
   EXPECT_NEAR((u.centre - circle.centre).norm(), 0.0, 1e-6);
@@ -77,7 +80,8 @@ TEST(CircleFit, RunningSumsStayAccurateOverALongRun) {
 TEST(CircleFit, StraightLineFallsBackToConstantVelocity) {
   CircleFit<double> fit({.window = 10, .baseline = 4});
   const Vec2 v(3.0, -4.0);  // 5 m/s
-  for (int k = 0; k < 50; ++k) fit.push(0.1 * k, Vec2(7, 8) + 0.1 * k * v);
+  for (int k = 0; k < 50; ++k)
+    fit.push(0.1 * k, Vec2(7, 8) + 0.1 * k * v);
   const MotionInput<double> u = fit.input();
   EXPECT_EQ(u.kind, MotionKind::Straight);
   EXPECT_NEAR(u.speed, 5.0, 1e-12);
@@ -91,9 +95,11 @@ TEST(CircleFit, WarmUpGoesStillThenStraightThenCircle) {
   auto push = [&](int k) { fit.push(0.1 * k, circle.at(0.1 * k)); };
   push(0);
   EXPECT_EQ(fit.input().kind, MotionKind::Still);
-  for (int k = 1; k <= 3; ++k) push(k);  // b+1 samples: one difference
+  for (int k = 1; k <= 3; ++k)
+    push(k);  // b+1 samples: one difference
   EXPECT_EQ(fit.input().kind, MotionKind::Straight);
-  for (int k = 4; k < 3 + 3 + 5; ++k) push(k);  // 2b + window samples: a full window
+  for (int k = 4; k < 3 + 3 + 5; ++k)
+    push(k);  // 2b + window samples: a full window
   EXPECT_EQ(fit.input().kind, MotionKind::Circle);
   fit.reset();
   EXPECT_EQ(fit.input().kind, MotionKind::Still);
@@ -103,7 +109,8 @@ TEST(CircleFit, WarmUpGoesStillThenStraightThenCircle) {
 TEST(CircleFit, SlowTurnBelowThresholdIsStraight) {
   const Circle circle{Vec2(0, 0), 5000.0, 1e-4, 0.0};  // 0.5 m/s on a huge circle
   CircleFit<double> fit({.window = 10, .baseline = 5, .min_turn_rate = 1e-3});
-  for (int k = 0; k < 40; ++k) fit.push(0.1 * k, circle.at(0.1 * k));
+  for (int k = 0; k < 40; ++k)
+    fit.push(0.1 * k, circle.at(0.1 * k));
   EXPECT_EQ(fit.input().kind, MotionKind::Straight);
   EXPECT_NEAR(fit.input().turn_rate, 1e-4, 1e-9);
 }
@@ -132,7 +139,8 @@ TEST(CircleFit, DifferentiatesWithCeresJet) {
   const Circle circle{Vec2(3, 4), 12.0, 0.4, 0.2};
   const Jet scale(1.5, 0);
   CircleFit<Jet> fit({.window = 10, .baseline = 4});
-  for (int k = 0; k < 40; ++k) fit.push(0.1 * k, (circle.at(0.1 * k) * scale).eval());
+  for (int k = 0; k < 40; ++k)
+    fit.push(0.1 * k, (circle.at(0.1 * k) * scale).eval());
   const MotionInput<Jet> u = fit.input();
   ASSERT_EQ(u.kind, MotionKind::Circle);
   EXPECT_NEAR(u.speed.a, 1.5 * 12.0 * 0.4, 1e-9);

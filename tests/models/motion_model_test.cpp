@@ -31,7 +31,8 @@ TEST(CircularMotion, JacobianMatchesFiniteDifferences) {
     for (int j = 0; j < 2; ++j) {
       Vec2 dx = Vec2::Zero();
       dx[j] = h;
-      const Vec2 col = (circle_velocity<double>(x + dx, u) - circle_velocity<double>(x - dx, u)) / (2 * h);
+      const Vec2 col =
+          (circle_velocity<double>(x + dx, u) - circle_velocity<double>(x - dx, u)) / (2 * h);
       const double scale = u.speed / (x - u.centre).norm();
       EXPECT_NEAR(A(0, j), col(0), 1e-6 * scale) << "point " << i;
       EXPECT_NEAR(A(1, j), col(1), 1e-6 * scale) << "point " << i;
@@ -79,7 +80,8 @@ TEST(CircularMotion, FlowMatchesIntegrationAndPhiMatchesFiniteDifferences) {
     const double h = T / n;
     for (int k = 0; k < n; ++k) {
       const Vec2 k1 = circle_velocity(y, u), k2 = circle_velocity<double>(y + 0.5 * h * k1, u),
-                 k3 = circle_velocity<double>(y + 0.5 * h * k2, u), k4 = circle_velocity<double>(y + h * k3, u);
+                 k3 = circle_velocity<double>(y + 0.5 * h * k2, u),
+                 k4 = circle_velocity<double>(y + h * k3, u);
       y += h / 6 * (k1 + 2 * k2 + 2 * k3 + k4);
     }
     const Flow<double> f = flow(x, u, T);

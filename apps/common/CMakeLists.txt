@@ -1,0 +1,4 @@
+# What the tools share: the filter's settings as flags and config keys.
+add_library(tsp_cli filter_options.cpp)
+target_include_directories(tsp_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(tsp_cli PUBLIC tsp::filter tsp::io CLI11::CLI11 PRIVATE tsp_warnings)

@@ -1,0 +1,157 @@
+// tsp-filter: a position log in, the filtered track and predicted path out.
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "core/error.hpp"
+#include "filter_options.hpp"
+#include "io/atomic_output.hpp"
+#include "io/position_log_reader.hpp"
+#include "pipeline/filter_run.hpp"
+
+namespace {
+
+const char* kDescription =
+    "tsp-filter: the target's filtered track and predicted path from a position log.\n"
+    "\n"
+    "Runs the paper's EKF (circular motion about a centre fitted from the rotation of\n"
+    "position differences) over every row of LOG, and the predictor at each horizon.\n"
+    "Writes into OUTDIR: track.csv (one row per log row), predictions.csv (t, horizon,\n"
+    "pe, pn), summary.json (counts, errors against truth when the log has it) and\n"
+    "config.toml (every setting, so `tsp-filter LOG -o OUT2 --config OUTDIR/config.toml`\n"
+    "repeats the run).\n"
+    "\n"
+    "Example: tsp-filter data/eight_gerono_20hz.csv -o out/eight --gate 13.8\n";
+
+nlohmann::json summary_json(const std::string& log_path, const tsp::PositionLog& log,
+                            const tsp::FilterRun& run, double seconds) {
+  using nlohmann::json;
+  const tsp::TrackStats& st = run.stats;
+  const tsp::ResolvedSettings& rs = run.resolved;
+  json j;
+  j["tool"] = "tsp-filter";
+  j["input"] = log_path;
+  j["rows"] = log.rows.size();
+  j["time"] = {{"start", log.rows.front().t},
+               {"end", log.rows.back().t},
+               {"median_interval", rs.median_dt},
+               {"longest_interval", run.longest_gap}};
+  j["gaps"] = {{"rows_without_measurement", run.gap_rows},
+               {"intervals_over_1.5x_median", run.time_gaps}};
+  j["status"] = {
+      {"updated", st.updated},
+      {"predicted", st.predicted},
+      {"gated", st.gated},
+      {"lost", st.lost},
+      {"reset", st.resets_first + st.resets_gap + st.resets_gated + st.resets_numerical}};
+  j["resets"] = {{"first-fix", st.resets_first},
+                 {"gap", st.resets_gap},
+                 {"gated", st.resets_gated},
+                 {"numerical", st.resets_numerical}};
+  j["model_use"] = {{"circle", st.circle}, {"straight", st.straight}, {"still", st.still}};
+  j["resolved"] = {{"fit_window_pairs", rs.fit.window},
+                   {"baseline_samples", rs.fit.baseline},
+                   {"observation_window_pairs", rs.observer.window},
+                   {"predictor_baseline_samples", rs.observer.baseline},
+                   {"speed_from_column", rs.speed_from_column}};
+  j["predictions"] = run.predictions;
+  if (run.has_truth) {
+    j["truth"] = {{"filtered_rmse", run.truth.filtered_rmse},
+                  {"raw_rmse", run.truth.raw_rmse},
+                  {"ratio", run.truth.ratio()},
+                  {"filtered_count", run.truth.filtered_count},
+                  {"raw_count", run.truth.raw_count}};
+  } else {
+    j["truth"] = nullptr;
+  }
+  j["outputs"] = {"track.csv", "predictions.csv", "summary.json", "config.toml"};
+  j["elapsed_seconds"] = seconds;
+  return j;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app(kDescription, "tsp-filter");
+  app.get_formatter()->column_width(34);
+  std::string log_path, out_dir;
+  bool quiet = false;
+  app.add_option("LOG", log_path, "position log (CSV: t,pe,pn[,...], see README)")
+      ->required()
+      ->configurable(false);
+  app.add_option("-o,--output", out_dir, "output folder (created if missing)")
+      ->required()
+      ->configurable(false);
+  app.add_flag("-q,--quiet", quiet, "print nothing but errors")->configurable(false);
+  app.set_config("--config", "", "read settings from a TOML file (as written to config.toml)");
+  tsp::cli::FilterOptions options(app);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+
+  try {
+    const auto start = std::chrono::steady_clock::now();
+    const tsp::FilterSettings settings = options.settings();
+    std::vector<std::filesystem::path> inputs{log_path};
+    if (auto* c = app.get_config_ptr(); c && c->count() > 0)
+      inputs.emplace_back(c->as<std::string>());
+    // Refuse a bad output folder before the work, and stage every file so
+    // that all of them appear or none does.
+    tsp::OutputSet out(out_dir, inputs);
+    const tsp::PositionLog log = tsp::read_position_log(log_path, options.columns());
+
+    const bool show_progress = !quiet && ::isatty(STDERR_FILENO);
+    const tsp::FilterRun run =
+        tsp::run_filter(log, settings, [&](std::size_t done, std::size_t all) {
+          if (show_progress && all > 200000)
+            std::fprintf(stderr, "\rtsp-filter: %3zu%%", all ? done * 100 / all : 100);
+        });
+    if (show_progress && log.rows.size() > 200000) std::fprintf(stderr, "\r              \r");
+
+    const double seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    out.stage("track.csv", run.track_csv);
+    out.stage("predictions.csv", run.predictions_csv);
+    out.stage("summary.json", summary_json(log_path, log, run, seconds).dump(2) + "\n");
+    out.stage("config.toml",
+              tsp::cli::FilterOptions::to_config(
+                  settings, options.columns(),
+                  "tsp-filter settings of the run on " + log_path +
+                      "\nrepeat it with: tsp-filter LOG -o OUTDIR --config config.toml"));
+    out.commit();
+
+    if (!quiet) {
+      const tsp::TrackStats& st = run.stats;
+      std::printf("tsp-filter: %s: %zu rows over %.1f s (median interval %.4f s)\n",
+                  log_path.c_str(), log.rows.size(), log.rows.back().t - log.rows.front().t,
+                  run.resolved.median_dt);
+      std::printf(
+          "  gaps: %zu rows without a measurement, %zu intervals over 1.5x median, longest %.3f "
+          "s\n",
+          run.gap_rows, run.time_gaps, run.longest_gap);
+      std::printf("  track: %zu updated, %zu predicted, %zu gated, %zu lost, %zu resets\n",
+                  st.updated, st.predicted, st.gated, st.lost,
+                  st.resets_first + st.resets_gap + st.resets_gated + st.resets_numerical);
+      if (run.has_truth)
+        std::printf("  error vs truth: filtered %.3f m RMSE, raw %.3f m (filtered/raw %.2f)\n",
+                    run.truth.filtered_rmse, run.truth.raw_rmse, run.truth.ratio());
+      std::printf("  wrote %s/{track.csv, predictions.csv (%zu rows), summary.json, config.toml}\n",
+                  out_dir.c_str(), run.predictions);
+    }
+    return 0;
+  } catch (const tsp::ConfigError& e) {
+    std::fprintf(stderr, "tsp-filter: error: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "tsp-filter: error: %s\n", e.what());
+    return 1;
+  }
+}

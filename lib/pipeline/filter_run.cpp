@@ -1,0 +1,119 @@
+#include "pipeline/filter_run.hpp"
+
+#include <cmath>
+
+#include "io/csv_writer.hpp"
+#include "prediction/predictor.hpp"
+
+namespace tsp {
+
+const char* const kTrackColumns =
+    "t,pe,pn,p_ee,p_en,p_nn,status,reset,innov_e,innov_n,nis,model,speed,heading_e,heading_n,"
+    "turn_rate,centre_e,centre_n,radius";
+const char* const kPredictionColumns = "t,horizon,pe,pn";
+
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+void write_track_row(CsvWriter& w, const TrackPoint<double>& p) {
+  const bool lost = p.status == TrackStatus::Lost;
+  w.fixed(p.t, 6);
+  w.fixed(p.belief.x.x(), 6);
+  w.fixed(p.belief.x.y(), 6);
+  w.exact(lost ? kNaN : p.belief.P(0, 0));
+  w.exact(lost ? kNaN : p.belief.P(0, 1));
+  w.exact(lost ? kNaN : p.belief.P(1, 1));
+  w.text(to_string(p.status));
+  w.text(to_string(p.reset));
+  w.fixed(p.innovation.x(), 6);
+  w.fixed(p.innovation.y(), 6);
+  w.fixed(p.nis, 6);
+  const MotionInput<double>& u = p.model;
+  const bool moving = !lost && u.kind != MotionKind::Still;
+  const bool circle = !lost && u.kind == MotionKind::Circle;
+  w.text(lost ? "" : to_string(u.kind));
+  w.fixed(moving ? u.speed : kNaN, 6);
+  w.fixed(moving ? u.heading.x() : kNaN, 6);
+  w.fixed(moving ? u.heading.y() : kNaN, 6);
+  w.fixed(moving ? u.turn_rate : kNaN, 6);
+  w.fixed(circle ? u.centre.x() : kNaN, 6);
+  w.fixed(circle ? u.centre.y() : kNaN, 6);
+  w.fixed(circle ? u.radius : kNaN, 6);
+  w.end_row();
+}
+
+void count_gaps(const PositionLog& log, double median_dt, FilterRun& run) {
+  for (std::size_t i = 0; i < log.rows.size(); ++i) {
+    if (!log.rows[i].has_position) ++run.gap_rows;
+    if (i == 0) continue;
+    const double dt = log.rows[i].t - log.rows[i - 1].t;
+    if (dt > 1.5 * median_dt) ++run.time_gaps;
+    if (dt > run.longest_gap) run.longest_gap = dt;
+  }
+}
+
+}  // namespace
+
+FilterRun run_filter(const PositionLog& log, const FilterSettings& settings,
+                     const std::function<void(std::size_t, std::size_t)>& progress) {
+  FilterRun run;
+  run.resolved = resolve(settings, log);
+  const FilterSettings& s = run.resolved.settings;
+  count_gaps(log, run.resolved.median_dt, run);
+
+  Tracker<double> tracker(run.resolved, NoiseModel<double>::from(s));
+  Predictor<double> predictor(run.resolved.observer);
+  const std::size_t n = log.rows.size();
+  CsvWriter track(n * 160 + 4096), predictions(n * s.horizons.size() * 40 / s.predict_every + 4096);
+  track.header(kTrackColumns);
+  predictions.header(kPredictionColumns);
+
+  run.has_truth = log.has_truth();
+  double se_filtered = 0, se_raw = 0;
+  std::size_t updates_seen = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const Measurement& m = log.rows[i];
+    const TrackPoint<double>& p = tracker.step(m);
+    write_track_row(track, p);
+
+    if (p.status == TrackStatus::Reset) predictor.reset();
+    if (p.status == TrackStatus::Updated || p.status == TrackStatus::Reset) {
+      predictor.observe(p.t, p.belief.x);
+      if (predictor.ready() && updates_seen++ % static_cast<std::size_t>(s.predict_every) == 0) {
+        const MotionInput<double> u = predictor.input();
+        for (double h : s.horizons) {
+          const Vec2 x = predictor.predict(u, h);
+          predictions.fixed(p.t, 6);
+          predictions.exact(h);
+          predictions.fixed(x.x(), 6);
+          predictions.fixed(x.y(), 6);
+          predictions.end_row();
+          ++run.predictions;
+        }
+      }
+    }
+
+    if (run.has_truth && log.truth[i].allFinite()) {
+      if (p.status != TrackStatus::Lost) {
+        se_filtered += (p.belief.x - log.truth[i]).squaredNorm();
+        ++run.truth.filtered_count;
+      }
+      if (m.has_position) {
+        se_raw += (m.z - log.truth[i]).squaredNorm();
+        ++run.truth.raw_count;
+      }
+    }
+    if (progress && (i & 0xFFFF) == 0) progress(i, n);
+  }
+  if (progress) progress(n, n);
+  if (run.truth.filtered_count)
+    run.truth.filtered_rmse = std::sqrt(se_filtered / run.truth.filtered_count);
+  if (run.truth.raw_count) run.truth.raw_rmse = std::sqrt(se_raw / run.truth.raw_count);
+  run.stats = tracker.stats();
+  run.track_csv = std::move(track.str());
+  run.predictions_csv = std::move(predictions.str());
+  return run;
+}
+
+}  // namespace tsp

@@ -1,0 +1,44 @@
+#pragma once
+// One tsp-filter run over a whole log: filter, predictor, and the text of
+// its output files. The app only parses options and writes what this returns.
+
+#include <cstddef>
+#include <functional>
+#include <string>
+
+#include "core/measurement.hpp"
+#include "filter/tracker.hpp"
+
+namespace tsp {
+
+/// Position error of a run against the log's truth columns.
+struct TruthErrors {
+  std::size_t filtered_count = 0, raw_count = 0;
+  double filtered_rmse = 0, raw_rmse = 0;  ///< 2-D position RMSE [m]
+  double ratio() const { return raw_rmse > 0 ? filtered_rmse / raw_rmse : 0.0; }
+};
+
+struct FilterRun {
+  ResolvedSettings resolved;
+  TrackStats stats;
+  std::size_t gap_rows = 0;     ///< rows without a measurement
+  std::size_t time_gaps = 0;    ///< intervals longer than 1.5 x the median interval
+  double longest_gap = 0;       ///< [s]
+  std::size_t predictions = 0;  ///< rows of predictions.csv
+  bool has_truth = false;
+  TruthErrors truth;
+  std::string track_csv;        ///< text of track.csv
+  std::string predictions_csv;  ///< text of predictions.csv
+};
+
+/// Column names of track.csv and predictions.csv, in order.
+extern const char* const kTrackColumns;
+extern const char* const kPredictionColumns;
+
+/// Runs the filter and the predictor over every row of `log`. `progress`,
+/// when set, is called now and then with (rows done, rows in all).
+/// Throws ConfigError for settings that do not fit the log.
+FilterRun run_filter(const PositionLog& log, const FilterSettings& settings,
+                     const std::function<void(std::size_t, std::size_t)>& progress = {});
+
+}  // namespace tsp
