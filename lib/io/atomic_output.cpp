@@ -54,16 +54,26 @@ OutputSet::OutputSet(fs::path dir, std::vector<fs::path> inputs)
   if (fs::exists(dir_, ec) && !fs::is_directory(dir_, ec)) {
     for (const auto& in : inputs_)
       if (same_file(in, dir_))
-        throw OutputError(dir_.string() + ": the output folder is the input file; give -o a folder");
+        throw OutputError(dir_.string() +
+                          ": the output folder is the input file; give -o a folder");
     throw OutputError(dir_.string() + ": exists and is not a folder; expected an output folder");
   }
   if (!fs::exists(dir_, ec)) {
+    // Note every level that is missing, so that discard() removes them all.
+    for (fs::path p = dir_; !p.empty() && !fs::exists(p, ec); p = p.parent_path()) {
+      created_dirs_.push_back(p);
+      if (p == p.parent_path()) break;
+    }
     fs::create_directories(dir_, ec);
-    if (ec) throw OutputError(dir_.string() + ": cannot create output folder: " + ec.message());
-    created_dir_ = true;
+    if (ec) {
+      discard();  // a partial create leaves some levels behind
+      throw OutputError(dir_.string() + ": cannot create output folder: " + ec.message());
+    }
   }
   if (::access(dir_.c_str(), W_OK | X_OK) != 0) {
-    throw OutputError(dir_.string() + ": output folder is not writable: " + std::strerror(errno));
+    const std::string why = std::strerror(errno);
+    discard();  // the destructor does not run for a constructor that throws
+    throw OutputError(dir_.string() + ": output folder is not writable: " + why);
   }
 }
 
@@ -73,9 +83,12 @@ OutputSet::~OutputSet() {
 
 void OutputSet::discard() noexcept {
   std::error_code ec;
-  for (const auto& s : staged_) fs::remove(s.temp, ec);
+  for (const auto& s : staged_)
+    fs::remove(s.temp, ec);
   staged_.clear();
-  if (created_dir_) fs::remove(dir_, ec);  // only succeeds if still empty
+  for (const auto& d : created_dirs_)
+    fs::remove(d, ec);  // only succeeds if still empty
+  created_dirs_.clear();
 }
 
 void OutputSet::stage(const std::string& name, std::string_view content) {
@@ -134,7 +147,8 @@ std::string read_file(const fs::path& path) {
   if (fs::is_directory(path, ec))
     throw InputError(path.string(), 0, 0, "is a folder; expected a file");
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path.string(), 0, 0, std::string("cannot open: ") + std::strerror(errno));
+  if (!in)
+    throw InputError(path.string(), 0, 0, std::string("cannot open: ") + std::strerror(errno));
   std::string text;
   in.seekg(0, std::ios::end);
   const auto size = in.tellg();

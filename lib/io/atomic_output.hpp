@@ -44,7 +44,7 @@ class OutputSet {
   std::filesystem::path dir_;
   std::vector<std::filesystem::path> inputs_;
   std::vector<Staged> staged_;
-  bool created_dir_ = false;
+  std::vector<std::filesystem::path> created_dirs_;  ///< folders it made, deepest first
   bool committed_ = false;
 };
 

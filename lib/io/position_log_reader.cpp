@@ -1,0 +1,470 @@
+#include "io/position_log_reader.hpp"
+
+#include <algorithm>
+#include <array>
+#include <charconv>
+#include <cmath>
+#include <cstdlib>
+#include <limits>
+#include <string>
+#include <system_error>
+
+#include "core/error.hpp"
+#include "io/atomic_output.hpp"
+
+namespace tsp {
+
+namespace {
+
+// The contract's fields, in the order rows are assembled.
+enum Field : int {
+  kT,
+  kPe,
+  kPn,
+  kPu,
+  kSpeed,
+  kSigma,
+  kRee,
+  kRen,
+  kRnn,
+  kTruthPe,
+  kTruthPn,
+  kNumFields
+};
+constexpr int kSkip = -1;  // a header column that feeds no field
+
+struct FieldNames {
+  std::string_view name;
+  std::array<std::string_view, 2> aliases;  // empty entries are unused
+};
+constexpr std::array<FieldNames, kNumFields> kNames{{
+    {"t", {"time", "timestamp"}},
+    {"pe", {"x", "east"}},
+    {"pn", {"y", "north"}},
+    {"pu", {"z", "up"}},
+    {"speed", {}},
+    {"sigma", {}},
+    {"r_ee", {}},
+    {"r_en", {}},
+    {"r_nn", {}},
+    {"truth_pe", {}},
+    {"truth_pn", {}},
+}};
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+bool is_blank(char c) {
+  return c == ' ' || c == '\t';
+}
+
+std::string_view trim(std::string_view s) {
+  while (!s.empty() && is_blank(s.front()))
+    s.remove_prefix(1);
+  while (!s.empty() && is_blank(s.back()))
+    s.remove_suffix(1);
+  return s;
+}
+
+bool iequals(std::string_view a, std::string_view b) {
+  if (a.size() != b.size()) return false;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    auto lower = [](char c) { return (c >= 'A' && c <= 'Z') ? static_cast<char>(c + 32) : c; };
+    if (lower(a[i]) != lower(b[i])) return false;
+  }
+  return true;
+}
+
+// Blank lines and '#' comments (optionally indented) carry no data.
+bool is_skippable(std::string_view line) {
+  std::size_t i = 0;
+  while (i < line.size() && is_blank(line[i]))
+    ++i;
+  return i == line.size() || line[i] == '#';
+}
+
+// Walks the text line by line without copying; strips the '\r' of "\r\n".
+class Lines {
+ public:
+  explicit Lines(std::string_view text) : text_(text) {}
+  bool next(std::string_view& line) {
+    if (pos_ >= text_.size()) return false;
+    std::size_t end = text_.find('\n', pos_);
+    if (end == std::string_view::npos) end = text_.size();
+    line = text_.substr(pos_, end - pos_);
+    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+    pos_ = end + 1;
+    ++number_;
+    return true;
+  }
+  std::size_t number() const { return number_; }
+  std::string_view rest() const { return pos_ < text_.size() ? text_.substr(pos_) : ""; }
+
+ private:
+  std::string_view text_;
+  std::size_t pos_ = 0;
+  std::size_t number_ = 0;
+};
+
+// Messages are built by appending pieces: cheaper than operator+ chains, and
+// GCC 12 warns falsely (-Wrestrict, PR105329) on `"literal" + std::string`.
+void append(std::string& s, std::string_view piece) {
+  s += piece;
+}
+void append(std::string& s, std::size_t n) {
+  char tmp[24];
+  s.append(tmp, std::to_chars(tmp, tmp + sizeof tmp, n).ptr);
+}
+template <typename... Pieces>
+std::string cat(const Pieces&... pieces) {
+  std::string s;
+  (append(s, pieces), ...);
+  return s;
+}
+
+std::string quoted(std::string_view s) {
+  // Long cells are cut so the message stays one readable line.
+  constexpr std::size_t kMax = 40;
+  if (s.size() > kMax) return cat("'", s.substr(0, kMax), "...'");
+  return cat("'", s, "'");
+}
+
+std::string field_list_with_aliases(Field f) {
+  std::string s;
+  for (auto a : kNames[f].aliases) {
+    if (a.empty()) continue;
+    s += s.empty() ? "" : ", ";
+    s += a;
+  }
+  return s;
+}
+
+// What the header says: which field each column feeds, and where each field is.
+struct Header {
+  std::vector<int> role;                      // per column: Field or kSkip
+  std::array<std::size_t, kNumFields> col{};  // 1-based column of each field; 0 = absent
+  std::array<std::string_view, kNumFields> as_written{};  // header name of each field
+  bool has(Field f) const { return col[f] != 0; }
+};
+
+class Parser {
+ public:
+  Parser(std::string_view text, const std::string& name, const ColumnMap& map)
+      : text_(text), name_(name), map_(map) {}
+
+  PositionLog parse();
+
+ private:
+  const std::string& mapped(Field f) const {
+    switch (f) {
+      case kT:
+        return map_.t;
+      case kPe:
+        return map_.pe;
+      case kPn:
+        return map_.pn;
+      case kPu:
+        return map_.pu;
+      case kSpeed:
+        return map_.speed;
+      case kSigma:
+        return map_.sigma;
+      case kRee:
+        return map_.r_ee;
+      case kRen:
+        return map_.r_en;
+      case kRnn:
+        return map_.r_nn;
+      case kTruthPe:
+        return map_.truth_pe;
+      case kTruthPn:
+        return map_.truth_pn;
+      default:
+        return map_.t;
+    }
+  }
+
+  int role_of(std::string_view col_name, std::size_t col);
+  void read_header(std::string_view line);
+  void check_header_complete(std::string_view line);
+
+  // Row cells, trimmed, per field (empty when absent or blank).
+  using Cells = std::array<std::string_view, kNumFields>;
+  void split_row(std::string_view line, Cells& cells) const;
+  double number(const Cells& cells, Field f) const {
+    // Hot path: one from_chars and a finiteness check; the rest is for errors.
+    std::string_view s = cells[f];
+    const char* b = s.data();
+    const char* e = b + s.size();
+    // from_chars does not take a leading '+'; users do write it.
+    if (e - b > 1 && *b == '+' && b[1] != '+' && b[1] != '-') ++b;
+    double v = 0.0;
+    auto [p, ec] = std::from_chars(b, e, v);
+    if (ec == std::errc() && p == e && std::isfinite(v)) return v;
+    return number_slow(s, f, b, ec == std::errc::result_out_of_range && p == e);
+  }
+  double number_slow(std::string_view s, Field f, const char* b, bool out_of_range) const;
+
+  [[noreturn]] void fail(std::size_t col, const std::string& message) const {
+    throw InputError(name_, line_no_, col, message);
+  }
+  std::string column_label(Field f) const {
+    std::string s = quoted(header_.as_written[f]);
+    if (!iequals(header_.as_written[f], kNames[f].name)) s += cat(" (", kNames[f].name, ")");
+    return s;
+  }
+
+  std::string_view text_;
+  const std::string& name_;
+  const ColumnMap& map_;
+  Header header_;
+  std::size_t line_no_ = 0;
+};
+
+int Parser::role_of(std::string_view col_name, std::size_t col) {
+  // A name the user mapped wins over the ignore list and the defaults.
+  int explicit_field = kSkip;
+  for (int f = 0; f < kNumFields; ++f) {
+    const std::string& m = mapped(static_cast<Field>(f));
+    if (m.empty() || !iequals(trim(m), col_name)) continue;
+    if (explicit_field != kSkip)
+      fail(col, cat("column ", quoted(col_name), " (column ", col, ") is mapped to both ",
+                    kNames[explicit_field].name, " and ", kNames[f].name,
+                    "; map each field to its own column"));
+    explicit_field = f;
+  }
+  if (explicit_field != kSkip) return explicit_field;
+
+  for (const auto& ign : map_.ignore)
+    if (iequals(trim(ign), col_name)) return kSkip;
+
+  // A mapped field no longer answers to its default names.
+  for (int f = 0; f < kNumFields; ++f) {
+    if (!mapped(static_cast<Field>(f)).empty()) continue;
+    if (iequals(col_name, kNames[f].name)) return f;
+    for (auto a : kNames[f].aliases)
+      if (!a.empty() && iequals(col_name, a)) return f;
+  }
+
+  if (map_.ignore_unknown) return kSkip;
+  if (col_name.empty())
+    fail(col, cat("empty column name (column ", col,
+                  "); name every column of the header, or skip it with --ignore-column ''"));
+  fail(col, cat("unknown column ", quoted(col_name), " (column ", col,
+                "); expected one of t, pe, pn, pu, speed, sigma, r_ee, r_en, r_nn, truth_pe, "
+                "truth_pn or their aliases; map it with --col-<field> or skip it with "
+                "--ignore-column"));
+}
+
+void Parser::read_header(std::string_view line) {
+  std::size_t start = 0;
+  for (std::size_t col = 1;; ++col) {
+    std::size_t end = line.find(',', start);
+    const bool last = end == std::string_view::npos;
+    if (last) end = line.size();
+    const std::string_view col_name = trim(line.substr(start, end - start));
+    const int f = role_of(col_name, col);
+    header_.role.push_back(f);
+    if (f != kSkip) {
+      if (header_.has(static_cast<Field>(f)))
+        fail(col, cat("duplicate column: ", quoted(header_.as_written[f]), " (column ",
+                      header_.col[f], ") and ", quoted(col_name), " (column ", col, ") both give ",
+                      kNames[f].name, "; keep one, or skip the other with --ignore-column"));
+      header_.col[f] = col;
+      header_.as_written[f] = col_name;
+    }
+    if (last) break;
+    start = end + 1;
+  }
+  check_header_complete(line);
+}
+
+void Parser::check_header_complete(std::string_view line) {
+  for (Field f : {kT, kPe, kPn}) {
+    if (header_.has(f)) continue;
+    const std::string& m = mapped(f);
+    const std::string what =
+        m.empty() ? cat(quoted(kNames[f].name), " (or ", field_list_with_aliases(f), ")")
+                  : cat(quoted(trim(m)), " (mapped to ", kNames[f].name, ")");
+    fail(0, cat("missing column ", what, "; header is: ", trim(line)));
+  }
+  const int n_r = header_.has(kRee) + header_.has(kRen) + header_.has(kRnn);
+  if (n_r != 0 && n_r != 3) {
+    std::string found, missing;
+    for (Field f : {kRee, kRen, kRnn}) {
+      std::string& s = header_.has(f) ? found : missing;
+      if (!s.empty()) s += ", ";
+      s += kNames[f].name;
+    }
+    fail(0, cat("columns r_ee, r_en, r_nn go together; found ", found, " but not ", missing));
+  }
+  if (header_.has(kSigma) && n_r == 3)
+    fail(header_.col[kSigma],
+         cat("both sigma (column ", header_.col[kSigma],
+             ") and r_ee,r_en,r_nn give the measurement noise, which is ambiguous; keep one, "
+             "skip the other with --ignore-column"));
+  if (header_.has(kTruthPe) != header_.has(kTruthPn)) {
+    const Field have = header_.has(kTruthPe) ? kTruthPe : kTruthPn;
+    const Field lack = have == kTruthPe ? kTruthPn : kTruthPe;
+    fail(header_.col[have], cat(kNames[have].name, " (column ", header_.col[have], ") needs ",
+                                kNames[lack].name, " too; give both truth columns or neither"));
+  }
+}
+
+void Parser::split_row(std::string_view line, Cells& cells) const {
+  const std::size_t expected = header_.role.size();
+  std::size_t start = 0;
+  std::size_t count = 0;
+  const char* data = line.data();
+  const std::size_t size = line.size();
+  while (true) {
+    std::size_t end = start;
+    while (end < size && data[end] != ',')
+      ++end;
+    if (count < expected) {
+      const int f = header_.role[count];
+      if (f != kSkip) cells[f] = trim(line.substr(start, end - start));
+    }
+    ++count;
+    if (end == size) break;
+    start = end + 1;
+  }
+  if (count != expected)
+    throw InputError(name_, line_no_, 0, cat("expected ", expected, " fields, found ", count));
+}
+
+double Parser::number_slow(std::string_view s, Field f, const char* b, bool out_of_range) const {
+  const std::size_t col = header_.col[f];
+  if (out_of_range) {
+    // from_chars flags both overflow and underflow; strtod tells them apart.
+    const std::string copy(b, s.data() + s.size());
+    const double v = std::strtod(copy.c_str(), nullptr);
+    if (std::isfinite(v)) return v;
+  } else {
+    double v = 0.0;
+    auto [p, ec] = std::from_chars(b, s.data() + s.size(), v);
+    if (ec != std::errc() || p != s.data() + s.size())
+      fail(col, cat("malformed number ", quoted(s), " in column ", column_label(f),
+                    "; expected a decimal number"));
+  }
+  fail(col, cat(quoted(s), " in column ", column_label(f),
+                " is not a finite number; expected a decimal number"));
+}
+
+PositionLog Parser::parse() {
+  if (text_.starts_with("\xEF\xBB\xBF")) text_.remove_prefix(3);
+  Lines lines(text_);
+  std::string_view line;
+  bool have_header = false;
+  while (lines.next(line)) {
+    if (is_skippable(line)) continue;
+    have_header = true;
+    break;
+  }
+  if (!have_header) throw InputError(name_, 0, 0, "empty file; expected a header row with t,pe,pn");
+  line_no_ = lines.number();
+  const std::size_t header_line = line_no_;
+  read_header(line);
+
+  PositionLog log;
+  log.path = name_;
+  log.has_speed = header_.has(kSpeed);
+  log.has_noise = header_.has(kSigma) || header_.has(kRee);
+  // One row per remaining line at most: reserve once, no growth copies.
+  const std::string_view rest = lines.rest();
+  const std::size_t max_rows =
+      static_cast<std::size_t>(std::count(rest.begin(), rest.end(), '\n')) + 1;
+  log.rows.reserve(max_rows);
+  log.line.reserve(max_rows);
+  if (header_.has(kTruthPe)) log.truth.reserve(max_rows);
+  if (header_.has(kPu)) log.up.reserve(max_rows);
+
+  std::string_view prev_t_text;
+  std::size_t prev_line = 0;
+  double prev_t = 0.0;
+
+  while (lines.next(line)) {
+    if (is_skippable(line)) continue;
+    line_no_ = lines.number();
+    Cells cells{};
+    split_row(line, cells);
+
+    Measurement m;
+    if (cells[kT].empty())
+      fail(header_.col[kT],
+           cat("empty time in column ", column_label(kT), "; every row needs a time"));
+    m.t = number(cells, kT);
+    if (prev_line != 0 && !(m.t > prev_t)) {
+      const std::string_view how = m.t == prev_t ? " repeats the previous row's time "
+                                                 : " goes backwards from the previous row's time ";
+      fail(header_.col[kT], cat("time ", cells[kT], how, prev_t_text, " (line ", prev_line,
+                                "); timestamps must strictly increase"));
+    }
+    prev_t = m.t;
+    prev_t_text = cells[kT];
+    prev_line = line_no_;
+
+    const bool pe_empty = cells[kPe].empty();
+    const bool pn_empty = cells[kPn].empty();
+    if (pe_empty && pn_empty) {
+      m.has_position = false;  // a gap row: no detection at this time
+    } else if (pe_empty || pn_empty) {
+      const Field empty = pe_empty ? kPe : kPn;
+      const Field full = pe_empty ? kPn : kPe;
+      fail(header_.col[empty], cat(kNames[empty].name, " is empty but ", kNames[full].name,
+                                   " is not; give both, or leave both empty for a gap row"));
+    } else {
+      m.z = Vec2(number(cells, kPe), number(cells, kPn));
+    }
+
+    if (header_.has(kPu)) log.up.push_back(cells[kPu].empty() ? kNaN : number(cells, kPu));
+    if (!cells[kSpeed].empty()) m.speed = number(cells, kSpeed);
+
+    if (!cells[kSigma].empty()) {
+      const double sigma = number(cells, kSigma);
+      if (!(sigma > 0.0))
+        fail(header_.col[kSigma],
+             cat("sigma ", cells[kSigma], " must be positive (a standard deviation in metres)"));
+      m.R = Mat2::Identity() * (sigma * sigma);
+      m.has_noise = true;
+    }
+    if (header_.has(kRee)) {
+      const int n_empty = cells[kRee].empty() + cells[kRen].empty() + cells[kRnn].empty();
+      if (n_empty != 0 && n_empty != 3)
+        fail(header_.col[kRee], "r_ee, r_en, r_nn must be all given or all empty in a row");
+      if (n_empty == 0) {
+        const double ree = number(cells, kRee);
+        const double ren = number(cells, kRen);
+        const double rnn = number(cells, kRnn);
+        if (!(ree > 0.0 && rnn > 0.0 && ree * rnn - ren * ren > 0.0))
+          fail(header_.col[kRee], cat("covariance r_ee,r_en,r_nn is not positive definite (",
+                                      cells[kRee], ", ", cells[kRen], ", ", cells[kRnn],
+                                      "); need r_ee > 0, r_nn > 0, r_ee*r_nn - r_en^2 > 0"));
+        m.R << ree, ren, ren, rnn;
+        m.has_noise = true;
+      }
+    }
+    if (header_.has(kTruthPe))
+      log.truth.emplace_back(cells[kTruthPe].empty() ? kNaN : number(cells, kTruthPe),
+                             cells[kTruthPn].empty() ? kNaN : number(cells, kTruthPn));
+
+    log.rows.push_back(m);
+    log.line.push_back(line_no_);
+  }
+  if (log.rows.empty())
+    throw InputError(name_, 0, 0, cat("no data rows after the header (line ", header_line, ")"));
+  return log;
+}
+
+}  // namespace
+
+PositionLog parse_position_log(std::string_view text, const std::string& name,
+                               const ColumnMap& map) {
+  return Parser(text, name, map).parse();
+}
+
+PositionLog read_position_log(const std::string& path, const ColumnMap& map) {
+  const std::string text = read_file(path);
+  return parse_position_log(text, path, map);
+}
+
+}  // namespace tsp
