@@ -1,0 +1,185 @@
+// tsp-simulate: writes a synthetic position log with truth (see lib/simulate).
+
+#include <CLI/CLI.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <exception>
+#include <filesystem>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "core/error.hpp"
+#include "io/atomic_output.hpp"
+#include "simulate/scenario.hpp"
+
+namespace {
+
+constexpr const char* kName = "tsp-simulate";
+
+// The invocation as one shell-pasteable line, recorded in the output file.
+std::string command_line(int argc, char** argv) {
+  std::string cmd = kName;
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    const bool plain = !arg.empty() && arg.find_first_not_of(
+                                           "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
+                                           "0123456789-_.,/=:+@%") == std::string::npos;
+    cmd += ' ';
+    if (plain) {
+      cmd += arg;
+    } else {
+      cmd += '\'';
+      for (char c : arg)
+        cmd += (c == '\'') ? std::string("'\\''") : std::string(1, c);
+      cmd += '\'';
+    }
+  }
+  return cmd;
+}
+
+std::string one_line(std::string text) {
+  while (!text.empty() && (text.back() == '\n' || text.back() == '\r'))
+    text.pop_back();
+  for (char& c : text)
+    if (c == '\n' || c == '\r') c = ' ';
+  return text;
+}
+
+int fail(const std::string& message, int code) {
+  std::cerr << kName << ": error: " << one_line(message) << '\n';
+  return code;
+}
+
+std::string seconds(double d) {
+  char buf[64];
+  const bool tenths = std::fabs(d * 10.0 - std::round(d * 10.0)) < 1e-9;
+  std::snprintf(buf, sizeof buf, tenths ? "%.1f" : "%.6g", d);
+  return buf;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    tsp::sim::Scenario s;
+    std::string shape = "gerono";
+    std::string seed = "1";
+    std::string out;
+    bool quiet = false;
+
+    CLI::App app{
+        "Writes a synthetic position log: a target flying a path at constant speed, sampled\n"
+        "at a fixed rate, with Gaussian measurement noise, optional timestamp jitter,\n"
+        "dropouts, bursts of missing samples and outliers. The CSV (t,pe,pn[,sigma],\n"
+        "truth_pe,truth_pn; seconds, metres, local ENU) keeps the truth beside each\n"
+        "measurement. Same settings and seed, same file, byte for byte.",
+        kName};
+    app.footer(
+        "Example:\n"
+        "  tsp-simulate --shape gerono --size 20 --speed 4.5 --rate 20 --duration 60 \\\n"
+        "               --sigma 0.5 --dropout 0.02 --seed 1 -o eight.csv\n"
+        "\n"
+        "Exit status: 0 done, 2 bad usage or settings, 1 anything else (no file written).");
+    app.option_defaults()->always_capture_default();
+
+    const std::string path = "Path";
+    app.add_option("--shape", shape,
+                   "Path flown: a figure of eight (Gerono or Bernoulli lemniscate), a circle, "
+                   "or a leg, a left turn and a leg")
+        ->check(CLI::IsMember({"gerono", "bernoulli", "circle", "straight-turn-straight"}))
+        ->group(path);
+    app.add_option("--speed", s.speed, "Speed along the path [m/s]")->group(path);
+    app.add_option("--size", s.size,
+                   "a: half-width of a lemniscate, radius of the circle or the turn [m]")
+        ->group(path);
+    app.add_option("--leg", s.leg, "straight-turn-straight: length of each straight leg [m]")
+        ->group(path);
+    app.add_option("--turn-deg", s.turn_deg, "straight-turn-straight: angle turned, 0..360 [deg]")
+        ->group(path);
+    app.add_flag("--clockwise", s.clockwise,
+                 "Fly the mirror image (clockwise; right turn for straight-turn-straight)")
+        ->group(path);
+
+    const std::string sampling = "Sampling";
+    app.add_option("--rate", s.rate, "Sample rate [Hz]")->group(sampling);
+    app.add_option("--duration", s.duration, "Length of the log [s]; samples at k/rate < duration")
+        ->group(sampling);
+    app.add_option("--jitter", s.jitter,
+                   "Timestamp jitter, std dev [s]; clamped to 0.45/rate so time keeps increasing")
+        ->group(sampling);
+    app.add_option("--seed", seed, "Random seed, an integer in [0, 2^64)")
+        ->type_name("UINT")
+        ->group(sampling);
+
+    const std::string corruption = "Corruption";
+    app.add_option("--sigma", s.sigma, "Measurement noise, std dev per axis [m]")
+        ->group(corruption);
+    app.add_option("--dropout", s.dropout, "Probability that a sample is missing, 0..1")
+        ->group(corruption);
+    app.add_option("--burst-rate", s.burst_rate,
+                   "Bursts of missing samples per second (Poisson process); 0 for none [1/s]")
+        ->group(corruption);
+    app.add_option("--burst-length", s.burst_length, "Length of each burst [s]")->group(corruption);
+    app.add_option("--outliers", s.outliers, "Probability that a sample is an outlier, 0..1")
+        ->group(corruption);
+    app.add_option("--outlier-sigma", s.outlier_sigma,
+                   "Std dev per axis of an outlier's error, instead of --sigma [m]")
+        ->group(corruption);
+
+    const std::string output = "Output";
+    app.add_option("-o,--output", out, "The CSV file to write (whole or not at all)")
+        ->required()
+        ->group(output);
+    app.add_flag("--omit-missing", s.omit_missing,
+                 "Leave missing samples out instead of writing gap rows (empty pe,pn)")
+        ->group(output);
+    app.add_flag("--write-sigma", s.write_sigma, "Write a per-row sigma column [m]")->group(output);
+    app.add_flag("-q,--quiet", quiet, "No summary line on stderr")->group(output);
+    app.set_config("--config", "",
+                   "Read settings from a TOML file, one per line by long name: rate = 20, "
+                   "shape = \"circle\" (the command line wins)")
+        ->type_name("FILE");
+    app.allow_config_extras(false);  // a misspelt key is an error, not a silent default
+
+    try {
+      app.parse(argc, argv);
+    } catch (const CLI::CallForHelp& e) {
+      return app.exit(e);
+    } catch (const CLI::CallForAllHelp& e) {
+      return app.exit(e);
+    } catch (const CLI::ConfigError& e) {
+      return fail(std::string("--config: ") + e.what(), 2);
+    } catch (const CLI::ParseError& e) {
+      return fail(e.what(), 2);
+    }
+
+    s.shape = tsp::sim::parse_shape(shape);
+    s.seed = tsp::sim::parse_seed(seed);
+    tsp::sim::validate(s);
+    const std::vector<tsp::sim::Sample> samples = tsp::sim::simulate(s);
+    const std::string csv = tsp::sim::to_csv(s, samples, command_line(argc, argv));
+
+    std::vector<std::filesystem::path> inputs;
+    if (const CLI::Option* config = app.get_config_ptr(); config && config->count() > 0)
+      inputs.emplace_back(config->as<std::string>());
+    tsp::write_file_atomically(out, csv, inputs);
+
+    if (!quiet) {
+      const tsp::sim::Summary sum = tsp::sim::summarize(samples);
+      std::cerr << "wrote " << out << ": " << sum.samples << " samples, " << sum.gaps << " gaps"
+                << (s.omit_missing ? " (omitted)" : "") << ", " << sum.outliers << " outliers, "
+                << seconds(s.duration) << " s\n";
+    }
+    return 0;
+  } catch (const tsp::ConfigError& e) {
+    return fail(e.what(), 2);
+  } catch (const tsp::OutputError& e) {
+    return fail(e.what(), 1);
+  } catch (const std::exception& e) {
+    return fail(e.what(), 1);
+  } catch (...) {
+    return fail("unexpected failure", 1);
+  }
+}
