@@ -18,6 +18,15 @@ struct Belief {
   Mat2T<T> P = Mat2T<T>::Identity();
 };
 
+/// Makes P exactly symmetric (item 8). Not P = (P + P^T)/2 in place: that
+/// aliases in Eigen and leaves the two off-diagonal entries a bit apart.
+template <typename T>
+void symmetrise(Mat2T<T>& P) {
+  const T off = T(0.5) * (P(0, 1) + P(1, 0));
+  P(0, 1) = off;
+  P(1, 0) = off;
+}
+
 /// Propagates over dt with the exact flow of x' = F(x, u) (eq. 11) and
 /// P' = A P + P A^T + Q (eq. 13) solved as Phi P Phi^T + Qd, where Qd, the
 /// integral of Phi(s) Q Phi(s)^T over the step, is taken by the trapezoidal
@@ -32,7 +41,7 @@ void propagate(Belief<T>& b, const MotionInput<T>& u, const T& dt, const Mat2T<T
   } else {
     b.P += dt * Q;
   }
-  b.P = T(0.5) * (b.P + b.P.transpose());
+  symmetrise(b.P);
 }
 
 /// The innovation of a position measurement, v = y - x, S = R + P (eq. 17),
@@ -73,7 +82,7 @@ void update(Belief<T>& b, const Innovation<T>& in, const Mat2T<T>& R) {
   b.x += L * in.v;
   const Mat2T<T> I_L = Mat2T<T>::Identity() - L;
   b.P = I_L * b.P * I_L.transpose() + L * R * L.transpose();
-  b.P = T(0.5) * (b.P + b.P.transpose());
+  symmetrise(b.P);
 }
 
 }  // namespace tsp

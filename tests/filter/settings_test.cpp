@@ -1,0 +1,89 @@
+#include "filter/settings.hpp"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "core/error.hpp"
+#include "filter/tracker.hpp"
+#include "test_logs.hpp"
+
+namespace tsp {
+namespace {
+
+using ::testing::HasSubstr;
+
+TEST(SampleSpan, ParsesSamplesAndSeconds) {
+  EXPECT_EQ(SampleSpan::parse("12", "k").samples(0.05), 12);
+  EXPECT_EQ(SampleSpan::parse("0.5s", "k").samples(0.05), 10);
+  EXPECT_EQ(SampleSpan::parse("0.5s", "k").samples(1.0 / 60), 30);
+  EXPECT_EQ(SampleSpan::parse("0.01s", "k").samples(0.1), 1);  // at least one sample
+  for (const char* bad : {"", "s", "-3", "2.5", "abc", "0", "1e999s", "3 s"}) {
+    try {
+      SampleSpan::parse(bad, "baseline");
+      ADD_FAILURE() << "accepted '" << bad << "'";
+    } catch (const ConfigError& e) {
+      EXPECT_THAT(e.what(), HasSubstr("baseline"));
+    }
+  }
+}
+
+TEST(Resolve, SecondsBecomeSamplesAtTheLogsMedianInterval) {
+  const PositionLog log = testing::circle_log(Vec2(0, 0), 10, 0.3, 20, 10);
+  FilterSettings s;  // fit window 2 s, baseline 0.5 s
+  const ResolvedSettings rs = resolve(s, log);
+  EXPECT_NEAR(rs.median_dt, 0.05, 1e-12);
+  EXPECT_EQ(rs.fit.baseline, 10);
+  EXPECT_EQ(rs.fit.window, 40 - 2 * 10);  // pairs = positions spanned - 2 baselines
+}
+
+TEST(Resolve, WindowShorterThanTwoBaselinesIsAConfigError) {
+  const PositionLog log = testing::circle_log(Vec2(0, 0), 10, 0.3, 20, 10);
+  FilterSettings s;
+  s.fit_window = {3, false};
+  s.baseline = {5, false};
+  try {
+    resolve(s, log);
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("fit-window"));
+    EXPECT_THAT(e.what(), HasSubstr("11 samples"));
+  }
+}
+
+TEST(Validate, NamesTheSettingOutOfRange) {
+  auto message = [](FilterSettings s) {
+    try {
+      s.validate();
+    } catch (const ConfigError& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  FilterSettings s;
+  s.max_gap = -1;
+  EXPECT_THAT(message(s), HasSubstr("max-gap"));
+  s = {};
+  s.R(0, 0) = 0;
+  EXPECT_THAT(message(s), HasSubstr("r_ee"));
+  s = {};
+  s.Q(0, 1) = 0.1;  // not symmetric
+  EXPECT_THAT(message(s), HasSubstr("q_ee"));
+  s = {};
+  s.horizons = {1.0, -2.0};
+  EXPECT_THAT(message(s), HasSubstr("horizons"));
+  s = {};
+  s.gate = std::nan("");
+  EXPECT_THAT(message(s), HasSubstr("gate"));
+  EXPECT_EQ(message(FilterSettings{}), "accepted");
+}
+
+TEST(PaperSettings, IsThePaperLiterally) {
+  const FilterSettings p = paper_settings();
+  EXPECT_EQ(p.baseline.value, 1);
+  EXPECT_FALSE(p.baseline.seconds);
+  EXPECT_EQ(p.heading, HeadingFrom::LastDifference);
+  EXPECT_EQ(p.fit_source, FitSource::Measurements);
+}
+
+}  // namespace
+}  // namespace tsp
