@@ -17,6 +17,9 @@ option(TSP_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
+# Found now so that a machine set up by scripts/setup is known to have it;
+# only the vision target (tsp-ingest) will link it.
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc videoio)
 if(TSP_BUILD_TESTS)
   find_package(GTest REQUIRED)
   # Ceres is needed by the tests now (Jet instantiation) and by tsp-tune later.
