@@ -1,5 +1,6 @@
 #include "filter_options.hpp"
 
+#include <charconv>
 #include <cstdlib>
 
 #include "core/error.hpp"
@@ -22,6 +23,20 @@ std::string speed_source_name(SpeedSource s) {
 std::string heading_name(HeadingFrom h) {
   return h == HeadingFrom::Window ? "window" : "last-difference";
 }
+// Shortest text that reads back to the same double: config.toml must
+// repeat a run exactly, and CLI11 captures defaults at 6 digits.
+std::string exact(double v) {
+  char buf[32];
+  return std::string(buf, std::to_chars(buf, buf + sizeof buf, v).ptr);
+}
+
+std::string horizons_text(const std::vector<double>& hs) {
+  std::string t = "[";
+  for (std::size_t i = 0; i < hs.size(); ++i)
+    t += (i ? "," : "") + exact(hs[i]);
+  return t + "]";
+}
+
 // A TOML value: numbers, booleans and arrays as they are, text quoted.
 std::string toml_value(const std::string& v) {
   if (v == "true" || v == "false" || v.front() == '[') return v;
@@ -53,7 +68,7 @@ FilterOptions::FilterOptions(CLI::App& app, const FilterSettings& initial, const
   app.option_defaults()->always_capture_default();
 
   auto noise = [&](const char* name, double& v, const char* what) {
-    app.add_option(name, v, what)->group(kNoise);
+    app.add_option(name, v, what)->group(kNoise)->default_str(exact(v));
   };
   noise("--q-ee", q_ee_, "process noise PSD, east [m^2/s]");
   noise("--q-en", q_en_, "process noise PSD, east-north [m^2/s]");
@@ -89,7 +104,8 @@ FilterOptions::FilterOptions(CLI::App& app, const FilterSettings& initial, const
       ->group(kFit);
   app.add_option("--min-turn-rate", s_.min_turn_rate,
                  "below this |turn rate| the motion is straight [rad/s]")
-      ->group(kFit);
+      ->group(kFit)
+      ->default_str(exact(s_.min_turn_rate));
   app.add_flag("--paper", paper_,
                "the paper literally: baseline 1 sample, heading from the last difference, fit on "
                "measurements (explicit flags still win)")
@@ -104,18 +120,22 @@ FilterOptions::FilterOptions(CLI::App& app, const FilterSettings& initial, const
       ->group(kPredict);
   app.add_option("--horizons", s_.horizons, "prediction horizons [s], comma separated")
       ->delimiter(',')
-      ->group(kPredict);
+      ->group(kPredict)
+      ->default_str(horizons_text(s_.horizons));
   app.add_option("--predict-every", s_.predict_every, "predict at every n-th updated state")
       ->group(kPredict);
 
   app.add_option("--max-gap", s_.max_gap,
                  "seconds without a fix before the track is lost; the next fix restarts it")
-      ->group(kRobust);
+      ->group(kRobust)
+      ->default_str(exact(s_.max_gap));
   app.add_option("--gate", s_.gate,
                  "reject a measurement whose NIS exceeds this (0: no gate; 13.8 = chi2(2) 99.9%)")
-      ->group(kRobust);
+      ->group(kRobust)
+      ->default_str(exact(s_.gate));
   app.add_option("--max-gated", s_.max_gated, "seconds of consecutive rejections before a restart")
-      ->group(kRobust);
+      ->group(kRobust)
+      ->default_str(exact(s_.max_gated));
 
   auto col = [&](const char* name, std::string& v, const char* what) {
     app.add_option(name, v, what)->group(kColumns);

@@ -90,11 +90,14 @@ int main(int argc, char** argv) {
   app.add_flag("-q,--quiet", quiet, "print nothing but errors")->configurable(false);
   app.set_config("--config", "", "read settings from a TOML file (as written to config.toml)");
   tsp::cli::FilterOptions options(app);
+  app.allow_config_extras(false);  // a misspelt key is an error, not a silent default
 
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    if (e.get_exit_code() == 0) return app.exit(e);  // --help
+    std::fprintf(stderr, "tsp-filter: error: %s (see --help)\n", e.what());
+    return 2;
   }
 
   try {

@@ -2,7 +2,6 @@
 
 #include <charconv>
 #include <cmath>
-#include <sstream>
 
 #include "core/error.hpp"
 
@@ -15,10 +14,9 @@ int SampleSpan::samples(double dt, int min) const {
 }
 
 std::string SampleSpan::str() const {
-  std::ostringstream os;
-  os << value;
-  if (seconds) os << 's';
-  return os.str();
+  char buf[32];
+  std::string s(buf, std::to_chars(buf, buf + sizeof buf, value).ptr);  // round-trips exactly
+  return seconds ? s + 's' : s;
 }
 
 SampleSpan SampleSpan::parse(const std::string& text, const std::string& key) {

@@ -37,7 +37,7 @@ struct SampleSpan {
 
 struct FilterSettings {
   // Noise (the quantities tsp-tune estimates).
-  Mat2 Q = Mat2::Identity() * 0.5;   ///< process noise PSD of xi (eq. 9) [m^2/s]
+  Mat2 Q = Mat2::Identity() * 1.0;   ///< process noise PSD of xi (eq. 9) [m^2/s]
   Mat2 R = Mat2::Identity() * 0.25;  ///< measurement noise when a row has none [m^2]
   Mat2 P0 = Mat2::Zero();            ///< initial covariance; zero: the first fix's R
 

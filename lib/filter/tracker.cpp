@@ -57,7 +57,10 @@ CircleFitSettings fit_settings(const FilterSettings& s, const SampleSpan& span_s
                                const char* baseline_key) {
   CircleFitSettings f;
   f.baseline = baseline_s.samples(dt);
-  const int span = span_s.samples(dt);
+  int span = span_s.samples(dt);
+  // A span in seconds on a low-rate log (1 Hz GPS) is stretched to two pairs
+  // rather than refused; a span in samples is taken as meant.
+  if (span_s.seconds) span = std::max(span, 2 * f.baseline + 2);
   if (span < 2 * f.baseline + 1)
     throw ConfigError(std::string(span_key) + " (" + span_s.str() + " = " + std::to_string(span) +
                       " samples) must span at least 2 x " + baseline_key +

@@ -50,6 +50,17 @@ TEST(Resolve, WindowShorterThanTwoBaselinesIsAConfigError) {
   }
 }
 
+TEST(Resolve, LowRateLogStretchesSpansGivenInSecondsButNotInSamples) {
+  const PositionLog log = testing::circle_log(Vec2(0, 0), 50, 0.05, 1.0, 120);  // 1 Hz
+  const ResolvedSettings rs = resolve(FilterSettings{}, log);  // 2 s window, 0.5 s baseline
+  EXPECT_EQ(rs.fit.baseline, 1);
+  EXPECT_EQ(rs.fit.window, 2);  // stretched to 4 positions: two pairs
+  FilterSettings s;
+  s.fit_window = {2, false};
+  s.baseline = {1, false};
+  EXPECT_THROW(resolve(s, log), ConfigError);
+}
+
 TEST(Validate, NamesTheSettingOutOfRange) {
   auto message = [](FilterSettings s) {
     try {

@@ -1,0 +1,6 @@
+# End-to-end tests of the tools: each runs the built binary and checks its
+# files and messages with code of its own (CSV split, RMSE, JSON).
+tsp_add_test(apps_test
+  SOURCES tsp_filter_test.cpp
+  LIBS tsp::io nlohmann_json::nlohmann_json)
+add_dependencies(apps_test tsp-filter tsp-simulate)
