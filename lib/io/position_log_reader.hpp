@@ -15,9 +15,10 @@ namespace tsp {
 /// contract's name and its aliases" (t: time, timestamp; pe: x, east;
 /// pn: y, north). A non-empty name replaces the defaults for that field.
 struct ColumnMap {
-  std::string t, pe, pn, pu, speed, sigma, r_ee, r_en, r_nn, truth_pe, truth_pn;
+  std::string t{}, pe{}, pn{}, pu{}, speed{}, sigma{}, r_ee{}, r_en{}, r_nn{}, truth_pe{},
+      truth_pn{};
   /// Header names to skip without complaint.
-  std::vector<std::string> ignore;
+  std::vector<std::string> ignore{};
   /// Skip every column that is not part of the contract instead of failing.
   bool ignore_unknown = false;
 };
