@@ -66,6 +66,12 @@ nlohmann::json summary_json(const std::string& log_path, const tsp::PositionLog&
                   {"ratio", run.truth.ratio()},
                   {"filtered_count", run.truth.filtered_count},
                   {"raw_count", run.truth.raw_count}};
+    json horizons = json::array();
+    for (std::size_t k = 0; k < rs.settings.horizons.size(); ++k)
+      horizons.push_back({{"horizon", rs.settings.horizons[k]},
+                          {"rmse", run.truth.prediction_rmse[k]},
+                          {"count", run.truth.prediction_count[k]}});
+    j["truth"]["predictions"] = horizons;
   } else {
     j["truth"] = nullptr;
   }
@@ -143,9 +149,15 @@ int main(int argc, char** argv) {
       std::printf("  track: %zu updated, %zu predicted, %zu gated, %zu lost, %zu resets\n",
                   st.updated, st.predicted, st.gated, st.lost,
                   st.resets_first + st.resets_gap + st.resets_gated + st.resets_numerical);
-      if (run.has_truth)
+      if (run.has_truth) {
         std::printf("  error vs truth: filtered %.3f m RMSE, raw %.3f m (filtered/raw %.2f)\n",
                     run.truth.filtered_rmse, run.truth.raw_rmse, run.truth.ratio());
+        std::printf("  prediction error vs truth (RMSE):");
+        for (std::size_t k = 0; k < run.resolved.settings.horizons.size(); ++k)
+          std::printf("%s %g s: %.2f m", k ? "," : "", run.resolved.settings.horizons[k],
+                      run.truth.prediction_rmse[k]);
+        std::printf("\n");
+      }
       std::printf("  wrote %s/{track.csv, predictions.csv (%zu rows), summary.json, config.toml}\n",
                   out_dir.c_str(), run.predictions);
     }

@@ -53,6 +53,19 @@ void count_gaps(const PositionLog& log, double median_dt, FilterRun& run) {
   }
 }
 
+// Truth at time t, linearly interpolated between the rows around it; `at`
+// is a cursor that only moves forward (predictions come in time order).
+bool truth_at(const PositionLog& log, double t, std::size_t& at, Vec2& out) {
+  const std::size_t n = log.rows.size();
+  while (at + 1 < n && log.rows[at + 1].t < t)
+    ++at;
+  if (at + 1 >= n || log.rows[at].t > t) return false;
+  const double t0 = log.rows[at].t, t1 = log.rows[at + 1].t;
+  const double f = (t - t0) / (t1 - t0);
+  out = (1 - f) * log.truth[at] + f * log.truth[at + 1];
+  return out.allFinite();
+}
+
 }  // namespace
 
 FilterRun run_filter(const PositionLog& log, const FilterSettings& settings,
@@ -71,6 +84,10 @@ FilterRun run_filter(const PositionLog& log, const FilterSettings& settings,
 
   run.has_truth = log.has_truth();
   double se_filtered = 0, se_raw = 0;
+  const std::size_t nh = s.horizons.size();
+  std::vector<double> se_predicted(nh, 0.0);
+  std::vector<std::size_t> truth_cursor(nh, 0);
+  run.truth.prediction_count.assign(nh, 0);
   std::size_t updates_seen = 0;
   for (std::size_t i = 0; i < n; ++i) {
     const Measurement& m = log.rows[i];
@@ -82,8 +99,14 @@ FilterRun run_filter(const PositionLog& log, const FilterSettings& settings,
       predictor.observe(p.t, p.belief.x);
       if (predictor.ready() && updates_seen++ % static_cast<std::size_t>(s.predict_every) == 0) {
         const MotionInput<double> u = predictor.input();
-        for (double h : s.horizons) {
+        for (std::size_t k = 0; k < nh; ++k) {
+          const double h = s.horizons[k];
           const Vec2 x = predictor.predict(u, h);
+          Vec2 truth;
+          if (run.has_truth && truth_at(log, p.t + h, truth_cursor[k], truth)) {
+            se_predicted[k] += (x - truth).squaredNorm();
+            ++run.truth.prediction_count[k];
+          }
           predictions.fixed(p.t, 6);
           predictions.exact(h);
           predictions.fixed(x.x(), 6);
@@ -110,6 +133,10 @@ FilterRun run_filter(const PositionLog& log, const FilterSettings& settings,
   if (run.truth.filtered_count)
     run.truth.filtered_rmse = std::sqrt(se_filtered / run.truth.filtered_count);
   if (run.truth.raw_count) run.truth.raw_rmse = std::sqrt(se_raw / run.truth.raw_count);
+  for (std::size_t k = 0; k < nh; ++k) {
+    const std::size_t c = run.truth.prediction_count[k];
+    run.truth.prediction_rmse.push_back(c ? std::sqrt(se_predicted[k] / c) : 0.0);
+  }
   run.stats = tracker.stats();
   run.track_csv = std::move(track.str());
   run.predictions_csv = std::move(predictions.str());

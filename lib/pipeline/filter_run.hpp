@@ -5,6 +5,7 @@
 #include <cstddef>
 #include <functional>
 #include <string>
+#include <vector>
 
 #include "core/measurement.hpp"
 #include "filter/tracker.hpp"
@@ -16,6 +17,10 @@ struct TruthErrors {
   std::size_t filtered_count = 0, raw_count = 0;
   double filtered_rmse = 0, raw_rmse = 0;  ///< 2-D position RMSE [m]
   double ratio() const { return raw_rmse > 0 ? filtered_rmse / raw_rmse : 0.0; }
+  /// Per horizon (same order as the settings): predictions scored against
+  /// truth interpolated to t + horizon, and their 2-D RMSE [m].
+  std::vector<std::size_t> prediction_count;
+  std::vector<double> prediction_rmse;
 };
 
 struct FilterRun {
