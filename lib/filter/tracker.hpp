@@ -141,16 +141,14 @@ void Tracker<T>::restart(const Measurement& m, const Mat2T<T>& R, ResetCause cau
 
 template <typename T>
 MotionInput<T> Tracker<T>::motion_for(const Belief<T>& b, const Measurement* prev) const {
-  using std::sqrt;
   MotionInput<T> u = point_.model;
   if (rs_.speed_from_column && prev && std::isfinite(speed_) && u.kind != MotionKind::Still)
     u.speed = T(speed_);
   // Near the centre the circle's rate Va/rho grows without bound: the fit
   // and the state disagree, and the straight line is the safer model.
-  if (u.kind == MotionKind::Circle) {
-    const T rho = sqrt((b.x - u.centre).squaredNorm());
-    if (rho < T(0.5) * u.radius) u.kind = MotionKind::Straight;
-  }
+  if (u.kind == MotionKind::Circle &&
+      (b.x - u.centre).squaredNorm() < T(0.25) * u.radius * u.radius)
+    u.kind = MotionKind::Straight;  // closer than half the fitted radius
   return u;
 }
 

@@ -28,6 +28,27 @@
 
 namespace tsp {
 
+/// A fixed-capacity ring, newest last; no division per access.
+template <typename V>
+class Ring {
+ public:
+  explicit Ring(std::size_t capacity) : v_(capacity) {}
+  void push(const V& x) {
+    v_[head_] = x;
+    head_ = head_ + 1 == v_.size() ? 0 : head_ + 1;
+  }
+  /// The k-th newest element (0: the newest), k < capacity.
+  const V& ago(std::size_t k) const {
+    std::size_t i = head_ + v_.size() - 1 - k;
+    if (i >= v_.size()) i -= v_.size();
+    return v_[i];
+  }
+
+ private:
+  std::vector<V> v_;
+  std::size_t head_ = 0;
+};
+
 /// Where the heading at the latest sample comes from.
 enum class HeadingFrom : unsigned char {
   Window,          ///< the sum of the window's differences, rotated to now (less noise)
@@ -84,12 +105,14 @@ class CircleFit {
 
   CircleFitSettings settings_;
   std::size_t b_, w_;
-  // Rings indexed by sample count modulo their size.
-  std::vector<Vec2T<T>> pos_;  // last b+1 positions
-  std::vector<double> time_;
-  std::vector<Difference> diffs_;  // last max(w, b)+1 differences
-  std::vector<Pair> pairs_;        // last w pairs
-  std::size_t pushed_ = 0, diffs_made_ = 0, pairs_made_ = 0;
+  struct Stamped {
+    Vec2T<T> p;
+    double t;
+  };
+  Ring<Stamped> pos_;       // last b+1 positions
+  Ring<Difference> diffs_;  // last max(w, b)+1 differences
+  Ring<Pair> pairs_;        // last w pairs
+  std::size_t pushed_ = 0, diffs_made_ = 0;
   std::size_t diffs_in_window_ = 0, pairs_in_window_ = 0;
   std::size_t since_resum_ = 0;
   Sums sums_;
@@ -105,13 +128,12 @@ CircleFit<T>::CircleFit(const CircleFitSettings& settings)
       b_(static_cast<std::size_t>(settings.baseline < 1 ? 1 : settings.baseline)),
       w_(static_cast<std::size_t>(settings.window < 1 ? 1 : settings.window)),
       pos_(b_ + 1),
-      time_(b_ + 1),
       diffs_(std::max(w_, b_) + 1),
       pairs_(w_) {}
 
 template <typename T>
 void CircleFit<T>::reset() {
-  pushed_ = diffs_made_ = pairs_made_ = 0;
+  pushed_ = diffs_made_ = 0;
   diffs_in_window_ = pairs_in_window_ = since_resum_ = 0;
   sums_ = Sums{};
 }
@@ -119,20 +141,19 @@ void CircleFit<T>::reset() {
 template <typename T>
 void CircleFit<T>::push(double t, const Vec2T<T>& p) {
   using std::sqrt;
-  pos_[pushed_ % pos_.size()] = p;
-  time_[pushed_ % time_.size()] = t;
+  pos_.push({p, t});
   ++pushed_;
   if (pushed_ <= b_) return;
 
   // The new difference, spanning the baseline.
-  const std::size_t old = (pushed_ - 1 - b_) % pos_.size();
+  const Stamped& old = pos_.ago(b_);
   Difference nd;
-  nd.d = p - pos_[old];
+  nd.d = p - old.p;
   nd.length = sqrt(nd.d.squaredNorm());
-  nd.dt = t - time_[old];
-  nd.mid_t = 0.5 * (t + time_[old]);
+  nd.dt = t - old.t;
+  nd.mid_t = 0.5 * (t + old.t);
   if (diffs_in_window_ == w_) {  // the difference leaving the window
-    const Difference& gone = diffs_[(diffs_made_ - w_) % diffs_.size()];
+    const Difference& gone = diffs_.ago(w_ - 1);
     sums_.d -= gone.d;
     sums_.length -= gone.length;
     sums_.dt -= gone.dt;
@@ -144,19 +165,19 @@ void CircleFit<T>::push(double t, const Vec2T<T>& p) {
   sums_.length += nd.length;
   sums_.dt += nd.dt;
   sums_.mid_t += nd.mid_t;
-  diffs_[diffs_made_ % diffs_.size()] = nd;
+  diffs_.push(nd);
   ++diffs_made_;
 
   // The new pair: this difference against the one a baseline before it.
   if (diffs_made_ > b_) {
-    const Difference& prev = diffs_[(diffs_made_ - 1 - b_) % diffs_.size()];
+    const Difference& prev = diffs_.ago(b_);
     Pair np;
     np.dot = prev.d.dot(nd.d);
     np.cross = prev.d.x() * nd.d.y() - prev.d.y() * nd.d.x();
     np.weight = prev.d.squaredNorm();
     np.weight_tau = np.weight * T(nd.mid_t - prev.mid_t);
     if (pairs_in_window_ == w_) {
-      const Pair& gone = pairs_[pairs_made_ % pairs_.size()];
+      const Pair& gone = pairs_.ago(w_ - 1);
       sums_.dot -= gone.dot;
       sums_.cross -= gone.cross;
       sums_.weight -= gone.weight;
@@ -168,13 +189,12 @@ void CircleFit<T>::push(double t, const Vec2T<T>& p) {
     sums_.cross += np.cross;
     sums_.weight += np.weight;
     sums_.weight_tau += np.weight_tau;
-    pairs_[pairs_made_ % pairs_.size()] = np;
-    ++pairs_made_;
+    pairs_.push(np);
   }
 
-  // Adding and removing drifts by rounding; summing afresh once a window
+  // Adding and removing drifts by rounding; summing afresh now and then
   // keeps it bounded at O(1) amortised cost.
-  if (++since_resum_ >= w_) resum();
+  if (++since_resum_ >= std::max<std::size_t>(w_, 256)) resum();
 }
 
 template <typename T>
@@ -182,14 +202,14 @@ void CircleFit<T>::resum() {
   since_resum_ = 0;
   Sums s;
   for (std::size_t i = 0; i < diffs_in_window_; ++i) {
-    const Difference& d = diffs_[(diffs_made_ - 1 - i) % diffs_.size()];
+    const Difference& d = diffs_.ago(i);
     s.d += d.d;
     s.length += d.length;
     s.dt += d.dt;
     s.mid_t += d.mid_t;
   }
   for (std::size_t i = 0; i < pairs_in_window_; ++i) {
-    const Pair& q = pairs_[(pairs_made_ - 1 - i) % pairs_.size()];
+    const Pair& q = pairs_.ago(i);
     s.dot += q.dot;
     s.cross += q.cross;
     s.weight += q.weight;
@@ -214,15 +234,15 @@ MotionInput<T> CircleFit<T>::input() const {
   using std::sqrt;
   MotionInput<T> u;
   if (diffs_in_window_ == 0) return u;  // Still
-  const Vec2T<T>& p = pos_[(pushed_ - 1) % pos_.size()];
-  const double t = time_[(pushed_ - 1) % time_.size()];
+  const Vec2T<T>& p = pos_.ago(0).p;
+  const double t = pos_.ago(0).t;
 
   // The heading is the direction of a difference (or of the window's sum of
   // them) at its mid time; it is turned to now with the fitted turn rate.
   Vec2T<T> dir;
   double dir_t;
   if (settings_.heading == HeadingFrom::LastDifference) {
-    const Difference& last = diffs_[(diffs_made_ - 1) % diffs_.size()];
+    const Difference& last = diffs_.ago(0);
     dir = last.d;
     dir_t = last.mid_t;
   } else {
@@ -256,7 +276,9 @@ MotionInput<T> CircleFit<T>::input() const {
   // the target turns to (eq. 8, with the tangent at p rather than the chord
   // ahead of it, which makes it exact on a circle).
   const T half_phi = T(0.5) * omega * T(sums_.dt / static_cast<double>(diffs_in_window_));
-  u.speed = chord_speed * half_phi / sin(half_phi);
+  T sin_half_phi, cos_half_phi;
+  sin_cos(half_phi, sin_half_phi, cos_half_phi);
+  u.speed = chord_speed * half_phi / sin_half_phi;
   u.radius = u.speed / abs(omega);
   u.centre = p + (u.speed / omega) * perp(u.heading);
   u.kind = MotionKind::Circle;

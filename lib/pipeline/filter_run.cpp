@@ -97,8 +97,10 @@ FilterRun run_filter(const PositionLog& log, const FilterSettings& settings,
     if (p.status == TrackStatus::Reset) predictor.reset();
     if (p.status == TrackStatus::Updated || p.status == TrackStatus::Reset) {
       predictor.observe(p.t, p.belief.x);
-      if (predictor.ready() && updates_seen++ % static_cast<std::size_t>(s.predict_every) == 0) {
-        const MotionInput<double> u = predictor.input();
+      const MotionInput<double> u = predictor.input();
+      // Still: nothing fitted yet (fewer than a baseline of states).
+      if (u.kind != MotionKind::Still &&
+          updates_seen++ % static_cast<std::size_t>(s.predict_every) == 0) {
         for (std::size_t k = 0; k < nh; ++k) {
           const double h = s.horizons[k];
           const Vec2 x = predictor.predict(u, h);

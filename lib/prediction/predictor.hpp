@@ -48,8 +48,6 @@ class Predictor {
     fit_.push(t, x);
     latest_ = x;
   }
-  /// There is a fitted motion to propagate (at least one difference).
-  bool ready() const { return fit_.input().kind != MotionKind::Still; }
   /// The fitted input at the latest state.
   MotionInput<T> input() const { return fit_.input(); }
   /// Prediction phase: position `horizon` seconds after the latest state.

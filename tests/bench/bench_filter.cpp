@@ -181,8 +181,8 @@ void BM_TrackerPlusPredictor(benchmark::State& state) {
       if (p.status == tsp::TrackStatus::Reset) predictor.reset();
       if (p.status != tsp::TrackStatus::Updated && p.status != tsp::TrackStatus::Reset) continue;
       predictor.observe(p.t, p.belief.x);
-      if (predictor.ready() && updates_seen++ % every == 0) {
-        const tsp::MotionInput<double> u = predictor.input();
+      const tsp::MotionInput<double> u = predictor.input();
+      if (u.kind != tsp::MotionKind::Still && updates_seen++ % every == 0) {
         for (double h : s.horizons) {
           tsp::Vec2 x = predictor.predict(u, h);
           benchmark::DoNotOptimize(x);

@@ -86,11 +86,11 @@ TEST(Predictor, NoiselessCirclePredictionAtThreeSecondsIsBelowAMicrometre) {
 TEST(Predictor, StraightLineIsPredictedExactly) {
   CircleFitSettings fs{.window = 10, .baseline = 5};
   Predictor<double> predictor(fs);
-  EXPECT_FALSE(predictor.ready());
+  EXPECT_EQ(predictor.input().kind, MotionKind::Still);
   const Vec2 v(-2, 1.5);
   for (int k = 0; k < 30; ++k)
     predictor.observe(0.1 * k, Vec2(3, 3) + 0.1 * k * v);
-  ASSERT_TRUE(predictor.ready());
+  ASSERT_NE(predictor.input().kind, MotionKind::Still);
   const Vec2 expected = Vec2(3, 3) + (2.9 + 2.0) * v;
   EXPECT_NEAR((predictor.predict(predictor.input(), 2.0) - expected).norm(), 0.0, 1e-12);
 }
