@@ -117,18 +117,19 @@ int main(int argc, char** argv) {
     tsp::OutputSet out(out_dir, inputs);
     const tsp::PositionLog log = tsp::read_position_log(log_path, options.columns());
 
-    const bool show_progress = !quiet && ::isatty(STDERR_FILENO);
-    const tsp::FilterRun run =
-        tsp::run_filter(log, settings, [&](std::size_t done, std::size_t all) {
-          if (show_progress && all > 200000)
-            std::fprintf(stderr, "\rtsp-filter: %3zu%%", all ? done * 100 / all : 100);
-        });
-    if (show_progress && log.rows.size() > 200000) std::fprintf(stderr, "\r              \r");
+    const bool show_progress = !quiet && ::isatty(STDERR_FILENO) && log.rows.size() > 200000;
+    tsp::RunSinks sinks{[&](std::string_view text) { out.append("track.csv", text); },
+                        [&](std::string_view text) { out.append("predictions.csv", text); },
+                        [&](std::size_t done, std::size_t all) {
+                          if (show_progress)
+                            std::fprintf(stderr, "\rtsp-filter: %3zu%%",
+                                         all ? done * 100 / all : 100);
+                        }};
+    const tsp::FilterRun run = tsp::run_filter(log, settings, sinks);
+    if (show_progress) std::fprintf(stderr, "\r              \r");
 
     const double seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    out.stage("track.csv", run.track_csv);
-    out.stage("predictions.csv", run.predictions_csv);
     out.stage("summary.json", summary_json(log_path, log, run, seconds).dump(2) + "\n");
     out.stage("config.toml",
               tsp::cli::FilterOptions::to_config(

@@ -83,30 +83,57 @@ OutputSet::~OutputSet() {
 
 void OutputSet::discard() noexcept {
   std::error_code ec;
-  for (const auto& s : staged_)
+  for (auto& s : staged_) {
+    if (s.file) std::fclose(s.file);
     fs::remove(s.temp, ec);
+  }
   staged_.clear();
   for (const auto& d : created_dirs_)
     fs::remove(d, ec);  // only succeeds if still empty
   created_dirs_.clear();
 }
 
-void OutputSet::stage(const std::string& name, std::string_view content) {
-  Staged s{dir_ / (name + temp_suffix()), dir_ / name};
+OutputSet::Staged& OutputSet::open(const std::string& name) {
+  for (Staged& s : staged_)
+    if (s.name == name) {
+      if (!s.file) throw OutputError(s.final.string() + ": written twice");
+      return s;
+    }
+  Staged s{name, dir_ / (name + temp_suffix()), dir_ / name, nullptr};
   for (const auto& in : inputs_)
     if (same_file(in, s.final))
       throw OutputError(s.final.string() + ": output would replace the input " + in.string() +
                         "; choose another output folder");
-  std::string why;
-  if (!write_all(s.temp, content, why)) {
-    std::error_code ec;
-    fs::remove(s.temp, ec);
-    throw OutputError(s.final.string() + ": cannot write: " + why);
-  }
+  s.file = std::fopen(s.temp.c_str(), "wb");
+  if (!s.file) throw OutputError(s.final.string() + ": cannot write: " + std::strerror(errno));
   staged_.push_back(std::move(s));
+  return staged_.back();
+}
+
+void OutputSet::close(Staged& s) {
+  if (!s.file) return;
+  const bool flushed = std::fflush(s.file) == 0;
+  const int why = errno;
+  const bool closed = std::fclose(s.file) == 0;
+  s.file = nullptr;
+  if (!flushed || !closed)
+    throw OutputError(s.final.string() + ": cannot write: " + std::strerror(flushed ? errno : why));
+}
+
+void OutputSet::append(const std::string& name, std::string_view chunk) {
+  Staged& s = open(name);
+  if (std::fwrite(chunk.data(), 1, chunk.size(), s.file) != chunk.size())
+    throw OutputError(s.final.string() + ": cannot write: " + std::strerror(errno));
+}
+
+void OutputSet::stage(const std::string& name, std::string_view content) {
+  append(name, content);
+  close(open(name));
 }
 
 void OutputSet::commit() {
+  for (Staged& s : staged_)
+    close(s);
   for (const auto& s : staged_) {
     std::error_code ec;
     fs::rename(s.temp, s.final, ec);

@@ -3,6 +3,7 @@
 // its destination folder and is renamed into place only when every file of
 // the set has been written. Inputs are never written to.
 
+#include <cstdio>
 #include <filesystem>
 #include <string>
 #include <string_view>
@@ -33,13 +34,20 @@ class OutputSet {
   std::filesystem::path path_of(const std::string& name) const { return dir_ / name; }
   /// Writes `content` to a temporary beside `name`; throws OutputError.
   void stage(const std::string& name, std::string_view content);
+  /// Appends `chunk` to the temporary of `name` (opened at the first chunk),
+  /// for outputs too large to hold in memory whole; throws OutputError.
+  void append(const std::string& name, std::string_view chunk);
   /// Renames every staged file into place; throws OutputError.
   void commit();
 
  private:
   struct Staged {
+    std::string name;
     std::filesystem::path temp, final;
+    std::FILE* file = nullptr;  ///< open while chunks may still come
   };
+  Staged& open(const std::string& name);
+  static void close(Staged& s);
   void discard() noexcept;
   std::filesystem::path dir_;
   std::vector<std::filesystem::path> inputs_;

@@ -43,34 +43,39 @@ void CsvWriter::fixed(double value, int decimals) {
     append_exact(buf_, value);
     return;
   }
-  // Round the exact product magnitude * 10^decimals the way printf does (half
-  // to even on exact ties). `scaled` is that product already rounded once,
-  // so rounding it again goes wrong near ties (0.277201645 with 8 decimals):
-  // fma recovers what the multiplication lost and settles those cases.
-  const double lost = std::fma(magnitude, scale, -scaled);
   const double below = std::floor(scaled);
   const double past_half = (scaled - below) - 0.5;  // exact whenever it is near 0
   std::int64_t n = static_cast<std::int64_t>(below);
-  if (past_half > 0.0 || (past_half == 0.0 && (lost > 0.0 || (lost == 0.0 && (n & 1))))) ++n;
-  // From 2^52 on `scaled` is a whole number and the product may sit half-way.
-  if (std::fabs(lost) == 0.5 && (n & 1)) n += lost > 0.0 ? 1 : -1;
-  // printf keeps the sign of a negative value that rounds to zero ("-0.00").
-  if (std::signbit(value)) buf_.push_back('-');
-  const std::int64_t whole = n / kPow10[decimals];
-  const std::int64_t frac = n % kPow10[decimals];
-  char tmp[24];
-  auto res = std::to_chars(tmp, tmp + sizeof tmp, whole);
-  buf_.append(tmp, res.ptr);
-  if (decimals > 0) {
-    buf_.push_back('.');
-    char digits[10];
-    std::int64_t f = frac;
-    for (int i = decimals - 1; i >= 0; --i) {
-      digits[i] = static_cast<char>('0' + f % 10);
-      f /= 10;
-    }
-    buf_.append(digits, static_cast<std::size_t>(decimals));
+  if (scaled < 1e9 && std::fabs(past_half) > 1e-6) {
+    // Clear of a tie by far more than the product's rounding (< 1.2e-7 here).
+    if (past_half > 0.0) ++n;
+  } else {
+    // Round the exact product magnitude * 10^decimals the way printf does
+    // (half to even on exact ties). `scaled` is that product already rounded
+    // once, so rounding it again goes wrong near ties (0.277201645 with 8
+    // decimals): fma recovers what the multiplication lost.
+    const double lost = std::fma(magnitude, scale, -scaled);
+    if (past_half > 0.0 || (past_half == 0.0 && (lost > 0.0 || (lost == 0.0 && (n & 1))))) ++n;
+    // From 2^52 on `scaled` is a whole number and the product may sit half-way.
+    if (std::fabs(lost) == 0.5 && (n & 1)) n += lost > 0.0 ? 1 : -1;
   }
+  // Digits from the right into a small buffer, then one append.
+  char tmp[32];
+  char* end = tmp + sizeof tmp;
+  char* p = end;
+  std::uint64_t u = static_cast<std::uint64_t>(n);
+  for (int i = 0; i < decimals; ++i) {
+    *--p = static_cast<char>('0' + u % 10);
+    u /= 10;
+  }
+  if (decimals > 0) *--p = '.';
+  do {
+    *--p = static_cast<char>('0' + u % 10);
+    u /= 10;
+  } while (u != 0);
+  // printf keeps the sign of a negative value that rounds to zero ("-0.00").
+  if (std::signbit(value)) *--p = '-';
+  buf_.append(p, static_cast<std::size_t>(end - p));
 }
 
 void CsvWriter::exact(double value) {

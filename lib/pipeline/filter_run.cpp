@@ -68,8 +68,19 @@ bool truth_at(const PositionLog& log, double t, std::size_t& at, Vec2& out) {
 
 }  // namespace
 
+FilterRun run_filter(const PositionLog& log, const FilterSettings& settings) {
+  std::string track, predictions;
+  FilterRun run = run_filter(
+      log, settings,
+      {[&](std::string_view t) { track += t; }, [&](std::string_view p) { predictions += p; }, {}});
+  run.track_csv = std::move(track);
+  run.predictions_csv = std::move(predictions);
+  return run;
+}
+
 FilterRun run_filter(const PositionLog& log, const FilterSettings& settings,
-                     const std::function<void(std::size_t, std::size_t)>& progress) {
+                     const RunSinks& sinks) {
+  const auto& progress = sinks.progress;
   FilterRun run;
   run.resolved = resolve(settings, log);
   const FilterSettings& s = run.resolved.settings;
@@ -78,7 +89,10 @@ FilterRun run_filter(const PositionLog& log, const FilterSettings& settings,
   Tracker<double> tracker(run.resolved, NoiseModel<double>::from(s));
   Predictor<double> predictor(run.resolved.observer);
   const std::size_t n = log.rows.size();
-  CsvWriter track(n * 160 + 4096), predictions(n * s.horizons.size() * 40 / s.predict_every + 4096);
+  // Text leaves in chunks: holding a big run's ~350 MB whole cost more in
+  // page faults than formatting it.
+  constexpr std::size_t kChunk = 1 << 20;
+  CsvWriter track(kChunk + 4096), predictions(kChunk + 4096);
   track.header(kTrackColumns);
   predictions.header(kPredictionColumns);
 
@@ -129,6 +143,14 @@ FilterRun run_filter(const PositionLog& log, const FilterSettings& settings,
         ++run.truth.raw_count;
       }
     }
+    if (track.size() > kChunk) {
+      sinks.track(track.str());
+      track.clear();
+    }
+    if (predictions.size() > kChunk) {
+      sinks.predictions(predictions.str());
+      predictions.clear();
+    }
     if (progress && (i & 0xFFFF) == 0) progress(i, n);
   }
   if (progress) progress(n, n);
@@ -140,8 +162,8 @@ FilterRun run_filter(const PositionLog& log, const FilterSettings& settings,
     run.truth.prediction_rmse.push_back(c ? std::sqrt(se_predicted[k] / c) : 0.0);
   }
   run.stats = tracker.stats();
-  run.track_csv = std::move(track.str());
-  run.predictions_csv = std::move(predictions.str());
+  sinks.track(track.str());
+  sinks.predictions(predictions.str());
   return run;
 }
 

@@ -5,6 +5,7 @@
 #include <cstddef>
 #include <functional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "core/measurement.hpp"
@@ -40,10 +41,22 @@ struct FilterRun {
 extern const char* const kTrackColumns;
 extern const char* const kPredictionColumns;
 
-/// Runs the filter and the predictor over every row of `log`. `progress`,
-/// when set, is called now and then with (rows done, rows in all).
-/// Throws ConfigError for settings that do not fit the log.
-FilterRun run_filter(const PositionLog& log, const FilterSettings& settings,
-                     const std::function<void(std::size_t, std::size_t)>& progress = {});
+/// Where the text of an output file goes, a chunk at a time.
+using TextSink = std::function<void(std::string_view)>;
+
+struct RunSinks {
+  TextSink track;        ///< text of track.csv
+  TextSink predictions;  ///< text of predictions.csv
+  /// When set, called now and then with (rows done, rows in all).
+  std::function<void(std::size_t, std::size_t)> progress;
+};
+
+/// Runs the filter and the predictor over every row of `log`; the output
+/// text goes to the sinks in chunks of about a megabyte (a 1M-row log makes
+/// ~350 MB of it). Throws ConfigError for settings that do not fit the log.
+FilterRun run_filter(const PositionLog& log, const FilterSettings& settings, const RunSinks& sinks);
+
+/// The same, keeping the text in run.track_csv and run.predictions_csv.
+FilterRun run_filter(const PositionLog& log, const FilterSettings& settings);
 
 }  // namespace tsp

@@ -225,5 +225,36 @@ TEST_F(AtomicOutput, SameFileSeesThroughSpellings) {
   EXPECT_FALSE(same_file(root_ / "new.csv", root_ / "other.csv"));
 }
 
+// Chunks of a streamed output land whole at commit, not before, and an
+// abandoned set leaves no trace.
+TEST_F(AtomicOutput, AppendedChunksAppearWholeOnlyAtCommit) {
+  const fs::path dir = root_ / "run";
+  {
+    OutputSet out(dir);
+    out.append("track.csv", "t,pe\n");
+    out.append("summary.json", "{}");
+    out.append("track.csv", "1,2\n");
+    out.append("track.csv", "3,4\n");
+    EXPECT_FALSE(fs::exists(dir / "track.csv"));
+    out.commit();
+  }
+  EXPECT_EQ(get(dir / "track.csv"), "t,pe\n1,2\n3,4\n");
+  EXPECT_EQ(get(dir / "summary.json"), "{}");
+  EXPECT_EQ(names_in(dir), (Names{"summary.json", "track.csv"}));
+  {
+    OutputSet out(dir);
+    out.append("track.csv", "half a file");
+    // No commit: as if the run failed part way.
+  }
+  EXPECT_EQ(get(dir / "track.csv"), "t,pe\n1,2\n3,4\n");
+  EXPECT_EQ(names_in(dir), (Names{"summary.json", "track.csv"}));
+}
+
+TEST_F(AtomicOutput, StagingAFileTwiceIsRefused) {
+  OutputSet out(root_ / "run");
+  out.stage("a.csv", "1");
+  EXPECT_THROW(out.append("a.csv", "2"), OutputError);
+}
+
 }  // namespace
 }  // namespace tsp
