@@ -200,11 +200,15 @@ void BM_TrackerPlusPredictor(benchmark::State& state) {
 void BM_RunFilter(benchmark::State& state) {
   const SimLog& d = sim_log();
   std::size_t bytes = 0;
+  // Sinks that only count: the text is made in 1 MB chunks as tsp-filter
+  // makes it, without the file writes.
+  const tsp::RunSinks sinks{[&](std::string_view t) { bytes += t.size(); },
+                            [&](std::string_view t) { bytes += t.size(); },
+                            {}};
   for (auto _ : state) {
-    tsp::FilterRun run = tsp::run_filter(d.log, d.settings);
-    bytes = run.track_csv.size() + run.predictions_csv.size();
-    benchmark::DoNotOptimize(run.track_csv.data());
-    benchmark::DoNotOptimize(run.predictions_csv.data());
+    bytes = 0;
+    tsp::FilterRun run = tsp::run_filter(d.log, d.settings, sinks);
+    benchmark::DoNotOptimize(run.predictions);
   }
   set_items(state, d.log.rows.size());
   state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations()) *
