@@ -87,7 +87,8 @@ class Tracker {
 
  private:
   void restart(const Measurement& m, const Mat2T<T>& R, ResetCause cause);
-  MotionInput<T> motion_for(const Belief<T>& b, const Measurement* prev) const;
+  /// The fitted input, with the logged speed and the near-centre guard.
+  MotionInput<T> motion_for(const Belief<T>& b) const;
 
   ResolvedSettings rs_;
   NoiseModel<T> noise_;
@@ -98,7 +99,8 @@ class Tracker {
   double t_row_ = 0;         // time of the previous row
   double t_fix_ = 0;         // time of the last accepted measurement
   double gated_since_ = -1;  // time of the first of consecutive gated rows, <0: none
-  double speed_ = std::numeric_limits<double>::quiet_NaN();  // last logged speed
+  double speed_ =
+      std::numeric_limits<double>::quiet_NaN();  // last logged speed, up to the previous row
   TrackStats stats_;
 };
 
@@ -121,6 +123,7 @@ void Tracker<T>::restart(const Measurement& m, const Mat2T<T>& R, ResetCause cau
   t_fix_ = m.t;
   gated_since_ = -1;
   fit_.push(m.t, point_.belief.x);
+  point_.model = fit_.input();
   switch (cause) {
     case ResetCause::FirstFix:
       ++stats_.resets_first;
@@ -140,9 +143,9 @@ void Tracker<T>::restart(const Measurement& m, const Mat2T<T>& R, ResetCause cau
 }
 
 template <typename T>
-MotionInput<T> Tracker<T>::motion_for(const Belief<T>& b, const Measurement* prev) const {
+MotionInput<T> Tracker<T>::motion_for(const Belief<T>& b) const {
   MotionInput<T> u = point_.model;
-  if (rs_.speed_from_column && prev && std::isfinite(speed_) && u.kind != MotionKind::Still)
+  if (rs_.speed_from_column && std::isfinite(speed_) && u.kind != MotionKind::Still)
     u.speed = T(speed_);
   // Near the centre the circle's rate Va/rho grows without bound: the fit
   // and the state disagree, and the straight line is the safer model.
@@ -171,13 +174,12 @@ const TrackPoint<T>& Tracker<T>::step(const Measurement& m) {
       return point_;
     }
     restart(m, R, started_ ? ResetCause::Gap : ResetCause::FirstFix);
-    point_.model = fit_.input();
     if (std::isfinite(m.speed)) speed_ = m.speed;
     return point_;
   }
 
   // Propagate over the actual time since the previous row (item 6).
-  const MotionInput<T> u = motion_for(point_.belief, &m);
+  const MotionInput<T> u = motion_for(point_.belief);
   switch (u.kind) {
     case MotionKind::Circle:
       ++stats_.circle;
@@ -201,7 +203,6 @@ const TrackPoint<T>& Tracker<T>::step(const Measurement& m) {
   const Innovation<T> in = innovation(point_.belief, Vec2T<T>(m.z.cast<T>()), R);
   if (!in.ok || !point_.belief.x.allFinite()) {  // item 8: trouble is data, not a crash
     restart(m, R, ResetCause::Numerical);
-    point_.model = fit_.input();
     return point_;
   }
   point_.innovation = in.v;
@@ -211,7 +212,6 @@ const TrackPoint<T>& Tracker<T>::step(const Measurement& m) {
     if (gated_since_ < 0) gated_since_ = m.t;
     if (m.t - gated_since_ >= rs_.settings.max_gated) {
       restart(m, R, ResetCause::Gated);
-      point_.model = fit_.input();
       return point_;
     }
     point_.status = TrackStatus::Gated;
