@@ -20,10 +20,9 @@ find_package(nlohmann_json 3.10 REQUIRED)
 # Found now so that a machine set up by scripts/setup is known to have it;
 # only the vision target (tsp-ingest) will link it.
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc videoio)
+find_package(Ceres 2.1 REQUIRED)  # tuning (lib/tuning) and the Jet tests
 if(TSP_BUILD_TESTS)
   find_package(GTest REQUIRED)
-  # Ceres is needed by the tests now (Jet instantiation) and by tsp-tune later.
-  find_package(Ceres 2.1 REQUIRED)
 endif()
 if(TSP_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)

@@ -3,3 +3,5 @@
 add_subdirectory(common)
 add_subdirectory(tsp-filter)
 add_subdirectory(tsp-simulate)
+add_subdirectory(tsp-tune)
+add_subdirectory(tsp-report)
