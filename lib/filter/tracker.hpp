@@ -201,7 +201,8 @@ const TrackPoint<T>& Tracker<T>::step(const Measurement& m) {
   }
 
   const Innovation<T> in = innovation(point_.belief, Vec2T<T>(m.z.cast<T>()), R);
-  if (!in.ok || !point_.belief.x.allFinite()) {  // item 8: trouble is data, not a crash
+  using std::isfinite;  // ceres::isfinite for Jets, by ADL
+  if (!in.ok || !isfinite(in.nis) || !point_.belief.x.allFinite()) {  // item 8: data, not a crash
     restart(m, R, ResetCause::Numerical);
     return point_;
   }

@@ -201,6 +201,24 @@ TEST(Tracker, CovarianceStaysSymmetricPositiveDefinite) {
   }
 }
 
+// Item 8: numbers that overflow the filter's arithmetic restart the track
+// (reset=numerical) instead of carrying inf or NaN on.
+TEST(Tracker, OverflowingMeasurementsRestartInsteadOfPropagatingInfinity) {
+  PositionLog log = circle_log(Vec2(0, 0), 20.0, 0.2, 20, 5);
+  log.rows[50].z = Vec2(1e300, -1e300);
+  FilterSettings s;
+  Tracker<double> tracker(resolve(s, log), NoiseModel<double>::from(s));
+  for (std::size_t i = 0; i < log.rows.size(); ++i) {
+    const TrackPoint<double>& p = tracker.step(log.rows[i]);
+    ASSERT_TRUE(p.belief.x.allFinite()) << i;
+    ASSERT_TRUE(p.belief.P.allFinite()) << i;
+    if (p.status == TrackStatus::Updated) {
+      ASSERT_TRUE(std::isfinite(p.nis)) << i;
+    }
+  }
+  EXPECT_GE(tracker.stats().resets_numerical, 1u);
+}
+
 TEST(Tracker, SpeedColumnIsUsedWhenPresent) {
   PositionLog log = simulated_log(noisy_eight());
   log.has_speed = true;
