@@ -229,8 +229,6 @@ template <typename T>
 MotionInput<T> CircleFit<T>::input() const {
   using std::abs;
   using std::atan2;
-  using std::cos;
-  using std::sin;
   using std::sqrt;
   MotionInput<T> u;
   if (diffs_in_window_ == 0) return u;  // Still
@@ -269,7 +267,8 @@ MotionInput<T> CircleFit<T>::input() const {
   u.turn_rate = omega;
   u.direction = delta < T(0) ? -1 : 1;
   u.heading = rotation(omega * T(t - dir_t)) * dir;
-  if (abs(omega) < T(settings_.min_turn_rate)) return u;  // Straight
+  // Straight at or below the threshold (also when it is 0 and omega is 0).
+  if (!(abs(omega) > T(settings_.min_turn_rate))) return u;
 
   // A difference is a chord of angle phi = omega * dt; the arc is longer by
   // (phi/2) / sin(phi/2). The centre lies a radius Va/|omega| to the side

@@ -106,6 +106,14 @@ TEST(CircleFit, WarmUpGoesStillThenStraightThenCircle) {
   EXPECT_EQ(fit.samples(), 0u);
 }
 
+TEST(CircleFit, ZeroThresholdOnAStraightLineStaysStraightAndFinite) {
+  CircleFit<double> fit({.window = 10, .baseline = 4, .min_turn_rate = 0.0});
+  for (int k = 0; k < 40; ++k) fit.push(0.1 * k, Vec2(1.0 * k, 2.0 * k));
+  const MotionInput<double> u = fit.input();
+  EXPECT_EQ(u.kind, MotionKind::Straight);
+  EXPECT_TRUE(std::isfinite(u.speed));
+}
+
 TEST(CircleFit, SlowTurnBelowThresholdIsStraight) {
   const Circle circle{Vec2(0, 0), 5000.0, 1e-4, 0.0};  // 0.5 m/s on a huge circle
   CircleFit<double> fit({.window = 10, .baseline = 5, .min_turn_rate = 1e-3});
