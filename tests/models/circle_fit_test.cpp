@@ -108,7 +108,8 @@ TEST(CircleFit, WarmUpGoesStillThenStraightThenCircle) {
 
 TEST(CircleFit, ZeroThresholdOnAStraightLineStaysStraightAndFinite) {
   CircleFit<double> fit({.window = 10, .baseline = 4, .min_turn_rate = 0.0});
-  for (int k = 0; k < 40; ++k) fit.push(0.1 * k, Vec2(1.0 * k, 2.0 * k));
+  for (int k = 0; k < 40; ++k)
+    fit.push(0.1 * k, Vec2(1.0 * k, 2.0 * k));
   const MotionInput<double> u = fit.input();
   EXPECT_EQ(u.kind, MotionKind::Straight);
   EXPECT_TRUE(std::isfinite(u.speed));
