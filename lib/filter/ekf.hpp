@@ -35,8 +35,9 @@ void propagate(Belief<T>& b, const MotionInput<T>& u, const T& dt, const Mat2T<T
   const Flow<T> f = flow(b.x, u, dt);
   b.x = f.x;
   if (u.kind == MotionKind::Circle) {
-    const Mat2T<T> PhiQPhi = f.Phi * Q * f.Phi.transpose();
-    b.P = f.Phi * b.P * f.Phi.transpose() + (T(0.5) * dt) * (PhiQPhi + Q);
+    // Phi P Phi^T + dt/2 (Phi Q Phi^T + Q), with one product fewer.
+    const Mat2T<T> half_Qdt = (T(0.5) * dt) * Q;
+    b.P = f.Phi * (b.P + half_Qdt) * f.Phi.transpose() + half_Qdt;
   } else {
     b.P += dt * Q;
   }
