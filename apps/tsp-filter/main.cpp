@@ -35,7 +35,8 @@ nlohmann::json summary_json(const std::string& log_path, const tsp::PositionLog&
   const tsp::ResolvedSettings& rs = run.resolved;
   json j;
   j["tool"] = "tsp-filter";
-  j["input"] = log_path;
+  // Absolute, so that tsp-report finds the log from any folder.
+  j["input"] = std::filesystem::absolute(log_path).lexically_normal().string();
   j["rows"] = log.rows.size();
   j["time"] = {{"start", log.rows.front().t},
                {"end", log.rows.back().t},

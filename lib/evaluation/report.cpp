@@ -1,0 +1,408 @@
+#include "evaluation/report.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <map>
+#include <string_view>
+
+#include "core/error.hpp"
+#include "io/csv_writer.hpp"
+
+namespace tsp::eval {
+
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+const Vec2 kNoPosition(kNaN, kNaN);
+
+// Seconds as people write them: 1.5, not 1.500000.
+std::string seconds(double t) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", t);
+  return buf;
+}
+
+std::string track_name(const RunInput& in) {
+  return (in.files.dir / "track.csv").string();
+}
+
+void check_track_matches_log(const RunInput& in) {
+  const auto& track = in.files.track;
+  const auto& rows = in.measurements;
+  if (track.size() != rows.size())
+    throw InputError(track_name(in), 0, 0,
+                     std::to_string(track.size()) + " rows, but its log has " +
+                         std::to_string(rows.size()) + ": not the log of this run");
+  for (std::size_t i = 0; i < track.size(); ++i)
+    if (std::abs(track[i].t - rows[i].t) > 1e-6 * std::max(1.0, std::abs(rows[i].t)))
+      throw InputError(track_name(in), i + 2, 1,
+                       "time differs from its log's row: not the log of this run");
+}
+
+void evaluate_track(const RunInput& in, const ReportSettings& settings, RunReport& r) {
+  const auto& track = in.files.track;
+  std::vector<double> times;
+  for (const TrackRow& row : track)
+    times.push_back(row.t);
+  const Association a = associate(times, in.truth, settings.association);
+
+  std::vector<Vec2> est, est_truth, raw, raw_truth;
+  std::vector<double> nees_values;
+  for (std::size_t k = 0; k < a.matched(); ++k) {
+    const std::size_t i = a.index[k];
+    StepError& s = r.steps[i];
+    s.truth = a.truth[k];
+    if (track[i].has_estimate()) {
+      est.push_back(track[i].x);
+      est_truth.push_back(a.truth[k]);
+      s.nees = nees(track[i].x - a.truth[k], track[i].P);
+      if (std::isfinite(s.nees)) nees_values.push_back(s.nees);
+    }
+    if (in.measurements[i].has_position) {
+      raw.push_back(in.measurements[i].z);
+      raw_truth.push_back(a.truth[k]);
+    }
+  }
+  r.matched = est.size();
+  for (const TrackRow& row : track)
+    if (row.has_estimate()) ++r.unmatched;
+  r.unmatched -= r.matched;
+  if (est.empty())
+    throw InputError(track_name(in), 0, 0,
+                     "truth never overlaps the track in time (track " + seconds(track.front().t) +
+                         ".." + seconds(track.back().t) + " s, truth " +
+                         seconds(in.truth.t.front()) + ".." + seconds(in.truth.t.back()) +
+                         " s before the offset of " + seconds(settings.association.time_offset) +
+                         " s, --max-dt " + seconds(settings.association.max_dt) + " s)");
+  const PositionErrors filtered = position_errors(est, est_truth);
+  // A log of gap rows only has no raw error to compare with.
+  r.track =
+      track_errors(filtered, raw.empty() ? PositionErrors{} : position_errors(raw, raw_truth));
+  if (!nees_values.empty()) r.nees = chi_square_test(nees_values, 2);
+}
+
+void evaluate_predictions(const RunInput& in, const ReportSettings& settings, RunReport& r) {
+  // Without truth, the later measurements stand in for it.
+  TimedPath reference = in.truth;
+  std::vector<double> noise_of;  // trace(R) per reference sample
+  r.horizons_against_truth = !in.truth.t.empty();
+  if (!r.horizons_against_truth)
+    for (const Measurement& m : in.measurements)
+      if (m.has_position) {
+        reference.t.push_back(m.t);
+        reference.p.push_back(m.z);
+        noise_of.push_back(m.R.trace());
+      }
+  std::map<double, std::vector<const PredictionRow*>> by_horizon;
+  for (const PredictionRow& p : in.files.predictions)
+    by_horizon[p.horizon].push_back(&p);
+  for (const auto& [h, rows] : by_horizon) {
+    std::vector<double> times;
+    for (const PredictionRow* p : rows)
+      times.push_back(p->t + h);
+    const Association a = associate(times, reference, settings.association);
+    if (a.matched() == 0) continue;
+    std::vector<Vec2> predicted;
+    for (std::size_t i : a.index)
+      predicted.push_back(rows[i]->x);
+    std::vector<Vec2> direction = a.direction;
+    if (!r.horizons_against_truth) {
+      std::fill(direction.begin(), direction.end(), Vec2::Zero());
+      // Interpolation between two measurements averages their noise too;
+      // trace(R) of the nearer one is a close enough (upper) figure.
+      double noise = 0;
+      for (std::size_t i : a.index) {
+        const double t = times[i];
+        const auto it = std::lower_bound(reference.t.begin(), reference.t.end(), t);
+        std::size_t k = static_cast<std::size_t>(it - reference.t.begin());
+        if (k == reference.t.size() || (k > 0 && t - reference.t[k - 1] < reference.t[k] - t)) --k;
+        noise += noise_of[k];
+      }
+      r.horizon_noise.push_back(noise / static_cast<double>(a.matched()));
+    }
+    r.horizons.push_back(horizon_errors(h, predicted, a.truth, direction));
+    r.horizon_unmatched.push_back(a.unmatched);
+  }
+  if (in.files.predictions.empty()) return;
+  double want = settings.intercept_horizon;
+  if (std::isnan(want)) want = by_horizon.rbegin()->first;
+  for (const HorizonErrors& h : r.horizons)
+    if (std::abs(h.horizon - want) < 1e-9) r.intercept = h;
+  if (!r.intercept && !by_horizon.count(want)) {
+    std::string have;
+    for (const auto& [h, rows] : by_horizon)
+      have += (have.empty() ? "" : ", ") + seconds(h);
+    throw InputError((in.files.dir / "predictions.csv").string(), 0, 0,
+                     "no predictions at the interception horizon " + seconds(want) +
+                         " s (the run predicts at " + have + ")");
+  }
+}
+
+void evaluate_consistency(const RunInput& in, const ReportSettings& settings, RunReport& r) {
+  std::vector<double> nis, e, n;
+  for (const TrackRow& row : in.files.track) {
+    if (std::isfinite(row.nis)) nis.push_back(row.nis);
+    // Innovations of the accepted measurements, in order; rows between
+    // them (predicted, gated) are skipped, so a lag counts updates.
+    if (row.status == "updated" && row.innovation.allFinite()) {
+      e.push_back(row.innovation.x());
+      n.push_back(row.innovation.y());
+    }
+  }
+  if (!nis.empty()) r.nis = chi_square_test(nis, 2);
+  if (e.size() >= settings.max_lag + 2) {
+    r.innovation_east = autocorrelation(e, settings.max_lag);
+    r.innovation_north = autocorrelation(n, settings.max_lag);
+  }
+}
+
+void pick_paths(const RunInput& in, const ReportSettings& settings, RunReport& r) {
+  std::vector<double> instants;
+  for (const PredictionRow& p : in.files.predictions)
+    if (instants.empty() || p.t != instants.back()) instants.push_back(p.t);
+  if (instants.empty() || settings.path_instants == 0) return;
+  std::vector<double> chosen;
+  for (std::size_t k = 0; k < settings.path_instants; ++k) {
+    // Evenly spread, away from the ends where the fit is still filling.
+    const std::size_t i = (2 * k + 1) * instants.size() / (2 * settings.path_instants);
+    if (chosen.empty() || chosen.back() != instants[i]) chosen.push_back(instants[i]);
+  }
+  for (const PredictionRow& p : in.files.predictions)
+    if (std::binary_search(chosen.begin(), chosen.end(), p.t)) r.paths.push_back(p);
+}
+
+}  // namespace
+
+RunReport evaluate_run(const RunInput& in, const ReportSettings& settings) {
+  check_track_matches_log(in);
+  RunReport r;
+  r.name = in.name;
+  std::vector<std::string_view> status, reset;
+  for (const TrackRow& row : in.files.track) {
+    status.push_back(row.status);
+    reset.push_back(row.reset);
+  }
+  try {
+    r.counts = count_statuses(status, reset);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(track_name(in), 0, 0, e.what());
+  }
+  r.steps.resize(in.files.track.size());
+  for (std::size_t i = 0; i < r.steps.size(); ++i) {
+    const TrackRow& row = in.files.track[i];
+    const Measurement& m = in.measurements[i];
+    r.steps[i] = {row.t,
+                  row.status,
+                  row.has_estimate() ? row.x : kNoPosition,
+                  kNoPosition,
+                  m.has_position ? m.z : kNoPosition,
+                  kNaN,
+                  row.nis};
+  }
+  r.has_truth = !in.truth.t.empty();
+  if (r.has_truth) evaluate_track(in, settings, r);
+  evaluate_predictions(in, settings, r);
+  evaluate_consistency(in, settings, r);
+  pick_paths(in, settings, r);
+  return r;
+}
+
+// ------------------------------------------------------------------ tables
+
+namespace {
+
+constexpr int kDecimals = 6;
+
+void stats_header(std::string& h, const std::string& prefix, bool with_mean = true) {
+  for (const char* s : {"rmse", "mean", "median", "p95", "max"}) {
+    if (!with_mean && std::string_view(s) == "mean") continue;
+    h += "," + prefix + s;
+  }
+}
+
+void stats_cells(CsvWriter& w, const std::optional<ErrorStats>& s, bool with_mean = true) {
+  if (!s || s->count == 0) {
+    for (int i = 0; i < (with_mean ? 5 : 4); ++i)
+      w.exact(kNaN);
+    return;
+  }
+  w.fixed(s->rmse, kDecimals);
+  if (with_mean) w.fixed(s->mean, kDecimals);
+  w.fixed(s->median, kDecimals);
+  w.fixed(s->p95, kDecimals);
+  w.fixed(s->max, kDecimals);
+}
+
+void number_or_empty(CsvWriter& w, const std::optional<double>& v) {
+  w.fixed(v ? *v : kNaN, kDecimals);
+}
+
+}  // namespace
+
+std::string summary_csv(const std::vector<RunReport>& runs) {
+  std::string h = "run,rows,matched,unmatched";
+  for (const char* which : {"filtered_", "raw_"}) {
+    stats_header(h, which);
+    stats_header(h, std::string(which) + "e_");
+    stats_header(h, std::string(which) + "n_");
+  }
+  h += ",ratio,nees_mean,nees_inside,nees_mean_inside,nis_mean,nis_inside,nis_mean_inside";
+  h += ",acf_e_outside,acf_n_outside,intercept_horizon,intercept_count";
+  stats_header(h, "intercept_");
+  h += ",updated,predicted,gated,reset,lost";
+  CsvWriter w;
+  w.header(h);
+  for (const RunReport& r : runs) {
+    w.text(r.name);
+    w.integer(static_cast<std::int64_t>(r.counts.rows));
+    w.integer(static_cast<std::int64_t>(r.matched));
+    w.integer(static_cast<std::int64_t>(r.unmatched));
+    for (int k = 0; k < 2; ++k) {
+      std::optional<PositionErrors> e;
+      if (r.track) e = k == 0 ? r.track->filtered : r.track->raw;
+      stats_cells(w, e ? std::optional(e->norm) : std::nullopt);
+      stats_cells(w, e ? std::optional(e->east) : std::nullopt);
+      stats_cells(w, e ? std::optional(e->north) : std::nullopt);
+    }
+    number_or_empty(w, r.track ? std::optional(r.track->ratio) : std::nullopt);
+    for (const auto* c : {&r.nees, &r.nis}) {
+      number_or_empty(w, *c ? std::optional((*c)->mean) : std::nullopt);
+      number_or_empty(w, *c ? std::optional((*c)->fraction_inside) : std::nullopt);
+      if (*c)
+        w.integer((*c)->mean_inside ? 1 : 0);
+      else
+        w.exact(kNaN);
+    }
+    for (const auto* a : {&r.innovation_east, &r.innovation_north}) {
+      if (*a)
+        w.integer(static_cast<std::int64_t>((*a)->outside));
+      else
+        w.exact(kNaN);
+    }
+    // Final-point error at the interception horizon, against truth only:
+    // against measurements it would mix in their noise.
+    const bool intercept = r.intercept && r.horizons_against_truth;
+    w.exact(intercept ? r.intercept->horizon : kNaN);
+    if (intercept)
+      w.integer(static_cast<std::int64_t>(r.intercept->norm.count));
+    else
+      w.exact(kNaN);
+    stats_cells(w, intercept ? std::optional(r.intercept->norm) : std::nullopt);
+    for (std::size_t c :
+         {r.counts.updated, r.counts.predicted, r.counts.gated, r.counts.reset, r.counts.lost})
+      w.integer(static_cast<std::int64_t>(c));
+    w.end_row();
+  }
+  return w.str();
+}
+
+std::string horizons_csv(const std::vector<RunReport>& runs) {
+  CsvWriter w;
+  w.header(
+      "run,against,horizon,count,unmatched,rmse,mean,median,p5,p95,max,along_rmse,along_median,"
+      "along_p95,along_bias,cross_rmse,cross_median,cross_p95,noise_ms,rmse_noise_removed");
+  for (const RunReport& r : runs)
+    for (std::size_t k = 0; k < r.horizons.size(); ++k) {
+      const HorizonErrors& h = r.horizons[k];
+      w.text(r.name);
+      w.text(r.horizons_against_truth ? "truth" : "measurements");
+      w.exact(h.horizon);
+      w.integer(static_cast<std::int64_t>(h.norm.count));
+      w.integer(static_cast<std::int64_t>(r.horizon_unmatched[k]));
+      for (double v : {h.norm.rmse, h.norm.mean, h.norm.median, h.norm.p5, h.norm.p95, h.norm.max})
+        w.fixed(v, kDecimals);
+      const bool split = h.along.count > 0;
+      for (double v : {h.along.rmse, h.along.median, h.along.p95, h.along_bias, h.cross.rmse,
+                       h.cross.median, h.cross.p95})
+        w.fixed(split ? v : kNaN, kDecimals);
+      if (r.horizons_against_truth) {
+        w.exact(kNaN);
+        w.exact(kNaN);
+      } else {
+        const double noise = r.horizon_noise[k];
+        w.fixed(noise, kDecimals);
+        w.fixed(std::sqrt(std::max(0.0, h.norm.rmse * h.norm.rmse - noise)), kDecimals);
+      }
+      w.end_row();
+    }
+  return w.str();
+}
+
+std::string errors_csv(const std::vector<RunReport>& runs) {
+  CsvWriter w;
+  w.header("run,t,status,pe,pn,truth_pe,truth_pn,err_e,err_n,err,raw_pe,raw_pn,raw_err,nees,nis");
+  for (const RunReport& r : runs)
+    for (const StepError& s : r.steps) {
+      const Vec2 e = s.estimate - s.truth;
+      w.text(r.name);
+      w.fixed(s.t, 6);
+      w.text(s.status);
+      for (double v :
+           {s.estimate.x(), s.estimate.y(), s.truth.x(), s.truth.y(), e.x(), e.y(), e.norm(),
+            s.measurement.x(), s.measurement.y(), (s.measurement - s.truth).norm(), s.nees, s.nis})
+        w.fixed(v, kDecimals);
+      w.end_row();
+    }
+  return w.str();
+}
+
+std::string consistency_csv(const std::vector<RunReport>& runs) {
+  CsvWriter w;
+  w.header(
+      "run,statistic,count,dof,confidence,mean,lower,upper,fraction_inside,mean_lower,mean_upper,"
+      "mean_inside");
+  for (const RunReport& r : runs)
+    for (const auto& [name, c] : {std::pair{"nees", &r.nees}, std::pair{"nis", &r.nis}}) {
+      if (!*c) continue;
+      const ChiSquareTest& t = **c;
+      w.text(r.name);
+      w.text(name);
+      w.integer(static_cast<std::int64_t>(t.count));
+      w.exact(t.dof);
+      w.exact(t.confidence);
+      for (double v : {t.mean, t.lower, t.upper, t.fraction_inside, t.mean_lower, t.mean_upper})
+        w.fixed(v, kDecimals);
+      w.integer(t.mean_inside ? 1 : 0);
+      w.end_row();
+    }
+  return w.str();
+}
+
+std::string autocorrelation_csv(const std::vector<RunReport>& runs) {
+  CsvWriter w;
+  w.header("run,axis,lag,rho,band,n");
+  for (const RunReport& r : runs)
+    for (const auto& [axis, a] :
+         {std::pair{"east", &r.innovation_east}, std::pair{"north", &r.innovation_north}}) {
+      if (!*a) continue;
+      for (std::size_t k = 0; k < (*a)->rho.size(); ++k) {
+        w.text(r.name);
+        w.text(axis);
+        w.integer(static_cast<std::int64_t>(k + 1));
+        w.fixed((*a)->rho[k], kDecimals);
+        w.fixed((*a)->band, kDecimals);
+        w.integer(static_cast<std::int64_t>((*a)->n));
+        w.end_row();
+      }
+    }
+  return w.str();
+}
+
+std::string paths_csv(const std::vector<RunReport>& runs) {
+  CsvWriter w;
+  w.header("run,t,horizon,pe,pn");
+  for (const RunReport& r : runs)
+    for (const PredictionRow& p : r.paths) {
+      w.text(r.name);
+      w.fixed(p.t, 6);
+      w.exact(p.horizon);
+      w.fixed(p.x.x(), 6);
+      w.fixed(p.x.y(), 6);
+      w.end_row();
+    }
+  return w.str();
+}
+
+}  // namespace tsp::eval
