@@ -1,1 +1,2 @@
-# (filled in as the module lands)
+add_executable(tsp-tune main.cpp)
+target_link_libraries(tsp-tune PRIVATE tsp_cli tsp::tuning tsp::io tsp_warnings)

@@ -75,6 +75,20 @@ struct TrackStats {
   std::size_t circle = 0, straight = 0, still = 0;  ///< model used per propagation
 };
 
+/// The input the EKF propagates with at a step: the fitted `u`, with the
+/// logged speed when the run takes Va from the column, and the circle
+/// replaced by the straight line near its centre, where the circle's rate
+/// Va/rho grows without bound (the fit and the state disagree there).
+template <typename T>
+MotionInput<T> step_input(MotionInput<T> u, bool speed_from_column, double logged_speed,
+                          const Vec2T<T>& x) {
+  if (speed_from_column && std::isfinite(logged_speed) && u.kind != MotionKind::Still)
+    u.speed = T(logged_speed);
+  if (u.kind == MotionKind::Circle && (x - u.centre).squaredNorm() < T(0.25) * u.radius * u.radius)
+    u.kind = MotionKind::Straight;  // closer than half the fitted radius
+  return u;
+}
+
 template <typename T>
 class Tracker {
  public:
@@ -87,8 +101,6 @@ class Tracker {
 
  private:
   void restart(const Measurement& m, const Mat2T<T>& R, ResetCause cause);
-  /// The fitted input, with the logged speed and the near-centre guard.
-  MotionInput<T> motion_for(const Belief<T>& b) const;
 
   ResolvedSettings rs_;
   NoiseModel<T> noise_;
@@ -143,19 +155,6 @@ void Tracker<T>::restart(const Measurement& m, const Mat2T<T>& R, ResetCause cau
 }
 
 template <typename T>
-MotionInput<T> Tracker<T>::motion_for(const Belief<T>& b) const {
-  MotionInput<T> u = point_.model;
-  if (rs_.speed_from_column && std::isfinite(speed_) && u.kind != MotionKind::Still)
-    u.speed = T(speed_);
-  // Near the centre the circle's rate Va/rho grows without bound: the fit
-  // and the state disagree, and the straight line is the safer model.
-  if (u.kind == MotionKind::Circle &&
-      (b.x - u.centre).squaredNorm() < T(0.25) * u.radius * u.radius)
-    u.kind = MotionKind::Straight;  // closer than half the fitted radius
-  return u;
-}
-
-template <typename T>
 const TrackPoint<T>& Tracker<T>::step(const Measurement& m) {
   ++stats_.rows;
   const Mat2T<T> R = m.has_noise ? Mat2T<T>(m.R.cast<T>()) : noise_.R;
@@ -179,7 +178,7 @@ const TrackPoint<T>& Tracker<T>::step(const Measurement& m) {
   }
 
   // Propagate over the actual time since the previous row (item 6).
-  const MotionInput<T> u = motion_for(point_.belief);
+  const MotionInput<T> u = step_input(point_.model, rs_.speed_from_column, speed_, point_.belief.x);
   switch (u.kind) {
     case MotionKind::Circle:
       ++stats_.circle;

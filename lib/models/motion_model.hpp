@@ -34,6 +34,20 @@ struct MotionInput {
   int direction = 1;                     ///< s: +1 counter-clockwise, -1 clockwise
 };
 
+/// The same input in another scalar type (a double fit feeding a Jet filter).
+template <typename T>
+MotionInput<T> cast_input(const MotionInput<double>& d) {
+  MotionInput<T> u;
+  u.kind = d.kind;
+  u.speed = T(d.speed);
+  u.centre = d.centre.cast<T>();
+  u.heading = d.heading.cast<T>();
+  u.turn_rate = T(d.turn_rate);
+  u.radius = T(d.radius);
+  u.direction = d.direction;
+  return u;
+}
+
 /// J = [0 -1; 1 0], the rotation by +90 degrees.
 template <typename T>
 Vec2T<T> perp(const Vec2T<T>& v) {

@@ -1,0 +1,104 @@
+#pragma once
+// The noise the tuner estimates, as an unconstrained parameter vector that
+// keeps Q and R positive definite for every value a solver may try.
+//
+// Each of Q and R is M = L L^T with the lower Cholesky factor
+//   L = [exp(a) 0; c exp(b)],  so  M = [e^2a, c e^a; c e^a, c^2 + e^2b].
+// Diagonal M (the default) has c = 0: a and b are the logs of the standard
+// deviations, M = diag(e^2a, e^2b). Slots a solver does not move keep the
+// value of the starting settings.
+
+#include <array>
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "filter/settings.hpp"
+#include "filter/tracker.hpp"
+
+namespace tsp::tuning {
+
+/// The six slots of the parameter vector, in this order.
+enum NoiseSlot : int { kQee = 0, kQnn, kQen, kRee, kRnn, kRen, kSlots };
+
+/// Which slots are tuned; the others stay at the starting values.
+struct NoiseParameters {
+  std::array<bool, kSlots> free{true, true, false, true, true, false};
+
+  /// Diagonal Q and R (the default), or full 2x2 ones.
+  static NoiseParameters for_matrices(bool tune_q, bool tune_r, bool full) {
+    NoiseParameters p;
+    p.free = {tune_q, tune_q, tune_q && full, tune_r, tune_r, tune_r && full};
+    return p;
+  }
+  int count() const {
+    int n = 0;
+    for (bool f : free)
+      n += f;
+    return n;
+  }
+};
+
+/// Cholesky slots [a, b, c] of a symmetric PSD M; variances below `floor`
+/// are raised to it, so that a zero starting Q still has a finite log.
+inline std::array<double, 3> cholesky_slots(const Mat2& M, double floor = 1e-8) {
+  const double l00 = std::sqrt(std::max(M(0, 0), floor));
+  const double c = M(0, 1) / l00;
+  const double l11 = std::sqrt(std::max(M(1, 1) - c * c, floor));
+  return {std::log(l00), std::log(l11), c};
+}
+
+/// M = L L^T from the slots [a, b, c].
+template <typename T>
+Mat2T<T> from_cholesky(const T& a, const T& b, const T& c) {
+  using std::exp;
+  const T l00 = exp(a), l11 = exp(b);
+  Mat2T<T> M;
+  M(0, 0) = l00 * l00;
+  M(0, 1) = M(1, 0) = c * l00;
+  M(1, 1) = c * c + l11 * l11;
+  return M;
+}
+
+/// All six slots of the starting settings.
+inline std::array<double, kSlots> all_slots(const FilterSettings& s) {
+  const auto q = cholesky_slots(s.Q), r = cholesky_slots(s.R);
+  return {q[0], q[1], q[2], r[0], r[1], r[2]};
+}
+
+/// The free slots of `s`, in slot order: the solver's starting point.
+inline std::vector<double> initial_parameters(const NoiseParameters& p, const FilterSettings& s) {
+  const auto all = all_slots(s);
+  std::vector<double> theta;
+  for (int i = 0; i < kSlots; ++i)
+    if (p.free[i]) theta.push_back(all[i]);
+  return theta;
+}
+
+/// The noise model for the free parameters `theta` (p.count() of them),
+/// the other slots taken from `fixed` (all six); P0 zero (the first fix's R).
+template <typename T>
+NoiseModel<T> noise_model(const NoiseParameters& p, const std::array<double, kSlots>& fixed,
+                          const T* theta) {
+  std::array<T, kSlots> v;
+  for (int i = 0, k = 0; i < kSlots; ++i)
+    v[i] = p.free[i] ? theta[k++] : T(fixed[i]);
+  NoiseModel<T> n;
+  n.Q = from_cholesky(v[kQee], v[kQnn], v[kQen]);
+  n.R = from_cholesky(v[kRee], v[kRnn], v[kRen]);
+  n.P0.setZero();
+  return n;
+}
+
+/// `s` with Q and R set from the free parameters `theta`; a matrix without
+/// a free slot stays exactly as it was (exp(log(x)) need not be x).
+inline FilterSettings with_noise(const NoiseParameters& p, const FilterSettings& s,
+                                 const std::vector<double>& theta) {
+  const NoiseModel<double> n = noise_model(p, all_slots(s), theta.data());
+  FilterSettings out = s;
+  if (p.free[kQee] || p.free[kQnn] || p.free[kQen]) out.Q = n.Q;
+  if (p.free[kRee] || p.free[kRnn] || p.free[kRen]) out.R = n.R;
+  return out;
+}
+
+}  // namespace tsp::tuning

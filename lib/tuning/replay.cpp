@@ -1,0 +1,51 @@
+#include "tuning/replay.hpp"
+
+#include <limits>
+#include <stdexcept>
+
+namespace tsp::tuning {
+
+MotionTrace record_motion(const PositionLog& log, const ResolvedSettings& rs) {
+  if (rs.settings.fit_source != FitSource::Measurements)
+    throw std::invalid_argument("record_motion: the fit must use measurements (fit-source)");
+  if (rs.settings.gate > 0)
+    throw std::invalid_argument("record_motion: a gate makes the run depend on the noise");
+  MotionTrace trace;
+  trace.speed_from_column = rs.speed_from_column;
+  trace.status.reserve(log.rows.size());
+  trace.model.reserve(log.rows.size());
+  Tracker<double> tracker(rs, NoiseModel<double>::from(rs.settings));
+  for (const Measurement& m : log.rows) {
+    const TrackPoint<double>& p = tracker.step(m);
+    // A numerical restart at the recording noise is one at that noise only.
+    if (p.reset == ResetCause::Numerical)
+      throw std::invalid_argument("record_motion: numerical restart at the starting noise");
+    trace.status.push_back(p.status);
+    trace.model.push_back(p.model);
+    trace.updated += p.status == TrackStatus::Updated;
+  }
+  return trace;
+}
+
+PredictionTarget prediction_target(const PositionLog& log, const ResolvedSettings& rs,
+                                   double horizon) {
+  if (!log.has_truth()) throw std::invalid_argument("prediction_target: the log has no truth");
+  PredictionTarget target;
+  target.observer = rs.observer;
+  target.horizon = horizon;
+  const std::size_t n = log.rows.size();
+  target.truth.assign(n, Vec2::Constant(std::numeric_limits<double>::quiet_NaN()));
+  std::size_t at = 0;  // the row at or before t + horizon; only moves forward
+  for (std::size_t i = 0; i < n; ++i) {
+    const double t = log.rows[i].t + horizon;
+    while (at + 1 < n && log.rows[at + 1].t < t)
+      ++at;
+    if (at + 1 >= n || log.rows[at].t > t) continue;
+    const double t0 = log.rows[at].t, t1 = log.rows[at + 1].t;
+    const double f = (t - t0) / (t1 - t0);
+    target.truth[i] = (1 - f) * log.truth[at] + f * log.truth[at + 1];
+  }
+  return target;
+}
+
+}  // namespace tsp::tuning

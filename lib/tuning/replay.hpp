@@ -1,0 +1,131 @@
+#pragma once
+// A tracker run replayed for a new Q and R, fast enough to differentiate
+// many times over (METHOD.md item 4).
+//
+// With the fit on measurements and no gate, what the Tracker decides at
+// each row (reset, predict, update) and the motion input it fits depend on
+// the log and the fit settings only, never on Q or R. So one Tracker<double>
+// run records them (a MotionTrace), and replay() runs only the EKF (eq.
+// 11-18) for any noise model, on double or ceres::Jet, without fitting the
+// rotation again: the same numbers as Tracker<T> (tests/tuning), at 2/3 of
+// its cost on Jet<double, 4> and under half on double (measured: 362 vs 544
+// and 57 vs 131 ns per sample).
+//
+//   MotionTrace trace = record_motion(log, resolved);       // once per window/baseline
+//   RunScores<Jet> s = replay(log, trace, noise);           // per solver evaluation
+//   // s.nll = 1/2 sum over updated rows of (v' S^-1 v + log det S)
+//
+// Common mistake: a trace recorded with fit-source "filtered" or a gate
+// would not be valid for another Q and R; record_motion() refuses both.
+
+#include <cmath>
+#include <cstddef>
+#include <limits>
+#include <vector>
+
+#include "core/measurement.hpp"
+#include "filter/ekf.hpp"
+#include "filter/tracker.hpp"
+#include "prediction/predictor.hpp"
+
+namespace tsp::tuning {
+
+/// What the Tracker did at each row of a log, for given fit settings.
+struct MotionTrace {
+  std::vector<TrackStatus> status;         ///< per row: Updated, Predicted, Reset or Lost
+  std::vector<MotionInput<double>> model;  ///< per row: the fitted input after it
+  bool speed_from_column = false;
+  std::size_t updated = 0;  ///< rows with an innovation
+};
+
+/// Runs Tracker<double> over `log` and records its decisions. Throws
+/// std::invalid_argument when the settings make them depend on the noise
+/// (fit-source filtered, or a gate).
+MotionTrace record_motion(const PositionLog& log, const ResolvedSettings& rs);
+
+/// What the predictor is scored against: the truth `horizon` seconds after
+/// each row, linearly interpolated between the rows around that time (as
+/// tsp-filter's summary does), NaN past the end of the log.
+struct PredictionTarget {
+  CircleFitSettings observer;  ///< the predictor's fit, resolved
+  double horizon = 1.0;        ///< [s]
+  std::vector<Vec2> truth;     ///< per row
+};
+
+/// Throws std::invalid_argument without truth columns.
+PredictionTarget prediction_target(const PositionLog& log, const ResolvedSettings& rs,
+                                   double horizon);
+
+/// Sums over one replayed run.
+template <typename T>
+struct RunScores {
+  T nll = T(0);                 ///< 1/2 sum (v' S^-1 v + log det S) over updated rows
+  T squared_error = T(0);       ///< sum |x - truth|^2 over rows with an estimate and truth
+  T prediction_error = T(0);    ///< sum |prediction - truth|^2 at the target's horizon
+  std::size_t updated = 0;      ///< terms of nll
+  std::size_t compared = 0;     ///< terms of squared_error
+  std::size_t predictions = 0;  ///< terms of prediction_error
+  bool ok = true;               ///< false: S was not positive definite at some row
+};
+
+/// The EKF over the log `data` with the decisions of `trace` and the noise `noise`.
+/// `truth` adds the squared error against the log's truth columns;
+/// `prediction` runs the predictor (eq. 19-21) on the filtered states, as
+/// tsp-filter does, and adds its squared error at the target's horizon.
+template <typename T>
+RunScores<T> replay(const PositionLog& data, const MotionTrace& trace, const NoiseModel<T>& noise,
+                    bool truth = false, const PredictionTarget* prediction = nullptr) {
+  using std::log;
+  RunScores<T> out;
+  Belief<T> b;
+  double t_prev = 0, speed = std::numeric_limits<double>::quiet_NaN();
+  const bool use_p0 = !noise.P0.isZero();
+  truth = truth && data.has_truth();
+  Predictor<T> predictor(prediction ? prediction->observer : CircleFitSettings{});
+  for (std::size_t i = 0; i < data.rows.size(); ++i) {
+    const Measurement& m = data.rows[i];
+    const double dt = m.t - t_prev;
+    t_prev = m.t;
+    const TrackStatus status = trace.status[i];
+    if (status == TrackStatus::Lost) continue;
+    const Mat2T<T> R = m.has_noise ? Mat2T<T>(m.R.cast<T>()) : noise.R;
+    if (status == TrackStatus::Reset) {
+      b.x = m.z.cast<T>();
+      b.P = use_p0 ? noise.P0 : R;
+    } else {
+      const MotionInput<T> u =
+          step_input(cast_input<T>(trace.model[i - 1]), trace.speed_from_column, speed, b.x);
+      propagate(b, u, T(dt), noise.Q);
+      if (status == TrackStatus::Updated) {
+        const Innovation<T> in = innovation(b, Vec2T<T>(m.z.cast<T>()), R);
+        if (!in.ok || !b.x.allFinite()) {
+          out.ok = false;
+          return out;
+        }
+        // The Gaussian log-likelihood of the innovation without its constant.
+        const T det = in.S(0, 0) * in.S(1, 1) - in.S(0, 1) * in.S(1, 0);
+        out.nll += T(0.5) * (in.nis + log(det));
+        ++out.updated;
+        update(b, in, R);
+      }
+    }
+    if (std::isfinite(m.speed)) speed = m.speed;
+    if (prediction && (status == TrackStatus::Reset || status == TrackStatus::Updated)) {
+      if (status == TrackStatus::Reset) predictor.reset();
+      predictor.observe(m.t, b.x);
+      const MotionInput<T> u = predictor.input();
+      if (u.kind != MotionKind::Still && prediction->truth[i].allFinite()) {
+        const Vec2T<T> p = predictor.predict(u, prediction->horizon);
+        out.prediction_error += (p - prediction->truth[i].cast<T>()).squaredNorm();
+        ++out.predictions;
+      }
+    }
+    if (truth && data.truth[i].allFinite()) {
+      out.squared_error += (b.x - data.truth[i].cast<T>()).squaredNorm();
+      ++out.compared;
+    }
+  }
+  return out;
+}
+
+}  // namespace tsp::tuning

@@ -1,0 +1,546 @@
+#include "tuning/tuner.hpp"
+
+#include <ceres/autodiff_first_order_function.h>
+#include <ceres/gradient_problem.h>
+#include <ceres/gradient_problem_solver.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <exception>
+#include <limits>
+#include <memory>
+#include <numeric>
+#include <thread>
+
+#include "core/error.hpp"
+
+namespace tsp::tuning {
+
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+// A held-out block shorter than this many fit windows is mostly start-up.
+constexpr int kWindowsPerBlock = 3;
+// A measurement standard deviation below this is no noise at all [m]: the
+// likelihood then has no maximum (it grows as R goes to zero).
+constexpr double kMinSigma = 1e-4;
+
+// Runs job(i) for i in [0, n) on up to `threads` threads; rethrows the first error.
+template <typename Job>
+void parallel_for(std::size_t n, int threads, const Job& job) {
+  const std::size_t workers =
+      std::min<std::size_t>(n, static_cast<std::size_t>(std::max(1, threads)));
+  if (workers <= 1) {
+    for (std::size_t i = 0; i < n; ++i)
+      job(i);
+    return;
+  }
+  std::atomic<std::size_t> next{0};
+  std::vector<std::exception_ptr> errors(n);
+  std::vector<std::thread> pool;
+  for (std::size_t w = 0; w < workers; ++w)
+    pool.emplace_back([&] {
+      for (std::size_t i; (i = next++) < n;)
+        try {
+          job(i);
+        } catch (...) {
+          errors[i] = std::current_exception();
+        }
+    });
+  for (std::thread& t : pool)
+    t.join();
+  for (const auto& e : errors)
+    if (e) std::rethrow_exception(e);
+}
+
+template <typename T>
+RunScores<T> run_scores(const TuningProblem::Data& data, std::size_t i,
+                        const NoiseModel<T>& noise) {
+  return replay(*data.logs[i], data.traces[i], noise, data.objective == Objective::TruthRmse,
+                data.objective == Objective::Prediction ? &data.targets[i] : nullptr);
+}
+
+// What the objective sums and how many terms: updated rows, rows with an
+// estimate and truth, or predictions with truth.
+template <typename T>
+T term_sum(Objective o, const RunScores<T>& s) {
+  return o == Objective::Likelihood  ? s.nll
+         : o == Objective::TruthRmse ? s.squared_error
+                                     : s.prediction_error;
+}
+template <typename T>
+std::size_t term_count(Objective o, const RunScores<T>& s) {
+  return o == Objective::Likelihood  ? s.updated
+         : o == Objective::TruthRmse ? s.compared
+                                     : s.predictions;
+}
+
+// The objective of the logs `which` as a Ceres functor on N free parameters:
+// the mean negative log-likelihood per updated row, or the RMSE against truth.
+template <int N>
+struct RunObjective {
+  const TuningProblem::Data* data;
+  std::vector<std::size_t> which;
+  int threads = 1;  ///< logs replayed in parallel
+
+  template <typename T>
+  bool operator()(const T* theta, T* cost) const {
+    using std::isfinite;
+    using std::sqrt;
+    NoiseModel<T> noise = noise_model(data->parameters, data->fixed, theta);
+    noise.P0 = data->P0.cast<T>();  // not tuned
+    std::vector<RunScores<T>> runs(which.size());
+    parallel_for(which.size(), threads,
+                 [&](std::size_t k) { runs[k] = run_scores(*data, which[k], noise); });
+    T sum = T(0);
+    std::size_t terms = 0;
+    for (const RunScores<T>& s : runs) {
+      if (!s.ok) return false;  // S not positive definite: Ceres backs off
+      sum += term_sum(data->objective, s);
+      terms += term_count(data->objective, s);
+    }
+    if (terms == 0) return false;
+    if (data->objective == Objective::Likelihood)
+      *cost = sum / T(static_cast<double>(terms));
+    else
+      *cost = sqrt(sum / T(static_cast<double>(terms)));
+    return isfinite(*cost);
+  }
+};
+
+template <int N>
+ceres::FirstOrderFunction* make(const TuningProblem::Data* data, std::vector<std::size_t> which,
+                                int threads) {
+  return new ceres::AutoDiffFirstOrderFunction<RunObjective<N>, N>(
+      new RunObjective<N>{data, std::move(which), threads});
+}
+
+// Ceres sizes its Jets at compile time: one instantiation per count of free slots.
+ceres::FirstOrderFunction* make_function(const TuningProblem::Data* data,
+                                         std::vector<std::size_t> which, int threads = 1) {
+  switch (data->parameters.count()) {
+    case 1:
+      return make<1>(data, std::move(which), threads);
+    case 2:
+      return make<2>(data, std::move(which), threads);
+    case 3:
+      return make<3>(data, std::move(which), threads);
+    case 4:
+      return make<4>(data, std::move(which), threads);
+    case 5:
+      return make<5>(data, std::move(which), threads);
+    case 6:
+      return make<6>(data, std::move(which), threads);
+  }
+  throw std::invalid_argument("tuning: between 1 and 6 free noise parameters");
+}
+
+std::vector<std::size_t> all_of(std::size_t n) {
+  std::vector<std::size_t> v(n);
+  std::iota(v.begin(), v.end(), std::size_t{0});
+  return v;
+}
+
+std::string seconds_text(double s) {
+  return SampleSpan{s, true}.str();
+}
+
+}  // namespace
+
+const char* to_string(Objective o) {
+  return o == Objective::Likelihood  ? "likelihood"
+         : o == Objective::TruthRmse ? "truth-rmse"
+                                     : "prediction";
+}
+
+Objective parse_objective(const std::string& name) {
+  if (name == "likelihood") return Objective::Likelihood;
+  if (name == "truth-rmse") return Objective::TruthRmse;
+  if (name == "prediction") return Objective::Prediction;
+  throw ConfigError("--objective: expected likelihood, truth-rmse or prediction, got '" + name +
+                    "'");
+}
+
+// ---------------------------------------------------------------- TuningProblem
+
+TuningProblem::TuningProblem(const std::vector<const PositionLog*>& logs,
+                             const FilterSettings& settings, Objective objective,
+                             const NoiseParameters& parameters, double horizon)
+    : logs_(logs), settings_(settings), parameters_(parameters) {
+  settings_.fit_source = FitSource::Measurements;  // the smooth objective (METHOD.md item 4)
+  settings_.gate = 0;
+  data_.logs = logs_;
+  data_.objective = objective;
+  data_.parameters = parameters_;
+  data_.fixed = all_slots(settings_);
+  data_.P0 = settings_.P0;
+  for (const PositionLog* log : logs_) {
+    const ResolvedSettings rs = resolve(settings_, *log);
+    try {
+      data_.traces.push_back(record_motion(*log, rs));
+    } catch (const std::invalid_argument&) {
+      throw SolverError(log->path +
+                        ": the filter fails at the starting Q and R (innovation covariance not "
+                        "positive definite); start from other values");
+    }
+    if (objective == Objective::Prediction)
+      data_.targets.push_back(prediction_target(*log, rs, horizon));
+  }
+  // The terms do not depend on Q and R: count them once, at the start.
+  NoiseModel<double> start = NoiseModel<double>::from(settings_);
+  for (std::size_t i = 0; i < logs_.size(); ++i)
+    data_.terms.push_back(term_count(objective, run_scores(data_, i, start)));
+}
+
+std::vector<double> TuningProblem::initial() const {
+  return initial_parameters(parameters_, settings_);
+}
+
+FilterSettings TuningProblem::settings_for(const std::vector<double>& theta) const {
+  return with_noise(parameters_, settings_, theta);
+}
+
+double TuningProblem::evaluate(const std::vector<double>& theta,
+                               std::vector<double>* gradient) const {
+  const std::unique_ptr<ceres::FirstOrderFunction> f(make_function(&data_, all_of(size())));
+  double cost = kNaN;
+  if (gradient) gradient->assign(theta.size(), kNaN);
+  if (!f->Evaluate(theta.data(), &cost, gradient ? gradient->data() : nullptr)) return kNaN;
+  return cost;
+}
+
+double TuningProblem::evaluate_on(const std::vector<std::size_t>& which,
+                                  const std::vector<double>& theta) const {
+  const std::unique_ptr<ceres::FirstOrderFunction> f(make_function(&data_, which));
+  double cost = kNaN;
+  if (!f->Evaluate(theta.data(), &cost, nullptr)) return kNaN;
+  return cost;
+}
+
+TuningProblem::Solution TuningProblem::solve(std::vector<double> start, int max_iterations,
+                                             int threads) const {
+  return solve_on(all_of(size()), std::move(start), max_iterations, threads);
+}
+
+TuningProblem::Solution TuningProblem::solve_on(const std::vector<std::size_t>& which,
+                                                std::vector<double> start, int max_iterations,
+                                                int threads) const {
+  ceres::GradientProblem problem(make_function(&data_, which, threads));  // takes ownership
+  ceres::GradientProblemSolver::Options options;
+  options.max_num_iterations = max_iterations;
+  options.logging_type = ceres::SILENT;
+  // The objective is a mean per row, of order 0.1 and possibly near 0, and
+  // slightly rough where the near-centre guard switches a step's model: a
+  // tight tolerance only buys line-search failures (measured on 20,000 rows:
+  // 1e-9 and 20 steps, 633 gradient evaluations; these, 301; same optimum to
+  // 4 digits).
+  options.function_tolerance = 1e-7;
+  options.gradient_tolerance = 1e-5;
+  options.parameter_tolerance = 1e-6;
+  options.max_num_line_search_step_size_iterations = 6;
+  ceres::GradientProblemSolver::Summary summary;
+  ceres::Solve(options, problem, start.data(), &summary);
+  if (summary.termination_type == ceres::FAILURE ||
+      summary.termination_type == ceres::USER_FAILURE || !std::isfinite(summary.final_cost))
+    throw SolverError("Ceres stopped: " + summary.message);
+  for (int i = 0, k = 0; i < kSlots; ++i) {
+    if (!parameters_.free[i]) continue;
+    if ((i == kRee || i == kRnn) && start[k] < std::log(kMinSigma))
+      throw SolverError(
+          "the likelihood has no maximum: R goes to zero (the measurements look noiseless); "
+          "give R (--sigma) and tune Q with --objective truth-rmse");
+    ++k;
+  }
+  return {std::move(start), summary.final_cost, static_cast<int>(summary.iterations.size())};
+}
+
+// ---------------------------------------------------------------- tune
+
+std::string TuneOptions::problem() const {
+  const auto positive = [](const std::vector<double>& v) {
+    if (v.empty()) return false;
+    for (double x : v)
+      if (!(x > 0) || !std::isfinite(x)) return false;
+    return true;
+  };
+  if (!positive(baselines)) return "--baselines: give one or more spans in seconds > 0";
+  if (!positive(windows)) return "--windows: give one or more spans in seconds > 0";
+  if (folds < 2) return "--folds must be >= 2";
+  if (max_iterations < 1) return "--max-iterations must be >= 1";
+  if (!(horizon > 0) || !std::isfinite(horizon)) return "--horizon must be a number of seconds > 0";
+  return "";
+}
+
+std::vector<PositionLog> time_blocks(const PositionLog& log, int k) {
+  std::vector<PositionLog> blocks;
+  const std::size_t n = log.rows.size(), kk = static_cast<std::size_t>(k);
+  for (std::size_t b = 0; b < kk; ++b) {
+    const std::size_t begin = n * b / kk, end = n * (b + 1) / kk;
+    PositionLog piece;
+    piece.path = log.path + " (block " + std::to_string(b + 1) + " of " + std::to_string(k) + ")";
+    piece.has_speed = log.has_speed;
+    piece.has_noise = log.has_noise;
+    const auto cut = [&](const auto& from, auto& to) {
+      if (!from.empty()) to.assign(from.begin() + begin, from.begin() + end);
+    };
+    cut(log.rows, piece.rows);
+    cut(log.line, piece.line);
+    cut(log.truth, piece.truth);
+    cut(log.up, piece.up);
+    blocks.push_back(std::move(piece));
+  }
+  return blocks;
+}
+
+namespace {
+
+struct Search {
+  const std::vector<PositionLog>& logs;
+  const TuneOptions& options;
+  NoiseParameters parameters;
+  FilterSettings base;
+  std::vector<PositionLog> segments;
+  std::vector<const PositionLog*> pieces;
+  std::vector<std::size_t> fold;  // per segment
+  std::size_t folds = 0;
+
+  FilterSettings with_spans(double window, double baseline) const {
+    FilterSettings s = base;
+    s.fit_window = {window, true};
+    s.baseline = {baseline, true};
+    return s;
+  }
+
+  // Window and baseline as given (not stretched), and room for it in every piece.
+  enum class Fits { Yes, Invalid, TooShort };
+  struct Fit {
+    Fits fits = Fits::Yes;
+    const PositionLog* piece = nullptr;  // the first piece too short for it
+    int span = 0;                        // its fit-window there [samples]
+  };
+  Fit fits(const FilterSettings& s) const {
+    for (const PositionLog* p : pieces) {
+      const ResolvedSettings rs = resolve(s, *p);
+      const int span = s.fit_window.samples(rs.median_dt);
+      if (span < 2 * rs.fit.baseline + 2) return {Fits::Invalid, p, span};
+      if (p->rows.size() < static_cast<std::size_t>(kWindowsPerBlock * span))
+        return {Fits::TooShort, p, span};
+    }
+    return {};
+  }
+
+  // Pooled terms of the objective on `which` (they do not depend on Q and R).
+  static double pooled(double a, std::size_t na, double b, std::size_t nb, Objective o) {
+    if (na + nb == 0) return kNaN;
+    const double wa = static_cast<double>(na), wb = static_cast<double>(nb);
+    if (o != Objective::Likelihood) return std::sqrt((a * a * wa + b * b * wb) / (wa + wb));
+    return (a * wa + b * wb) / (wa + wb);
+  }
+
+  Candidate run(const std::string& stage, const FilterSettings& s, const std::vector<double>& warm,
+                std::vector<double>* theta_out) const {
+    const auto t0 = std::chrono::steady_clock::now();
+    Candidate c;
+    c.stage = stage;
+    c.window = s.fit_window;
+    c.baseline = s.baseline;
+    const ResolvedSettings rs = resolve(s, logs.front());
+    c.window_samples = s.fit_window.samples(rs.median_dt);
+    c.baseline_samples = rs.fit.baseline;
+    const TuningProblem problem(pieces, s, options.objective, parameters, options.horizon);
+    std::vector<double> theta;
+    if (stage == "start") {
+      theta = problem.initial();
+      c.train = c.held_out = problem.evaluate(theta);
+      if (!std::isfinite(c.train))
+        throw SolverError("the filter fails at the starting Q and R; start from other values");
+    } else {
+      const TuningProblem::Solution full =
+          problem.solve(warm, options.max_iterations, options.threads);
+      theta = full.theta;
+      c.train = full.cost;
+      c.iterations = full.iterations;
+      // Each fold: tuned on the other pieces from the all-data optimum, scored on its own.
+      std::vector<double> score(folds, kNaN);
+      std::vector<std::size_t> count(folds, 0);
+      std::vector<int> iterations(folds, 0);
+      parallel_for(folds, options.threads, [&](std::size_t f) {
+        std::vector<std::size_t> train, test;
+        for (std::size_t i = 0; i < pieces.size(); ++i)
+          (fold[i] == f ? test : train).push_back(i);
+        const TuningProblem::Solution sol =
+            problem.solve_on(train, full.theta, options.max_iterations);
+        score[f] = problem.evaluate_on(test, sol.theta);
+        iterations[f] = sol.iterations;
+        for (std::size_t i : test)
+          count[f] += problem.terms(i);
+      });
+      double held = kNaN;
+      std::size_t n = 0;
+      for (std::size_t f = 0; f < folds; ++f) {
+        if (!std::isfinite(score[f]))
+          throw SolverError(pieces[f]->path + ": held-out score failed");
+        held = n == 0 ? score[f] : pooled(held, n, score[f], count[f], options.objective);
+        n += count[f];
+        c.iterations += iterations[f];
+      }
+      c.held_out = held;
+    }
+    c.settings = problem.settings_for(theta);
+    c.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (theta_out) *theta_out = theta;
+    return c;
+  }
+};
+
+}  // namespace
+
+std::size_t TuningProblem::terms(std::size_t i) const {
+  return data_.terms[i];
+}
+
+namespace {
+
+// Midpoints to the grid neighbours of vs[i]; past an end, a step outward.
+std::vector<double> around(std::vector<double> vs, double best) {
+  std::sort(vs.begin(), vs.end());
+  vs.erase(std::unique(vs.begin(), vs.end()), vs.end());
+  const std::size_t i =
+      static_cast<std::size_t>(std::find(vs.begin(), vs.end(), best) - vs.begin());
+  const double lower = i > 0 ? 0.5 * (vs[i - 1] + vs[i]) : 0.75 * vs[i];
+  const double upper = i + 1 < vs.size() ? 0.5 * (vs[i] + vs[i + 1]) : 1.5 * vs[i];
+  return {lower, upper};
+}
+}  // namespace
+
+TuneResult tune(const std::vector<PositionLog>& logs, const FilterSettings& start,
+                const TuneOptions& options) {
+  if (const std::string p = options.problem(); !p.empty()) throw ConfigError(p);
+  if (logs.empty()) throw ConfigError("give at least one log");
+  start.validate();
+  if (options.objective != Objective::Likelihood)
+    for (const PositionLog& log : logs)
+      if (!log.has_truth())
+        throw ConfigError(log.path + ": --objective " + to_string(options.objective) +
+                          " needs truth columns (truth_pe, truth_pn), and this log has none; use "
+                          "--objective likelihood");
+
+  Search search{logs, options, {}, start, {}, {}, {}, 0};
+  search.base.fit_source = FitSource::Measurements;
+  search.base.gate = 0;
+  bool r_used = false;  // some row without its own noise: R matters
+  for (const PositionLog& log : logs)
+    for (const Measurement& m : log.rows)
+      r_used = r_used || (m.has_position && !m.has_noise);
+  search.parameters = NoiseParameters::for_matrices(
+      true, options.objective == Objective::Likelihood && r_used, options.full_covariance);
+
+  TuneResult result;
+  if (logs.size() >= 2) {
+    for (const PositionLog& log : logs)
+      search.segments.push_back(log);
+    result.held_out_scheme = "leave-one-log-out over " + std::to_string(logs.size()) + " logs";
+  } else {
+    search.segments = time_blocks(logs.front(), options.folds);
+    result.held_out_scheme = std::to_string(options.folds) + "-fold time blocks of one log";
+  }
+  for (std::size_t i = 0; i < search.segments.size(); ++i) {
+    search.pieces.push_back(&search.segments[i]);
+    search.fold.push_back(i);
+  }
+  search.folds = search.segments.size();
+
+  const auto add = [&](Candidate c) {
+    if (options.progress) options.progress(c);
+    result.table.push_back(std::move(c));
+  };
+  std::vector<double> theta;
+  add(search.run("start", search.base, {}, &theta));
+
+  // The coarse grid, then midpoints around its best; warm starts from the best so far.
+  std::vector<double> best_theta = theta;
+  double best = kNaN;
+  std::size_t best_row = 0;
+  // Why nothing fitted, for the message: the shortest window too long for a piece.
+  double shortest = std::numeric_limits<double>::infinity();
+  Search::Fit short_fit;
+  const auto consider = [&](const std::string& stage, double w, double b) {
+    const FilterSettings s = search.with_spans(w, b);
+    const ResolvedSettings rs = resolve(s, logs.front());
+    const int window_samples = s.fit_window.samples(rs.median_dt);
+    for (const Candidate& c : result.table)  // the same spans in samples: done already
+      if (c.stage != "start" && c.window_samples == window_samples &&
+          c.baseline_samples == rs.fit.baseline)
+        return;
+    const Search::Fit fit = search.fits(s);
+    switch (fit.fits) {
+      case Search::Fits::Invalid:
+        return;
+      case Search::Fits::TooShort:
+        ++result.skipped;
+        if (w < shortest) shortest = w, short_fit = fit;
+        return;
+      case Search::Fits::Yes:
+        break;
+    }
+    std::vector<double> t;
+    add(search.run(stage, s, best_theta, &t));
+    const double h = result.table.back().held_out;
+    if (std::isfinite(h) && (best_row == 0 || h < best)) {
+      best = h;
+      best_row = result.table.size() - 1;
+      best_theta = t;
+    }
+  };
+  for (double b : options.baselines)
+    for (double w : options.windows)
+      consider("grid", w, b);
+  if (best_row == 0 && result.skipped == 0)
+    throw ConfigError("--windows, --baselines: no fit-window spans 2 baselines + 2 samples on " +
+                      logs.front().path + " (median interval " +
+                      std::to_string(resolve(search.base, logs.front()).median_dt) +
+                      " s); give longer --windows or shorter --baselines");
+  if (best_row == 0) {
+    const PositionLog& p = *short_fit.piece;
+    const std::string what = logs.size() >= 2 ? "the log has "
+                                              : "a held-out block (the log cut into " +
+                                                    std::to_string(options.folds) + ") has ";
+    throw InputError(logs.size() >= 2 ? p.path : logs.front().path, 0, 0,
+                     what + std::to_string(p.rows.size()) + " rows: too short for fit-window " +
+                         seconds_text(shortest) + " (" + std::to_string(short_fit.span) +
+                         " samples), which needs " + std::to_string(kWindowsPerBlock) + " x " +
+                         std::to_string(short_fit.span) +
+                         " rows; give a longer log or shorter --windows");
+  }
+  if (options.refine) {
+    const double w0 = result.table[best_row].window.value,
+                 b0 = result.table[best_row].baseline.value;
+    for (double w : around(options.windows, w0))
+      consider("refine", w, b0);
+    for (double b : around(options.baselines, b0))
+      consider("refine", w0, b);
+  }
+
+  result.chosen = best_row;
+  result.settings = result.table[best_row].settings;
+  result.settings.gate = start.gate;  // tuned without it; kept as the user set it
+
+  // The error against truth of the whole logs, start and chosen.
+  result.start_truth_rmse = result.chosen_truth_rmse = kNaN;
+  if (std::all_of(logs.begin(), logs.end(), [](const PositionLog& l) { return l.has_truth(); })) {
+    std::vector<const PositionLog*> whole;
+    for (const PositionLog& log : logs)
+      whole.push_back(&log);
+    const NoiseParameters q_only = NoiseParameters::for_matrices(true, false, false);
+    const TuningProblem at_start(whole, search.base, Objective::TruthRmse, q_only);
+    result.start_truth_rmse = at_start.evaluate(at_start.initial());
+    const TuningProblem at_chosen(whole, result.table[best_row].settings, Objective::TruthRmse,
+                                  q_only);
+    result.chosen_truth_rmse = at_chosen.evaluate(at_chosen.initial());
+  }
+  return result;
+}
+
+}  // namespace tsp::tuning

@@ -1,0 +1,162 @@
+#pragma once
+// tsp-tune's method: Q and R by Ceres for each fit window and baseline of a
+// coarse grid (then a refinement around the best), each scored on data it
+// was not tuned on.
+//
+//   TuneOptions o;                          // likelihood, diagonal Q and R
+//   TuneResult r = tune({log}, FilterSettings{}, o);
+//   r.settings;                             // the chosen config
+//   r.table[r.chosen].held_out;             // its held-out objective
+//   r.table[0].held_out;                    // the starting config's, same data
+//
+// Objectives (lower is better):
+// - likelihood: the negative log-likelihood of the innovations per updated
+//   row, 1/2 mean(v' S^-1 v + log det S); no truth needed.
+// - truth-rmse: the filtered position RMSE against the log's truth [m].
+//   The filter's gain depends on Q relative to R only (scaling Q, R and P0
+//   together scales P and S and leaves x unchanged), so against truth R
+//   stays as given and Q is tuned.
+// - prediction: the RMSE of the predictor (eq. 19-21, on the filtered
+//   states) at one horizon against the truth then [m]; Q tuned as above.
+//
+// While tuning, the rotation fit uses measurements and the gate is off
+// (METHOD.md item 4): the decisions of the run then do not depend on Q and
+// R, and the objective is smooth in them. The chosen settings say so.
+//
+// Held-out score: with several logs, leave one log out; with one, k-fold
+// over time blocks (the log cut into k pieces, each filtered on its own).
+
+#include <array>
+#include <cstddef>
+#include <functional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "core/measurement.hpp"
+#include "filter/settings.hpp"
+#include "tuning/noise_parameters.hpp"
+#include "tuning/replay.hpp"
+
+namespace tsp::tuning {
+
+enum class Objective : unsigned char { Likelihood, TruthRmse, Prediction };
+const char* to_string(Objective o);
+/// "likelihood", "truth-rmse" or "prediction"; throws ConfigError naming --objective.
+Objective parse_objective(const std::string& name);
+
+/// The solver did not reach a usable optimum; what() says why.
+class SolverError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// The objective over a set of logs for one fit window and baseline, as a
+/// Ceres GradientProblem with automatic differentiation through the EKF.
+class TuningProblem {
+ public:
+  /// `settings` gives the fit (resolved per log) and the slots that are not
+  /// tuned; `horizon` [s] is the prediction objective's. Throws ConfigError
+  /// for settings that do not fit a log, SolverError when the filter fails
+  /// at the starting noise.
+  TuningProblem(const std::vector<const PositionLog*>& logs, const FilterSettings& settings,
+                Objective objective, const NoiseParameters& parameters, double horizon = 1.0);
+
+  const NoiseParameters& parameters() const { return parameters_; }
+  /// The free parameters of the settings given (the solver's start).
+  std::vector<double> initial() const;
+  /// The objective at `theta`; with `gradient`, its derivative by
+  /// ceres::AutoDiffFirstOrderFunction. NaN where the filter fails.
+  double evaluate(const std::vector<double>& theta, std::vector<double>* gradient = nullptr) const;
+  /// The objective of the given logs' subset `which` (indices) at `theta`.
+  double evaluate_on(const std::vector<std::size_t>& which, const std::vector<double>& theta) const;
+
+  struct Solution {
+    std::vector<double> theta;
+    double cost = 0;
+    int iterations = 0;
+  };
+  /// Minimises from `start`; throws SolverError when Ceres fails or the
+  /// optimum is degenerate (R going to zero: a noiseless log).
+  /// `threads` replay that many logs at a time.
+  Solution solve(std::vector<double> start, int max_iterations = 200, int threads = 1) const;
+  /// The same on the subset `which` of the logs.
+  Solution solve_on(const std::vector<std::size_t>& which, std::vector<double> start,
+                    int max_iterations = 200, int threads = 1) const;
+
+  /// The settings with the noise of `theta`.
+  FilterSettings settings_for(const std::vector<double>& theta) const;
+  std::size_t size() const { return logs_.size(); }
+  /// Terms of the objective in log i (updated rows, or rows with an
+  /// estimate and truth); they do not depend on Q and R.
+  std::size_t terms(std::size_t i) const;
+
+  // The pieces a Ceres functor needs (see tuner.cpp).
+  struct Data {
+    std::vector<const PositionLog*> logs;
+    std::vector<MotionTrace> traces;
+    Objective objective = Objective::Likelihood;
+    NoiseParameters parameters;
+    std::array<double, kSlots> fixed{};
+    Mat2 P0 = Mat2::Zero();
+    std::vector<PredictionTarget> targets;  ///< per log, for Objective::Prediction
+    std::vector<std::size_t> terms;         ///< per log
+  };
+
+ private:
+  std::vector<const PositionLog*> logs_;
+  FilterSettings settings_;
+  NoiseParameters parameters_;
+  Data data_;
+};
+
+/// One row of the tuning table.
+struct Candidate {
+  std::string stage;  ///< "start", "grid" or "refine"
+  SampleSpan window, baseline;
+  int window_samples = 0;  ///< on the first log
+  int baseline_samples = 0;
+  FilterSettings settings;  ///< Q and R tuned on all the data
+  double train = 0;         ///< objective on all the data, tuned on all of it
+  double held_out = 0;      ///< pooled objective on each fold, tuned without it
+  int iterations = 0;       ///< Ceres iterations, all solves of this row
+  double seconds = 0;       ///< wall time of this row
+};
+
+struct TuneOptions {
+  Objective objective = Objective::Likelihood;
+  double horizon = 1.0;                           ///< [s] of Objective::Prediction
+  std::vector<double> baselines{0.25, 0.5, 1.0};  ///< coarse grid [s]
+  std::vector<double> windows{1.5, 2.0, 3.0};     ///< coarse grid [s]
+  bool refine = true;                             ///< then midpoints around the best of the grid
+  int folds = 2;                 ///< time blocks for the held-out score of one log (>= 2)
+  bool full_covariance = false;  ///< full 2x2 Q and R (Cholesky), not diagonal
+  int max_iterations = 200;      ///< per Ceres solve
+  int threads = 2;               ///< folds (and the logs of one solve) run in parallel
+  /// Called after each candidate (the row just added to the table).
+  std::function<void(const Candidate&)> progress;
+  /// Empty when valid, else what is wrong, naming the option.
+  std::string problem() const;
+};
+
+struct TuneResult {
+  std::vector<Candidate> table;  ///< table[0]: the starting config, untuned
+  std::size_t chosen = 0;        ///< the best held-out row
+  FilterSettings settings;       ///< the chosen config: fit-source measurements, the start's gate
+  std::string held_out_scheme;   ///< in words, e.g. "2-fold time blocks of one log"
+  std::size_t skipped = 0;       ///< candidates too long for the data
+  /// Filtered RMSE against truth on all the data, start and chosen; NaN
+  /// without truth in every log.
+  double start_truth_rmse = 0, chosen_truth_rmse = 0;
+};
+
+/// The whole tune. Throws ConfigError (bad options, no truth for a truth
+/// objective), InputError (logs too short for every window) or SolverError.
+TuneResult tune(const std::vector<PositionLog>& logs, const FilterSettings& start,
+                const TuneOptions& options);
+
+/// `log` cut into `k` pieces of about equal rows, in time order; each keeps
+/// its truth and names its piece in `path`.
+std::vector<PositionLog> time_blocks(const PositionLog& log, int k);
+
+}  // namespace tsp::tuning

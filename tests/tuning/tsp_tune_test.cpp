@@ -1,0 +1,213 @@
+// tsp-tune end to end: the built tool on logs made by tsp-simulate, its
+// config read back by tsp-filter, its table and its errors, checked with
+// code of this file's own.
+
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+const std::string kTune = std::string(TSP_BINARY_DIR) + "/apps/tsp-tune/tsp-tune";
+const std::string kFilter = std::string(TSP_BINARY_DIR) + "/apps/tsp-filter/tsp-filter";
+const std::string kSimulate = std::string(TSP_BINARY_DIR) + "/apps/tsp-simulate/tsp-simulate";
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream os;
+  os << in.rdbuf();
+  return os.str();
+}
+
+std::vector<std::string> lines_of(const std::string& text) {
+  std::vector<std::string> lines;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);)
+    lines.push_back(line);
+  return lines;
+}
+
+std::vector<std::string> split(const std::string& line) {
+  std::vector<std::string> cells;
+  std::stringstream in(line);
+  for (std::string cell; std::getline(in, cell, ',');)
+    cells.push_back(cell);
+  return cells;
+}
+
+// key=value lines of a TOML file written by FilterOptions::to_config.
+std::map<std::string, std::string> toml_values(const std::string& text) {
+  std::map<std::string, std::string> kv;
+  for (const std::string& line : lines_of(text)) {
+    if (line.empty() || line[0] == '#') continue;
+    const std::size_t eq = line.find('=');
+    if (eq != std::string::npos) kv[line.substr(0, eq)] = line.substr(eq + 1);
+  }
+  return kv;
+}
+
+struct Result {
+  int code = -1;
+  std::string out, err;
+};
+
+class TspTune : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("tsp_tune_test_" + std::to_string(::getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  Result run(const std::string& args) const {
+    const fs::path out = dir_ / "stdout.txt", err = dir_ / "stderr.txt";
+    const std::string cmd = "cd '" + dir_.string() + "' && " + args + " >'" + out.string() +
+                            "' 2>'" + err.string() + "'";
+    const int status = std::system(cmd.c_str());
+    Result r;
+    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    r.out = slurp(out);
+    r.err = slurp(err);
+    fs::remove(out);
+    fs::remove(err);
+    return r;
+  }
+  void simulate(const std::string& name, const std::string& args) const {
+    const Result r = run(kSimulate + " " + args + " -o " + name);
+    ASSERT_EQ(r.code, 0) << r.err;
+  }
+  std::vector<std::string> files() const {
+    std::vector<std::string> names;
+    for (const auto& e : fs::directory_iterator(dir_))
+      names.push_back(e.path().filename());
+    std::sort(names.begin(), names.end());
+    return names;
+  }
+  fs::path dir_;
+};
+
+TEST_F(TspTune, WritesAConfigThatTspFilterReadsAndATable) {
+  simulate("eight.csv", "--shape gerono --duration 60 --sigma 0.5 --seed 4");
+  const Result r = run(kTune + " eight.csv -o tuned.toml --table table.csv --sigma 1");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("tsp-tune: grid"), std::string::npos) << "progress on stderr";
+  EXPECT_NE(r.out.find("held-out objective: starting config"), std::string::npos) << r.out;
+
+  const std::string config = slurp(dir_ / "tuned.toml");
+  EXPECT_EQ(config.rfind("# tsp-tune settings, tuned on eight.csv (1200 rows)", 0), 0u) << config;
+  EXPECT_NE(config.find("# objective: likelihood"), std::string::npos);
+  EXPECT_NE(config.find("held-out score (2-fold time blocks of one log)"), std::string::npos);
+  const auto kv = toml_values(config);
+  // The start said sigma 1 m (R = 1); the data have 0.5 m (R = 0.25). On a
+  // figure of eight the circle model does not match everywhere: 20%.
+  EXPECT_NEAR(std::stod(kv.at("r-ee")), 0.25, 0.05);
+  EXPECT_NEAR(std::stod(kv.at("r-nn")), 0.25, 0.05);
+  EXPECT_EQ(kv.at("fit-source"), "\"measurements\"");
+
+  // The table: a start row and the candidates, one chosen, its values in the config.
+  const std::vector<std::string> table = lines_of(slurp(dir_ / "table.csv"));
+  ASSERT_GE(table.size(), 3u);
+  EXPECT_EQ(table[0],
+            "stage,window,baseline,window_samples,baseline_samples,q_ee,q_en,q_nn,r_ee,r_en,r_nn,"
+            "train,held_out,iterations,seconds,chosen");
+  EXPECT_EQ(split(table[1])[0], "start");
+  int chosen = 0;
+  double best = INFINITY, chosen_held_out = NAN;
+  for (std::size_t i = 2; i < table.size(); ++i) {
+    const std::vector<std::string> c = split(table[i]);
+    ASSERT_EQ(c.size(), 16u) << table[i];
+    best = std::min(best, std::stod(c[12]));
+    if (c[15] == "1") {
+      ++chosen;
+      chosen_held_out = std::stod(c[12]);
+      EXPECT_EQ("\"" + c[1] + "\"", kv.at("fit-window"));
+      EXPECT_NEAR(std::stod(c[8]), std::stod(kv.at("r-ee")), 1e-6);
+    }
+  }
+  EXPECT_EQ(chosen, 1);
+  EXPECT_EQ(chosen_held_out, best);
+  EXPECT_LT(chosen_held_out, std::stod(split(table[1])[12])) << "better than the start";
+
+  const Result f = run(kFilter + " eight.csv -o out --config tuned.toml -q");
+  EXPECT_EQ(f.code, 0) << f.err;
+  EXPECT_TRUE(fs::exists(dir_ / "out" / "track.csv"));
+}
+
+TEST_F(TspTune, TunesSeveralLogsAgainstTruthQuietly) {
+  simulate("a.csv", "--shape gerono --duration 30 --seed 1");
+  simulate("b.csv", "--shape circle --duration 30 --seed 2");
+  const Result r =
+      run(kTune + " a.csv b.csv -o sub/tuned.toml --objective truth-rmse -q --no-refine");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.out, "");
+  EXPECT_EQ(r.err, "");
+  const std::string config = slurp(dir_ / "sub" / "tuned.toml");
+  EXPECT_NE(config.find("leave-one-log-out over 2 logs"), std::string::npos) << config;
+  EXPECT_NE(config.find("# objective: truth-rmse"), std::string::npos);
+  EXPECT_EQ(run(kFilter + " b.csv -o out --config sub/tuned.toml -q").code, 0);
+
+  const Result p =
+      run(kTune + " a.csv b.csv -o predict.toml --objective prediction --horizon 2 -q --no-refine");
+  ASSERT_EQ(p.code, 0) << p.err;
+  EXPECT_NE(slurp(dir_ / "predict.toml")
+                .find("# objective: prediction (RMSE of the predicted "
+                      "position 2 s ahead"),
+            std::string::npos);
+  EXPECT_EQ(run(kFilter + " a.csv -o out2 --config predict.toml -q").code, 0);
+}
+
+TEST_F(TspTune, ErrorsSayWhatAndWriteNothing) {
+  simulate("eight.csv", "--shape gerono --duration 30");
+  simulate("short.csv", "--shape gerono --duration 4");
+  {
+    std::ofstream no_truth(dir_ / "no_truth.csv");
+    no_truth << "t,pe,pn\n";
+    for (int k = 0; k < 600; ++k)
+      no_truth << k * 0.05 << "," << k * 0.2 << ",0\n";
+  }
+  const std::vector<std::string> before = files();
+  struct Case {
+    std::string args;
+    int code;
+    std::string says;
+  };
+  const std::vector<Case> cases = {
+      {"short.csv -o t.toml --table t.csv", 1, "too short for fit-window"},
+      {"no_truth.csv -o t.toml --objective truth-rmse", 2, "needs truth columns"},
+      {"no_truth.csv -o t.toml --table t.csv", 1, "solver failed: the likelihood has no maximum"},
+      {"eight.csv -o t.toml --folds 1", 2, "--folds must be >= 2"},
+      {"eight.csv -o t.toml --objective best", 2, "--objective"},
+      {"no_truth.csv -o t.toml --objective prediction", 2, "needs truth columns"},
+      {"eight.csv -o t.toml --objective prediction --horizon 0", 2, "--horizon"},
+      {"eight.csv -o eight.csv", 1, "replace the input"},
+      {"eight.csv -o t.toml --table t.toml", 1, "given for two outputs"},
+      {"missing.csv -o t.toml", 1, "missing.csv"},
+      {"missing.csv -o new/t.toml --table other/t.csv", 1, "missing.csv"},  // folders removed
+      {"eight.csv -o new/t.toml --q-ee -1", 2, "q_ee"},
+  };
+  for (const Case& c : cases) {
+    const Result r = run(kTune + " " + c.args + " -q");
+    EXPECT_EQ(r.code, c.code) << c.args << "\n" << r.err;
+    EXPECT_EQ(r.err.rfind("tsp-tune: error: ", 0), 0u) << c.args << "\n" << r.err;
+    EXPECT_NE(r.err.find(c.says), std::string::npos) << c.args << "\n" << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << c.args << "\n" << r.err;
+    EXPECT_EQ(files(), before) << c.args;
+  }
+}
+
+}  // namespace

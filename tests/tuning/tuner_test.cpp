@@ -1,0 +1,364 @@
+// The tuner against independent computations: finite differences of its
+// objective, the noise a simulation used, a brute-force grid scored by
+// tsp-filter's own pipeline, and the likelihood on logs it never saw.
+
+#include "tuning/tuner.hpp"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/LU>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <random>
+
+#include "../filter/test_logs.hpp"
+#include "core/error.hpp"
+#include "pipeline/filter_run.hpp"
+
+namespace tsp::tuning {
+namespace {
+
+using testing::simulated_log;
+
+sim::Scenario eight(double duration = 60, std::uint64_t seed = 1) {
+  sim::Scenario sc;  // gerono, 20 m, 4.5 m/s, 20 Hz, sigma 0.5 m
+  sc.duration = duration;
+  sc.seed = seed;
+  return sc;
+}
+
+// A straight line at constant velocity, noise sigma_e, sigma_n per axis.
+PositionLog straight_line(double sigma_e, double sigma_n, double rate, double duration) {
+  std::mt19937_64 rng(11);
+  std::normal_distribution<double> gauss(0.0, 1.0);
+  PositionLog log;
+  log.path = "line";
+  const Vec2 p0(-30, 12), v(3.0, -1.5);
+  for (int k = 0; k < static_cast<int>(duration * rate); ++k) {
+    Measurement m;
+    m.t = k / rate;
+    const Vec2 truth = p0 + v * m.t;
+    m.z = truth + Vec2(sigma_e * gauss(rng), sigma_n * gauss(rng));
+    log.rows.push_back(m);
+    log.truth.push_back(truth);
+    log.line.push_back(log.rows.size());
+  }
+  return log;
+}
+
+// 1/2 mean(nis + log det S) over updated rows, from the Tracker's own output.
+double nll_from_tracker(const PositionLog& log, const FilterSettings& s) {
+  Tracker<double> tracker(resolve(s, log), NoiseModel<double>::from(s));
+  double sum = 0;
+  std::size_t n = 0;
+  for (const Measurement& m : log.rows) {
+    const TrackPoint<double>& p = tracker.step(m);
+    if (p.status != TrackStatus::Updated) continue;
+    sum += 0.5 * (p.nis + std::log(p.S.determinant()));
+    ++n;
+  }
+  return sum / static_cast<double>(n);
+}
+
+void expect_gradient_matches_central_differences(const TuningProblem& problem,
+                                                 std::vector<double> theta) {
+  std::vector<double> gradient;
+  const double f = problem.evaluate(theta, &gradient);
+  ASSERT_TRUE(std::isfinite(f));
+  ASSERT_EQ(gradient.size(), theta.size());
+  EXPECT_NEAR(problem.evaluate(theta), f, 1e-12 * std::abs(f));
+  const double h = 1e-5;
+  for (std::size_t i = 0; i < theta.size(); ++i) {
+    std::vector<double> up = theta, down = theta;
+    up[i] += h;
+    down[i] -= h;
+    const double fd = (problem.evaluate(up) - problem.evaluate(down)) / (2 * h);
+    EXPECT_NE(gradient[i], 0.0) << "parameter " << i;
+    EXPECT_NEAR(gradient[i], fd, 1e-5 * std::abs(fd) + 1e-8) << "parameter " << i;
+  }
+}
+
+TEST(TuningProblem, LikelihoodGradientMatchesCentralDifferences) {
+  const PositionLog log = simulated_log(eight(20));
+  const TuningProblem diagonal({&log}, FilterSettings{}, Objective::Likelihood,
+                               NoiseParameters::for_matrices(true, true, false));
+  expect_gradient_matches_central_differences(diagonal, {-0.3, 0.2, -0.9, -0.5});
+  const TuningProblem full({&log}, FilterSettings{}, Objective::Likelihood,
+                           NoiseParameters::for_matrices(true, true, true));
+  expect_gradient_matches_central_differences(full, {-0.3, 0.2, 0.1, -0.9, -0.5, -0.05});
+}
+
+TEST(TuningProblem, TruthRmseGradientMatchesCentralDifferences) {
+  const PositionLog log = simulated_log(eight(20));
+  const TuningProblem problem({&log}, FilterSettings{}, Objective::TruthRmse,
+                              NoiseParameters::for_matrices(true, false, false));
+  expect_gradient_matches_central_differences(problem, {-0.4, 0.3});
+}
+
+TEST(TuningProblem, PredictionGradientMatchesCentralDifferences) {
+  const PositionLog log = simulated_log(eight(20));
+  const TuningProblem problem({&log}, FilterSettings{}, Objective::Prediction,
+                              NoiseParameters::for_matrices(true, false, false), 1.0);
+  expect_gradient_matches_central_differences(problem, {-0.4, 0.3});
+}
+
+// The truth objectives are tsp-filter's own figures (summary.json), from its pipeline.
+TEST(TuningProblem, TruthObjectivesAreTheFiltersErrorsAgainstTruth) {
+  sim::Scenario sc = eight(30);
+  sc.dropout = 0.05;
+  sc.jitter = 0.005;
+  const PositionLog log = simulated_log(sc);
+  FilterSettings s;
+  s.Q = Mat2{{0.5, 0}, {0, 0.8}};
+  s.horizons = {1.5};
+  const TruthErrors e = run_filter(log, s).truth;
+  const NoiseParameters q_only = NoiseParameters::for_matrices(true, false, false);
+  const TuningProblem rmse({&log}, s, Objective::TruthRmse, q_only);
+  EXPECT_NEAR(rmse.evaluate(rmse.initial()), e.filtered_rmse, 1e-9);
+  const TuningProblem prediction({&log}, s, Objective::Prediction, q_only, 1.5);
+  EXPECT_NEAR(prediction.evaluate(prediction.initial()), e.prediction_rmse[0], 1e-9);
+  EXPECT_EQ(prediction.terms(0), e.prediction_count[0]);
+}
+
+TEST(TuningProblem, ObjectiveAtTheStartIsTheTrackersLikelihood) {
+  const PositionLog log = simulated_log(eight(20));
+  FilterSettings s;
+  s.Q = Mat2{{0.5, 0}, {0, 0.8}};
+  s.P0 = Mat2{{4.0, 0}, {0, 4.0}};  // a restart's covariance, not R: kept while tuning
+  const TuningProblem problem({&log}, s, Objective::Likelihood,
+                              NoiseParameters::for_matrices(true, true, false));
+  EXPECT_NEAR(problem.evaluate(problem.initial()), nll_from_tracker(log, s), 1e-10);
+}
+
+// Maximum likelihood where the model matches the data: R within 10%.
+TEST(TuningProblem, LikelihoodRecoversROnTheCircle) {
+  sim::Scenario sc;
+  sc.shape = sim::Shape::Circle;  // the paper's case: radius 20 m at 4.5 m/s
+  sc.duration = 60;
+  sc.sigma = 0.5;
+  const PositionLog log = simulated_log(sc);
+  FilterSettings start;
+  start.R = Mat2::Identity() * 1.0;  // four times the truth
+  const TuningProblem problem({&log}, start, Objective::Likelihood,
+                              NoiseParameters::for_matrices(true, true, false));
+  const FilterSettings tuned = problem.settings_for(problem.solve(problem.initial()).theta);
+  const double r = sc.sigma * sc.sigma;
+  EXPECT_NEAR(tuned.R(0, 0), r, 0.1 * r);
+  EXPECT_NEAR(tuned.R(1, 1), r, 0.1 * r);
+}
+
+TEST(TuningProblem, LikelihoodRecoversDifferentRPerAxisOnAStraightLine) {
+  const double se = 0.3, sn = 0.6;
+  const PositionLog log = straight_line(se, sn, 20, 60);
+  const TuningProblem problem({&log}, FilterSettings{}, Objective::Likelihood,
+                              NoiseParameters::for_matrices(true, true, false));
+  const FilterSettings tuned = problem.settings_for(problem.solve(problem.initial()).theta);
+  EXPECT_NEAR(tuned.R(0, 0), se * se, 0.1 * se * se);
+  EXPECT_NEAR(tuned.R(1, 1), sn * sn, 0.1 * sn * sn);
+  EXPECT_EQ(tuned.R(0, 1), 0.0);
+}
+
+TEST(TuningProblem, FullCovarianceRecoversACorrelatedR) {
+  // Noise along a diagonal: R = U diag(0.36, 0.04) U^T, U a 45-degree turn.
+  PositionLog log = straight_line(0.6, 0.2, 20, 60);
+  const double c = std::sqrt(0.5);
+  for (std::size_t i = 0; i < log.rows.size(); ++i) {
+    const Vec2 e = log.rows[i].z - log.truth[i];
+    log.rows[i].z = log.truth[i] + Vec2(c * e.x() - c * e.y(), c * e.x() + c * e.y());
+  }
+  const TuningProblem problem({&log}, FilterSettings{}, Objective::Likelihood,
+                              NoiseParameters::for_matrices(true, true, true));
+  const FilterSettings tuned = problem.settings_for(problem.solve(problem.initial()).theta);
+  EXPECT_NEAR(tuned.R(0, 0), 0.20, 0.02);
+  EXPECT_NEAR(tuned.R(1, 1), 0.20, 0.02);
+  EXPECT_NEAR(tuned.R(0, 1), 0.16, 0.02);
+}
+
+// Against truth: the Ceres optimum against a brute-force grid over the same
+// Q, both scored by tsp-filter's pipeline (run_filter), not by the tuner.
+TEST(TuningProblem, TruthRmseIsWithinTwoPercentOfABruteForceGrid) {
+  const PositionLog log = simulated_log(eight(40));
+  const FilterSettings start;
+  const TuningProblem problem({&log}, start, Objective::TruthRmse,
+                              NoiseParameters::for_matrices(true, false, false));
+  const FilterSettings tuned = problem.settings_for(problem.solve(problem.initial()).theta);
+  const double tuned_rmse = run_filter(log, tuned).truth.filtered_rmse;
+
+  double grid_best = std::numeric_limits<double>::infinity();
+  for (int i = 0; i <= 16; ++i)
+    for (int j = 0; j <= 16; ++j) {
+      FilterSettings s = start;
+      s.Q = Mat2{{std::pow(10.0, -2 + i * 0.1875), 0}, {0, std::pow(10.0, -2 + j * 0.1875)}};
+      grid_best = std::min(grid_best, run_filter(log, s).truth.filtered_rmse);
+    }
+  EXPECT_LE(tuned_rmse, 1.02 * grid_best) << "grid best " << grid_best;
+  EXPECT_LT(tuned_rmse, run_filter(log, start).truth.filtered_rmse);
+}
+
+// ------------------------------------------------------------------ tune
+
+TEST(Tune, ImprovesTheHeldOutLikelihoodOnAFigureOfEight) {
+  const PositionLog log = simulated_log(eight(60));
+  TuneOptions options;
+  const TuneResult r = tune({log}, FilterSettings{}, options);
+  ASSERT_GE(r.table.size(), 2u);
+  EXPECT_EQ(r.table[0].stage, "start");
+  EXPECT_NE(r.chosen, 0u);
+  EXPECT_LT(r.table[r.chosen].held_out, r.table[0].held_out);
+  for (const Candidate& c : r.table) {
+    if (c.stage != "start") {
+      EXPECT_GE(c.held_out, r.table[r.chosen].held_out);
+    }
+  }
+  EXPECT_EQ(r.settings.fit_source, FitSource::Measurements);
+
+  // The refinement: midpoints to the grid neighbours of the best grid row
+  // (past an end, 0.75x or 1.5x), one axis at a time, where the window holds
+  // 2 baselines + 2 samples at 20 Hz.
+  std::size_t best_grid = 0;
+  for (std::size_t i = 1; i < r.table.size(); ++i)
+    if (r.table[i].stage == "grid" &&
+        (best_grid == 0 || r.table[i].held_out < r.table[best_grid].held_out))
+      best_grid = i;
+  const auto neighbours = [](const std::vector<double>& grid, double v) {
+    const auto at = std::find(grid.begin(), grid.end(), v) - grid.begin();
+    const double lower = at > 0 ? (grid[at - 1] + v) / 2 : 0.75 * v;
+    const double upper = at + 1 < static_cast<long>(grid.size()) ? (grid[at + 1] + v) / 2 : 1.5 * v;
+    return std::vector<double>{lower, upper};
+  };
+  const double w0 = r.table[best_grid].window.value, b0 = r.table[best_grid].baseline.value;
+  std::vector<std::pair<double, double>> expected, refined;
+  const auto valid = [](double w, double b) {
+    return std::lround(w * 20) >= 2 * std::lround(b * 20) + 2;
+  };
+  for (double w : neighbours(options.windows, w0))
+    if (valid(w, b0)) expected.emplace_back(w, b0);
+  for (double b : neighbours(options.baselines, b0))
+    if (valid(w0, b)) expected.emplace_back(w0, b);
+  for (const Candidate& c : r.table)
+    if (c.stage == "refine") refined.emplace_back(c.window.value, c.baseline.value);
+  EXPECT_EQ(refined, expected);
+
+  // On a log it never saw (another seed), scored by the Tracker's own output.
+  const PositionLog unseen = simulated_log(eight(60, 2));
+  EXPECT_LT(nll_from_tracker(unseen, r.settings), nll_from_tracker(unseen, FilterSettings{}));
+  EXPECT_LT(run_filter(unseen, r.settings).truth.filtered_rmse,
+            run_filter(unseen, FilterSettings{}).truth.filtered_rmse);
+}
+
+TEST(Tune, LeavesOneLogOutWithSeveralLogs) {
+  const std::vector<PositionLog> logs{simulated_log(eight(30, 1)), simulated_log(eight(30, 2)),
+                                      simulated_log(eight(30, 3))};
+  TuneOptions options;
+  options.refine = false;
+  options.objective = Objective::TruthRmse;
+  const TuneResult r = tune(logs, FilterSettings{}, options);
+  EXPECT_EQ(r.held_out_scheme, "leave-one-log-out over 3 logs");
+  EXPECT_LT(r.table[r.chosen].held_out, r.table[0].held_out);
+  EXPECT_LE(r.chosen_truth_rmse, r.start_truth_rmse);
+  EXPECT_EQ(r.settings.R, FilterSettings{}.R) << "against truth R stays as given";
+}
+
+TEST(Tune, ImprovesTheHeldOutPredictionError) {
+  TuneOptions options;
+  options.objective = Objective::Prediction;
+  options.horizon = 1.0;
+  const TuneResult r = tune({simulated_log(eight(60))}, FilterSettings{}, options);
+  EXPECT_LT(r.table[r.chosen].held_out, r.table[0].held_out);
+  EXPECT_EQ(r.settings.R, FilterSettings{}.R);
+}
+
+TEST(Tune, KeepsTheGateItWasGiven) {
+  FilterSettings start;
+  start.gate = 13.8;
+  start.fit_source = FitSource::Filtered;
+  TuneOptions options;
+  options.refine = false;
+  options.baselines = {0.5};
+  options.windows = {2};
+  const TuneResult r = tune({simulated_log(eight(30))}, start, options);
+  EXPECT_EQ(r.settings.gate, 13.8);
+  EXPECT_EQ(r.settings.fit_source, FitSource::Measurements);
+}
+
+TEST(Tune, RefusesALogTooShortForTheWindows) {
+  TuneOptions options;
+  options.windows = {3};
+  // 8 s at 20 Hz, two blocks of 80 rows: fewer than 3 windows of 60 each.
+  EXPECT_THROW(tune({simulated_log(eight(8))}, FilterSettings{}, options), InputError);
+  options.windows = {1};
+  options.baselines = {0.25};
+  EXPECT_NO_THROW(tune({simulated_log(eight(8))}, FilterSettings{}, options));
+}
+
+TEST(Tune, RefusesAGridWithNoWindowOfTwoBaselines) {
+  TuneOptions options;
+  options.windows = {1.5};
+  options.baselines = {1.0};  // 30 < 2 x 20 + 2 samples at 20 Hz
+  EXPECT_THROW(tune({simulated_log(eight(30))}, FilterSettings{}, options), ConfigError);
+}
+
+TEST(Tune, LeavesRAloneWhenEveryRowHasItsOwnNoise) {
+  PositionLog log = simulated_log(eight(30));
+  for (Measurement& m : log.rows) {
+    m.has_noise = true;
+    m.R = Mat2::Identity() * 0.25;
+  }
+  log.has_noise = true;
+  FilterSettings start;
+  start.R = Mat2::Identity() * 7;  // used by no row
+  TuneOptions options;
+  options.refine = false;
+  const TuneResult r = tune({log}, start, options);
+  EXPECT_EQ(r.settings.R, start.R);
+  EXPECT_NE(r.settings.Q, start.Q);
+}
+
+TEST(Tune, RefusesTruthRmseWithoutTruth) {
+  PositionLog log = simulated_log(eight(20));
+  log.truth.clear();
+  TuneOptions options;
+  options.objective = Objective::TruthRmse;
+  EXPECT_THROW(tune({log}, FilterSettings{}, options), ConfigError);
+}
+
+TEST(Tune, SaysSoWhenTheLikelihoodHasNoMaximum) {
+  // Noiseless measurements: the likelihood grows without bound as R -> 0.
+  PositionLog log = straight_line(0, 0, 20, 30);
+  EXPECT_THROW(tune({log}, FilterSettings{}, TuneOptions{}), SolverError);
+}
+
+TEST(Tune, RefusesBadOptions) {
+  const PositionLog log = simulated_log(eight(20));
+  TuneOptions options;
+  options.folds = 1;
+  EXPECT_THROW(tune({log}, FilterSettings{}, options), ConfigError);
+  options = TuneOptions{};
+  options.windows = {};
+  EXPECT_THROW(tune({log}, FilterSettings{}, options), ConfigError);
+  options = TuneOptions{};
+  options.baselines = {-0.5};
+  EXPECT_THROW(tune({log}, FilterSettings{}, options), ConfigError);
+  EXPECT_THROW(tune({}, FilterSettings{}, TuneOptions{}), ConfigError);
+}
+
+TEST(TimeBlocks, CutsALogIntoConsecutivePiecesWithTheirTruth) {
+  const PositionLog log = simulated_log(eight(10));  // 200 rows
+  const std::vector<PositionLog> blocks = time_blocks(log, 3);
+  ASSERT_EQ(blocks.size(), 3u);
+  std::size_t row = 0;
+  for (const PositionLog& b : blocks) {
+    ASSERT_EQ(b.truth.size(), b.rows.size());
+    for (std::size_t i = 0; i < b.rows.size(); ++i, ++row) {
+      EXPECT_EQ(b.rows[i].t, log.rows[row].t);
+      EXPECT_EQ(b.truth[i], log.truth[row]);
+    }
+  }
+  EXPECT_EQ(row, log.rows.size());
+  EXPECT_EQ(blocks[1].path, "simulated (block 2 of 3)");
+}
+
+}  // namespace
+}  // namespace tsp::tuning
