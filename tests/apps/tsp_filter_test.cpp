@@ -24,6 +24,8 @@
 #include <string_view>
 #include <vector>
 
+#include "../support/tool_runner.hpp"
+
 namespace fs = std::filesystem;
 using nlohmann::json;
 
@@ -39,17 +41,8 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 // ------------------------------------------------------------------ files
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream os;
-  os << in.rdbuf();
-  return os.str();
-}
-
-void spit(const fs::path& p, const std::string& text) {
-  std::ofstream out(p, std::ios::binary);
-  out << text;
-}
+using tsp::testing::slurp;
+using tsp::testing::spit;
 
 std::set<std::string> names_in(const fs::path& dir) {
   std::set<std::string> names;
@@ -180,53 +173,14 @@ bool contains(const std::string& text, const std::string& piece) {
 
 // ------------------------------------------------------------------ running
 
-std::string shell_quote(const std::string& s) {
-  std::string q = "'";
-  for (char c : s)
-    q += (c == '\'') ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
-
-struct Result {
-  int code = -1;
-  std::string out, err;
-};
-
-std::ostream& operator<<(std::ostream& os, const Result& r) {
-  return os << "exit " << r.code << "\n--- stdout\n" << r.out << "--- stderr\n" << r.err;
-}
+using Result = tsp::testing::ToolResult;
 
 // Every test works in a folder of its own, removed afterwards; the tools run
 // with it as their working folder, so messages name short relative paths.
 class FilterTool : public ::testing::Test {
  protected:
-  void SetUp() override {
-    static std::atomic<unsigned> counter{0};
-    std::random_device rd;
-    root_ = fs::temp_directory_path() / ("tsp-apps-test-" + std::to_string(::getpid()) + "-" +
-                                         std::to_string(counter++) + "-" + std::to_string(rd()));
-    work_ = root_ / "work";
-    fs::create_directories(work_);
-  }
-  void TearDown() override {
-    std::error_code ec;
-    fs::remove_all(root_, ec);
-  }
-
   Result run_tool(const std::string& tool, const std::vector<std::string>& args) const {
-    // Appends, not `"literal" + std::string`: g++ 12 warns falsely (-Wrestrict) on those.
-    std::string cmd = "cd ";
-    cmd.append(shell_quote(work_.string())).append(" && ").append(shell_quote(tool));
-    for (const auto& a : args)
-      cmd.append(" ").append(shell_quote(a));
-    cmd.append(" </dev/null >").append(shell_quote((root_ / "stdout").string()));
-    cmd.append(" 2>").append(shell_quote((root_ / "stderr").string()));
-    const int status = std::system(cmd.c_str());
-    Result r;
-    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    r.out = slurp(root_ / "stdout");
-    r.err = slurp(root_ / "stderr");
-    return r;
+    return scratch_.run(tool, args);
   }
   Result run(const std::vector<std::string>& args) const { return run_tool(kFilter, args); }
 
@@ -246,7 +200,9 @@ class FilterTool : public ::testing::Test {
     return work_ / name;
   }
 
-  fs::path root_, work_;
+  tsp::testing::Scratch scratch_{"tsp-apps-test"};
+  const fs::path& root_ = scratch_.root();
+  const fs::path& work_ = scratch_.work();
 };
 
 // The one line a failed run prints: the prefix, then `begins`, then a newline.

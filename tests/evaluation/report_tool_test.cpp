@@ -24,6 +24,8 @@
 #include <string>
 #include <vector>
 
+#include "../support/tool_runner.hpp"
+
 namespace fs = std::filesystem;
 
 namespace {
@@ -34,16 +36,8 @@ const std::string kFilter = kBin + "/apps/tsp-filter/tsp-filter";
 const std::string kSimulate = kBin + "/apps/tsp-simulate/tsp-simulate";
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream os;
-  os << in.rdbuf();
-  return os.str();
-}
-
-void spit(const fs::path& p, const std::string& text) {
-  std::ofstream(p, std::ios::binary) << text;
-}
+using tsp::testing::slurp;
+using tsp::testing::spit;
 
 // ------------------------------------------------------------------ CSV
 
@@ -164,47 +158,12 @@ Png decode_png(const std::string& s) {
 
 // ------------------------------------------------------------------ running
 
-std::string quote(const std::string& s) {
-  std::string q = "'";
-  for (char c : s)
-    q += (c == '\'') ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
-
-struct Result {
-  int code = -1;
-  std::string out, err;
-};
-
-std::ostream& operator<<(std::ostream& os, const Result& r) {
-  return os << "exit " << r.code << "\n--- stdout\n" << r.out << "--- stderr\n" << r.err;
-}
+using Result = tsp::testing::ToolResult;
 
 class ReportTool : public ::testing::Test {
  protected:
-  void SetUp() override {
-    static std::atomic<unsigned> counter{0};
-    root_ = fs::temp_directory_path() /
-            ("tsp-report-test-" + std::to_string(::getpid()) + "-" + std::to_string(counter++) +
-             "-" + std::to_string(std::random_device{}()));
-    work_ = root_ / "work";
-    fs::create_directories(work_);
-  }
-  void TearDown() override {
-    std::error_code ec;
-    fs::remove_all(root_, ec);
-  }
-
   Result run(const std::string& tool, const std::vector<std::string>& args) const {
-    std::string cmd = "cd ";
-    cmd.append(quote(work_.string())).append(" && ").append(quote(tool));
-    for (const auto& a : args)
-      cmd.append(" ").append(quote(a));
-    cmd.append(" </dev/null >").append(quote((root_ / "stdout").string()));
-    cmd.append(" 2>").append(quote((root_ / "stderr").string()));
-    const int status = std::system(cmd.c_str());
-    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(root_ / "stdout"),
-            slurp(root_ / "stderr")};
+    return scratch_.run(tool, args);
   }
 
   // A simulated log and a tsp-filter run on it; returns the run folder's name.
@@ -228,7 +187,9 @@ class ReportTool : public ::testing::Test {
     EXPECT_FALSE(fs::exists(work_ / out)) << "output left behind";
   }
 
-  fs::path root_, work_;
+  tsp::testing::Scratch scratch_{"tsp-report-test"};
+  const fs::path& root_ = scratch_.root();
+  const fs::path& work_ = scratch_.work();
 };
 
 const std::vector<std::string> kEight = {"--shape",  "gerono",  "--rate", "20",        "--duration",

@@ -16,6 +16,8 @@
 #include <string>
 #include <vector>
 
+#include "../support/tool_runner.hpp"
+
 namespace fs = std::filesystem;
 
 namespace {
@@ -24,12 +26,7 @@ const std::string kTune = std::string(TSP_BINARY_DIR) + "/apps/tsp-tune/tsp-tune
 const std::string kFilter = std::string(TSP_BINARY_DIR) + "/apps/tsp-filter/tsp-filter";
 const std::string kSimulate = std::string(TSP_BINARY_DIR) + "/apps/tsp-simulate/tsp-simulate";
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream os;
-  os << in.rdbuf();
-  return os.str();
-}
+using tsp::testing::slurp;
 
 std::vector<std::string> lines_of(const std::string& text) {
   std::vector<std::string> lines;
@@ -58,35 +55,12 @@ std::map<std::string, std::string> toml_values(const std::string& text) {
   return kv;
 }
 
-struct Result {
-  int code = -1;
-  std::string out, err;
-};
+using Result = tsp::testing::ToolResult;
 
 class TspTune : public ::testing::Test {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("tsp_tune_test_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  Result run(const std::string& args) const {
-    const fs::path out = dir_ / "stdout.txt", err = dir_ / "stderr.txt";
-    const std::string cmd = "cd '" + dir_.string() + "' && " + args + " >'" + out.string() +
-                            "' 2>'" + err.string() + "'";
-    const int status = std::system(cmd.c_str());
-    Result r;
-    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    r.out = slurp(out);
-    r.err = slurp(err);
-    fs::remove(out);
-    fs::remove(err);
-    return r;
-  }
+  // A shell command line, run in the test's own folder.
+  Result run(const std::string& command) const { return scratch_.shell(command); }
   void simulate(const std::string& name, const std::string& args) const {
     const Result r = run(kSimulate + " " + args + " -o " + name);
     ASSERT_EQ(r.code, 0) << r.err;
@@ -98,7 +72,8 @@ class TspTune : public ::testing::Test {
     std::sort(names.begin(), names.end());
     return names;
   }
-  fs::path dir_;
+  tsp::testing::Scratch scratch_{"tsp-tune-test"};
+  const fs::path& dir_ = scratch_.work();
 };
 
 TEST_F(TspTune, WritesAConfigThatTspFilterReadsAndATable) {
