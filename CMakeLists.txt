@@ -17,9 +17,8 @@ option(TSP_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
-# Found now so that a machine set up by scripts/setup is known to have it;
-# only the vision target (tsp-ingest) will link it.
-find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc videoio)
+# Only the vision target (tsp-ingest, tsp-simulate --video) links OpenCV.
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc videoio calib3d video)
 find_package(Ceres 2.1 REQUIRED)  # tuning (lib/tuning) and the Jet tests
 if(TSP_BUILD_TESTS)
   find_package(GTest REQUIRED)

@@ -1,1 +1,3 @@
-# (filled in as the module lands)
+add_executable(tsp-ingest main.cpp)
+target_link_libraries(tsp-ingest PRIVATE tsp::vision tsp::io CLI11::CLI11
+                                         nlohmann_json::nlohmann_json tsp_warnings)

@@ -13,6 +13,8 @@
 #include "core/error.hpp"
 #include "io/atomic_output.hpp"
 #include "simulate/scenario.hpp"
+#include "vision/camera.hpp"
+#include "vision/render.hpp"
 
 namespace {
 
@@ -50,6 +52,90 @@ std::string one_line(std::string text) {
 int fail(const std::string& message, int code) {
   std::cerr << kName << ": error: " << one_line(message) << '\n';
   return code;
+}
+
+// "a,b,c" -> exactly n numbers, or a ConfigError naming the option.
+std::vector<double> numbers(const std::string& option, const std::string& text, std::size_t n) {
+  std::vector<double> v;
+  std::size_t pos = 0;
+  while (pos <= text.size()) {
+    const std::size_t end = std::min(text.find(',', pos), text.size());
+    const std::string cell = text.substr(pos, end - pos);
+    std::size_t used = 0;
+    double x = 0;
+    try {
+      x = std::stod(cell, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used == 0 || used != cell.size() || !std::isfinite(x))
+      throw tsp::ConfigError(option + ": '" + cell + "' is not a number");
+    v.push_back(x);
+    pos = end + 1;
+  }
+  if (v.size() != n)
+    throw tsp::ConfigError(option + ": expected " + std::to_string(n) +
+                           " comma-separated numbers, got '" + text + "'");
+  return v;
+}
+
+// The video of the scenario's true path at up = height, frame k at k/rate,
+// seen by a fixed camera; written beside its calibration (YAML).
+struct VideoOptions {
+  std::string path, calib, size = "640x480", distortion = "-0.05,0.01,0,0,0";
+  std::string pose = "0,-60,0,90,9.5,0";
+  double focal = 600.0, height = 10.0, radius = 0.5;
+};
+
+void write_video(const tsp::sim::Scenario& s, const VideoOptions& o,
+                 const std::vector<std::filesystem::path>& inputs) {
+  namespace fs = std::filesystem;
+  tsp::vision::SphereScene scene;
+  const std::size_t x = o.size.find('x');
+  const std::vector<double> wh = numbers(
+      "video-size",
+      x == std::string::npos ? o.size : o.size.substr(0, x) + "," + o.size.substr(x + 1), 2);
+  if (wh[0] < 16 || wh[1] < 16 || wh[0] > 8192 || wh[1] > 8192 || wh[0] != std::floor(wh[0]) ||
+      wh[1] != std::floor(wh[1]))
+    throw tsp::ConfigError("video-size: expected WxH, 16..8192 pixels each");
+  if (!(o.focal > 0)) throw tsp::ConfigError("focal: must be positive");
+  if (!(o.radius > 0)) throw tsp::ConfigError("target-radius: must be positive");
+  scene.camera.size = {int(wh[0]), int(wh[1])};
+  scene.camera.K = cv::Matx33d(o.focal, 0, (wh[0] - 1) / 2, 0, o.focal, (wh[1] - 1) / 2, 0, 0, 1);
+  scene.camera.distortion = numbers("distortion", o.distortion, 5);
+  const std::vector<double> p = numbers("camera-pose", o.pose, 6);
+  scene.pose.position = {p[0], p[1], p[2]};
+  scene.pose.yaw_deg = p[3];
+  scene.pose.pitch_deg = p[4];
+  scene.pose.roll_deg = p[5];
+  scene.radius = o.radius;
+
+  const fs::path video = o.path;
+  const fs::path calib =
+      o.calib.empty() ? fs::path(video).replace_extension(".yaml") : fs::path(o.calib);
+  for (const fs::path& in : inputs)
+    if (tsp::same_file(in, video) || tsp::same_file(in, calib))
+      throw tsp::OutputError(video.string() + ": would replace an input");
+  // The writer picks the format from the extension: the temporary keeps it.
+  const fs::path temp =
+      video.parent_path() / ("." + video.stem().string() + ".partial" + video.extension().string());
+  try {
+    tsp::vision::VideoSink sink(temp, s.rate, scene.camera.size);
+    cv::Mat frame;
+    const std::size_t n = tsp::sim::sample_count(s);
+    for (std::size_t k = 0; k < n; ++k) {
+      const tsp::Vec2 q = tsp::sim::path_position(s, s.speed * double(k) / s.rate);
+      tsp::vision::render_sphere(scene, {q.x(), q.y(), o.height}, frame);
+      sink.write(frame);
+    }
+    sink.close();
+    tsp::write_file_atomically(calib, tsp::vision::calibration_yaml(scene.camera), inputs);
+    fs::rename(temp, video);
+  } catch (...) {
+    std::error_code ec;
+    fs::remove(temp, ec);
+    throw;
+  }
 }
 
 std::string seconds(double d) {
@@ -137,6 +223,24 @@ int main(int argc, char** argv) {
         ->group(output);
     app.add_flag("--write-sigma", s.write_sigma, "Write a per-row sigma column [m]")->group(output);
     app.add_flag("-q,--quiet", quiet, "No summary line on stderr")->group(output);
+
+    const std::string video = "Video (a sphere on the true path, seen by a fixed camera)";
+    VideoOptions vo;
+    app.add_option("--video", vo.path,
+                   "Also write this video (.avi/.mkv), frame k at k/rate, and its calibration")
+        ->group(video);
+    app.add_option("--calib-out", vo.calib, "The calibration YAML; default: the video's name .yaml")
+        ->group(video);
+    app.add_option("--video-size", vo.size, "WxH [px]")->group(video);
+    app.add_option("--focal", vo.focal, "Focal length [px]; principal point at the centre")
+        ->group(video);
+    app.add_option("--distortion", vo.distortion, "k1,k2,p1,p2,k3 (OpenCV's model)")->group(video);
+    app.add_option("--camera-pose", vo.pose,
+                   "e,n,u [m], yaw,pitch,roll [deg] (yaw: optical axis counter-clockwise from "
+                   "east; pitch up)")
+        ->group(video);
+    app.add_option("--target-height", vo.height, "The sphere flies at up = this [m]")->group(video);
+    app.add_option("--target-radius", vo.radius, "Sphere radius [m]")->group(video);
     app.set_config("--config", "",
                    "Read settings from a TOML file, one per line by long name: rate = 20, "
                    "shape = \"circle\" (the command line wins)")
@@ -164,6 +268,7 @@ int main(int argc, char** argv) {
     std::vector<std::filesystem::path> inputs;
     if (const CLI::Option* config = app.get_config_ptr(); config && config->count() > 0)
       inputs.emplace_back(config->as<std::string>());
+    if (!vo.path.empty()) write_video(s, vo, inputs);
     tsp::write_file_atomically(out, csv, inputs);
 
     if (!quiet) {
@@ -171,6 +276,7 @@ int main(int argc, char** argv) {
       std::cerr << "wrote " << out << ": " << sum.samples << " samples, " << sum.gaps << " gaps"
                 << (s.omit_missing ? " (omitted)" : "") << ", " << sum.outliers << " outliers, "
                 << seconds(s.duration) << " s\n";
+      if (!vo.path.empty()) std::cerr << "wrote " << vo.path << " and its calibration\n";
     }
     return 0;
   } catch (const tsp::ConfigError& e) {

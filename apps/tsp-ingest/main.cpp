@@ -1,0 +1,359 @@
+// tsp-ingest: a recorded video in, the target's pixel detections (and, with
+// a calibrated fixed camera, its positions on a plane) out.
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "core/error.hpp"
+#include "io/atomic_output.hpp"
+#include "vision/camera.hpp"
+#include "vision/detection.hpp"
+#include "vision/ingest.hpp"
+#include "vision/render.hpp"
+
+namespace {
+
+constexpr const char* kName = "tsp-ingest";
+
+const char* kDescription =
+    "tsp-ingest: the target's detections from a recorded video, and its positions.\n"
+    "\n"
+    "Reads VIDEO (anything OpenCV reads through FFmpeg) frame by frame and finds the\n"
+    "target in each: a bright or dark blob on a uniform background (infrared against\n"
+    "sky; the default), a colour range, or motion against a learnt background. Writes\n"
+    "into OUTDIR: detections.csv (frame,t,u,v,size,score; a frame without a detection\n"
+    "is a gap row with empty u,v) and summary.json. With --calib, --camera-pose and\n"
+    "--plane-height also measurements.csv, a position log for tsp-filter\n"
+    "(t,pe,pn,r_ee,r_en,r_nn; the covariance from --pixel-sigma through the geometry).\n"
+    "\n"
+    "Example: tsp-ingest clip4.avi -o out/clip4 --mask 0,0,640,90\n";
+
+// "a,b,c" -> n numbers; ConfigError naming the option otherwise.
+std::vector<double> numbers(const std::string& option, const std::string& text, std::size_t n) {
+  std::vector<double> v;
+  std::stringstream ss(text);
+  for (std::string cell; std::getline(ss, cell, ',');) {
+    std::size_t used = 0;
+    double x = 0;
+    try {
+      x = std::stod(cell, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    while (used < cell.size() && cell[used] == ' ')
+      ++used;
+    if (used == 0 || used != cell.size() || !std::isfinite(x))
+      throw tsp::ConfigError(option + ": '" + cell + "' is not a number");
+    v.push_back(x);
+  }
+  if (v.size() != n)
+    throw tsp::ConfigError(option + ": expected " + std::to_string(n) +
+                           " comma-separated numbers, got '" + text + "'");
+  return v;
+}
+
+nlohmann::json summary_json(const std::string& video, const std::string& detector,
+                            const tsp::vision::IngestSummary& s, bool projected, bool overlay,
+                            double decode_fps) {
+  using nlohmann::json;
+  json j;
+  j["tool"] = kName;
+  j["input"] = std::filesystem::absolute(video).lexically_normal().string();
+  j["detector"] = detector;
+  j["frames"] = s.frames;
+  j["detections"] = s.detections;
+  j["gaps"] = s.gaps;
+  j["full_frame_searches"] = s.full_searches;
+  j["frame_size"] = {s.width, s.height};
+  j["time"] = {{"source", s.time_source},
+               {"start", s.t_first},
+               {"end", s.t_last},
+               {"covered", s.t_last - s.t_first},
+               {"container_fps", s.container_fps}};
+  j["outputs"] = {"detections.csv", "summary.json", "config.toml"};
+  if (overlay) j["outputs"].push_back("overlay.avi");
+  if (projected) {
+    j["placed"] = s.placed;
+    j["not_placed"] = s.not_placed;
+    j["outputs"].push_back("measurements.csv");
+  }
+  j["elapsed_seconds"] = s.seconds;
+  j["ingest_fps"] = s.seconds > 0 ? double(s.frames) / s.seconds : 0.0;
+  if (decode_fps > 0) {
+    j["decode_fps"] = decode_fps;
+    j["ingest_over_decode"] = j["ingest_fps"].get<double>() / decode_fps;
+  }
+  return j;
+}
+
+// Every setting as TOML, leaving out the unset ones (an empty list or
+// string would not read back).
+std::string config_text(const CLI::App& app, const std::string& video) {
+  std::string text = "# tsp-ingest settings of the run on " + video +
+                     "\n# repeat it with: tsp-ingest VIDEO -o OUTDIR --config config.toml\n";
+  std::istringstream in(app.config_to_str(true, false));
+  for (std::string line; std::getline(in, line);) {
+    auto ends = [&](std::string_view tail) {
+      return line.size() >= tail.size() &&
+             line.compare(line.size() - tail.size(), tail.size(), tail) == 0;
+    };
+    const bool unset = ends("=[]") || ends("=\"[]\"") || ends("=\"\"");
+    if (!unset) text += line + "\n";
+  }
+  return text;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app(kDescription, kName);
+  app.get_formatter()->column_width(36);
+  std::string video, out_dir, detector_name = "blob", polarity = "bright";
+  bool quiet = false, benchmark = false, overlay = false;
+  std::vector<std::string> masks;
+  tsp::vision::DetectorSettings ds;
+  tsp::vision::BlobSettings blob;
+  tsp::vision::MotionSettings motion;
+  std::string hsv_min = "0,100,100", hsv_max = "10,255,255";
+  tsp::vision::FrameTiming timing;
+  std::string calib, camera_pose;
+  double plane_height = std::nan(""), pixel_sigma = 0.5;
+
+  app.option_defaults()->always_capture_default();
+  app.add_option("VIDEO", video, "the video to read")->required()->configurable(false);
+  app.add_option("-o,--output", out_dir, "output folder (created if missing)")
+      ->required()
+      ->configurable(false);
+  app.add_flag("-q,--quiet", quiet, "print nothing but errors; no progress bar")
+      ->configurable(false);
+  app.set_config("--config", "", "read settings from a TOML file (keys: the long option names)");
+  app.allow_config_extras(false);
+
+  const std::string g_det = "Detector";
+  app.add_option("--detector", detector_name,
+                 "blob (bright/dark on a uniform background), "
+                 "color (HSV range) or motion (MOG2)")
+      ->check(CLI::IsMember({"blob", "color", "motion"}))
+      ->group(g_det);
+  app.add_option("--polarity", polarity, "blob: the target is brighter or darker than around it")
+      ->check(CLI::IsMember({"bright", "dark"}))
+      ->group(g_det);
+  app.add_option("--threshold", blob.threshold, "blob: top-hat contrast of a target pixel [grey]")
+      ->group(g_det);
+  app.add_option("--background-radius", blob.background_radius,
+                 "blob: half-size of the background square, above the target's half-size [px]")
+      ->group(g_det);
+  app.add_option("--hsv-min", hsv_min, "color: lower H,S,V (H 0..180; H above hsv-max wraps)")
+      ->group(g_det);
+  app.add_option("--hsv-max", hsv_max, "color: upper H,S,V")->group(g_det);
+  app.add_option("--history", motion.history, "motion: frames of background history")->group(g_det);
+  app.add_option("--var-threshold", motion.var_threshold,
+                 "motion: squared distance of a foreground pixel")
+      ->group(g_det);
+
+  const std::string g_gate = "Gates and morphology";
+  app.add_option("--mask", masks, "x,y,w,h: never detect in this rectangle (overlay); repeatable")
+      ->group(g_gate);
+  app.add_option("--min-area", ds.min_area, "blob area at least [px]")->group(g_gate);
+  app.add_option("--max-area", ds.max_area, "blob area at most [px]")->group(g_gate);
+  app.add_option("--max-extent", ds.max_extent, "longer side of its box at most [px]")
+      ->group(g_gate);
+  app.add_option("--max-aspect", ds.max_aspect, "longer over shorter side at most")->group(g_gate);
+  app.add_option("--min-score", ds.min_score,
+                 "contrast over the surroundings' std at least (rejects textured background)")
+      ->group(g_gate);
+  app.add_option("--noise-floor", ds.noise_floor, "std used for a flat (clipped) background")
+      ->group(g_gate);
+  app.add_option("--close-radius", ds.close_radius, "morphological closing radius [px], 0 off")
+      ->group(g_gate);
+  app.add_option("--open-radius", ds.open_radius, "morphological opening radius [px], 0 off")
+      ->group(g_gate);
+
+  const std::string g_search = "Search";
+  app.add_option("--window", ds.window,
+                 "half-size of the search window about the predicted position [px]; 0: always "
+                 "the whole frame")
+      ->group(g_search);
+  app.add_option("--lost-after", ds.lost_after,
+                 "frames without a detection before the whole frame is searched")
+      ->group(g_search);
+  app.add_option("--max-jump", ds.max_jump,
+                 "farthest from the prediction a detection may be [px]; 0: the window")
+      ->group(g_search);
+
+  const std::string g_time = "Time";
+  app.add_option("--fps", timing.fps, "frame k at start + k/fps; 0: the container's times")
+      ->group(g_time);
+  app.add_option("--start", timing.start, "time of frame 0 with --fps [s]")->group(g_time);
+  std::string timestamps;
+  app.add_option("--timestamps", timestamps,
+                 "per-frame times: one per line, in seconds, frame 0 first (wins over --fps)")
+      ->group(g_time);
+  app.add_option("--time-offset", timing.offset, "added to every frame time (video to log) [s]")
+      ->group(g_time);
+
+  const std::string g_proj = "Projection (all of --calib, --camera-pose, --plane-height)";
+  app.add_option("--calib", calib,
+                 "OpenCV calibration (FileStorage YAML/XML/JSON: camera_matrix, "
+                 "distortion_coefficients, image_width, image_height)")
+      ->group(g_proj);
+  app.add_option("--camera-pose", camera_pose,
+                 "fixed camera: e,n,u [m] and yaw,pitch,roll [deg] (yaw: optical axis "
+                 "counter-clockwise from east; pitch up)")
+      ->group(g_proj);
+  app.add_option("--plane-height", plane_height, "the target flies at up = this [m]")
+      ->capture_default_str()
+      ->default_str("")
+      ->group(g_proj);
+  app.add_option("--pixel-sigma", pixel_sigma, "detection noise per axis [px]")->group(g_proj);
+  app.add_flag("--overlay", overlay,
+               "also write overlay.avi: every frame with its detection marked (MJPG)")
+      ->group("Output");
+  app.add_flag("--benchmark", benchmark,
+               "also decode the video alone and report ingest fps against decode fps")
+      ->group("Output");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    if (e.get_exit_code() == 0) return app.exit(e);  // --help
+    std::fprintf(stderr, "%s: error: %s (see --help)\n", kName, e.what());
+    return 2;
+  }
+
+  try {
+    using namespace tsp::vision;
+    for (const std::string& m : masks) {
+      const std::vector<double> r = numbers("mask", m, 4);
+      ds.masks.emplace_back(int(r[0]), int(r[1]), int(r[2]), int(r[3]));
+    }
+    blob.polarity = polarity == "dark" ? Polarity::dark : Polarity::bright;
+    std::unique_ptr<Detector> detector;
+    if (detector_name == "blob") {
+      detector = std::make_unique<BlobDetector>(ds, blob);
+    } else if (detector_name == "color") {
+      const std::vector<double> a = numbers("hsv-min", hsv_min, 3);
+      const std::vector<double> b = numbers("hsv-max", hsv_max, 3);
+      detector = std::make_unique<ColorDetector>(
+          ds, ColorSettings{{a[0], a[1], a[2]}, {b[0], b[1], b[2]}});
+    } else {
+      detector = std::make_unique<MotionDetector>(ds, motion);
+    }
+    if (timing.fps < 0 || !std::isfinite(timing.fps))
+      throw tsp::ConfigError("fps: must be positive (or 0 for the container's times)");
+
+    const int given = !calib.empty() + !camera_pose.empty() + !std::isnan(plane_height);
+    if (given != 0 && given != 3)
+      throw tsp::ConfigError("projection needs all of --calib, --camera-pose and --plane-height");
+    if (!(pixel_sigma > 0)) throw tsp::ConfigError("pixel-sigma: must be positive");
+    std::optional<PlaneProjection> projection;
+    std::vector<std::filesystem::path> inputs{video};
+    if (auto* c = app.get_config_ptr(); c && c->count() > 0)
+      inputs.emplace_back(c->as<std::string>());
+    if (!timestamps.empty()) inputs.emplace_back(timestamps);
+    if (given == 3) {
+      const std::vector<double> p = numbers("camera-pose", camera_pose, 6);
+      inputs.emplace_back(calib);
+      projection.emplace();
+      projection->pose.position = {p[0], p[1], p[2]};
+      projection->pose.yaw_deg = p[3];
+      projection->pose.pitch_deg = p[4];
+      projection->pose.roll_deg = p[5];
+      projection->plane_height = plane_height;
+      projection->pixel_sigma = pixel_sigma;
+    }
+
+    // Refuse a bad output folder before the work; stage every file so all
+    // of them appear or none does.
+    tsp::OutputSet out(out_dir, inputs);
+    if (projection) projection->camera = read_calibration(calib);
+    if (!timestamps.empty()) {
+      timing.times = read_frame_times(timestamps);
+      timing.times_file = timestamps;
+    }
+
+    const bool show_progress = !quiet && ::isatty(STDERR_FILENO);
+    IngestSinks sinks;
+    sinks.detections = [&](std::string_view text) { out.append("detections.csv", text); };
+    sinks.measurements = [&](std::string_view text) { out.append("measurements.csv", text); };
+    sinks.progress = [&](std::size_t done, std::size_t all) {
+      if (!show_progress) return;
+      if (all > 0) {
+        const int width = 30, filled = int(width * std::min(done, all) / all);
+        std::fprintf(stderr, "\r%s: [%.*s%*s] %zu/%zu frames", kName, filled,
+                     "##############################", width - filled, "", done, all);
+      } else {
+        std::fprintf(stderr, "\r%s: %zu frames", kName, done);
+      }
+    };
+    // The overlay is written by OpenCV to a temporary of its own, renamed
+    // after the other files are committed; removed if anything fails first.
+    const std::filesystem::path overlay_final = out.path_of("overlay.avi");
+    const std::filesystem::path overlay_temp = out.path_of(".overlay.partial.avi");
+    struct RemoveOnFailure {
+      std::filesystem::path path;
+      ~RemoveOnFailure() {
+        std::error_code ec;
+        if (!path.empty()) std::filesystem::remove(path, ec);
+      }
+    } overlay_guard{overlay ? overlay_temp : std::filesystem::path()};
+    std::unique_ptr<VideoSink> overlay_sink;
+    cv::Mat marked;
+    if (overlay)
+      sinks.frame = [&](const cv::Mat& frame, const Detection* d, double fps) {
+        if (!overlay_sink) {
+          overlay_sink =
+              std::make_unique<VideoSink>(overlay_temp, fps, frame.size(), /*lossless=*/false);
+        }
+        frame.copyTo(marked);
+        draw_detection(marked, d);
+        overlay_sink->write(marked);
+      };
+    const IngestSummary s =
+        ingest(video, *detector, timing, projection ? &*projection : nullptr, sinks);
+    if (show_progress) std::fprintf(stderr, "\r%*s\r", 70, "");
+    const double decode = benchmark ? decode_fps(video) : 0.0;
+
+    out.stage(
+        "summary.json",
+        summary_json(video, detector_name, s, projection.has_value(), overlay, decode).dump(2) +
+            "\n");
+    // Every setting, so that `--config OUTDIR/config.toml` repeats the run.
+    out.stage("config.toml", config_text(app, video));
+    if (overlay_sink) overlay_sink->close();
+    out.commit();
+    if (overlay) {
+      std::filesystem::rename(overlay_temp, overlay_final);
+      overlay_guard.path.clear();
+    }
+
+    if (!quiet) {
+      std::printf("%s: %s: %zu frames (%dx%d) over %.2f s, %zu detections, %zu gaps\n", kName,
+                  video.c_str(), s.frames, s.width, s.height, s.t_last - s.t_first, s.detections,
+                  s.gaps);
+      if (projection)
+        std::printf("  placed on the plane up = %g m: %zu (%zu rays missed it)\n", plane_height,
+                    s.placed, s.not_placed);
+      const double fps = s.seconds > 0 ? double(s.frames) / s.seconds : 0.0;
+      if (benchmark)
+        std::printf("  speed: ingest %.1f fps, decode alone %.1f fps (ratio %.2f)\n", fps, decode,
+                    decode > 0 ? fps / decode : 0.0);
+      std::printf("  wrote %s/{detections.csv%s, summary.json, config.toml%s}\n", out_dir.c_str(),
+                  projection ? ", measurements.csv" : "", overlay ? ", overlay.avi" : "");
+    }
+    return 0;
+  } catch (const tsp::ConfigError& e) {
+    std::fprintf(stderr, "%s: error: %s\n", kName, e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s: error: %s\n", kName, e.what());
+    return 1;
+  }
+}

@@ -1,0 +1,152 @@
+#include "vision/camera.hpp"
+
+#include <Eigen/Geometry>
+#include <cmath>
+#include <opencv2/calib3d.hpp>
+#include <string>
+
+#include "core/error.hpp"
+
+namespace tsp::vision {
+
+namespace {
+
+double radians(double deg) {
+  return deg * M_PI / 180.0;
+}
+
+std::string field_error(const std::string& name, const std::string& what) {
+  return "calibration field " + name + ": " + what;
+}
+
+}  // namespace
+
+CameraModel read_calibration(const std::filesystem::path& path) {
+  const std::string file = path.string();
+  if (!std::filesystem::is_regular_file(path)) throw InputError(file, 0, 0, "cannot be read");
+  cv::FileStorage fs;
+  try {
+    if (!fs.open(file, cv::FileStorage::READ))
+      throw InputError(file, 0, 0, "not a FileStorage file (YAML, XML or JSON)");
+  } catch (const cv::Exception&) {
+    throw InputError(file, 0, 0, "not a FileStorage file (YAML, XML or JSON)");
+  }
+  CameraModel cam;
+  auto node = [&](const char* name) {
+    cv::FileNode n = fs[name];
+    if (n.empty()) throw InputError(file, 0, 0, field_error(name, "missing"));
+    return n;
+  };
+  try {
+    cv::Mat K, d;
+    node("camera_matrix") >> K;
+    if (K.rows != 3 || K.cols != 3)
+      throw InputError(file, 0, 0, field_error("camera_matrix", "expected a 3x3 matrix"));
+    K.convertTo(K, CV_64F);
+    cam.K = cv::Matx33d(K);
+    node("distortion_coefficients") >> d;
+    const int n = int(d.total());
+    if (!(n == 0 || n == 4 || n == 5 || n == 8 || n == 12 || n == 14))
+      throw InputError(file, 0, 0,
+                       field_error("distortion_coefficients", "expected 4, 5, 8, 12 or 14 values"));
+    d.convertTo(d, CV_64F);
+    cam.distortion.assign(d.begin<double>(), d.end<double>());
+    int w = 0, h = 0;
+    node("image_width") >> w;
+    node("image_height") >> h;
+    if (w <= 0 || h <= 0)
+      throw InputError(file, 0, 0, field_error("image_width/image_height", "must be positive"));
+    cam.size = {w, h};
+  } catch (const cv::Exception& e) {
+    throw InputError(file, 0, 0, "malformed calibration: " + e.err);
+  }
+  const bool finite = std::isfinite(cam.K(0, 0)) && std::isfinite(cam.K(1, 1)) &&
+                      std::isfinite(cam.K(0, 2)) && std::isfinite(cam.K(1, 2));
+  if (!finite || cam.K(0, 0) <= 0 || cam.K(1, 1) <= 0 || cam.K(2, 2) != 1.0)
+    throw InputError(
+        file, 0, 0, field_error("camera_matrix", "expected positive focal lengths and K(2,2) = 1"));
+  return cam;
+}
+
+std::string calibration_yaml(const CameraModel& cam) {
+  cv::FileStorage fs(".yaml", cv::FileStorage::WRITE | cv::FileStorage::MEMORY);
+  fs << "image_width" << cam.size.width << "image_height" << cam.size.height;
+  fs << "camera_matrix" << cv::Mat(cam.K);
+  fs << "distortion_coefficients" << cv::Mat(cam.distortion, true).reshape(1, 1);
+  return fs.releaseAndGetString();
+}
+
+Eigen::Matrix3d CameraPose::R_w_c() const {
+  using Eigen::AngleAxisd;
+  using Eigen::Vector3d;
+  // Body forward-left-up in the world: yaw about up, then pitch (nose up is
+  // a negative turn about left), then roll about forward.
+  const Eigen::Matrix3d R_w_b = (AngleAxisd(radians(yaw_deg), Vector3d::UnitZ()) *
+                                 AngleAxisd(-radians(pitch_deg), Vector3d::UnitY()) *
+                                 AngleAxisd(radians(roll_deg), Vector3d::UnitX()))
+                                    .toRotationMatrix();
+  Eigen::Matrix3d R_b_c;  // columns: camera x (right), y (down), z (forward) in the body
+  R_b_c << 0, 0, 1, -1, 0, 0, 0, -1, 0;
+  return R_w_b * R_b_c;
+}
+
+std::optional<Eigen::Vector2d> project(const CameraModel& cam, const CameraPose& pose,
+                                       const Eigen::Vector3d& p_w) {
+  const Eigen::Vector3d p_c = pose.R_w_c().transpose() * (p_w - pose.position);
+  if (p_c.z() <= 1e-9) return std::nullopt;
+  std::vector<cv::Point3d> in{{p_c.x(), p_c.y(), p_c.z()}};
+  std::vector<cv::Point2d> out;
+  cv::projectPoints(in, cv::Vec3d(0, 0, 0), cv::Vec3d(0, 0, 0), cv::Mat(cam.K),
+                    cv::Mat(cam.distortion), out);
+  return Eigen::Vector2d(out[0].x, out[0].y);
+}
+
+Eigen::Vector3d ray(const CameraModel& cam, const CameraPose& pose, const Eigen::Vector2d& uv) {
+  std::vector<cv::Point2d> in{{uv.x(), uv.y()}}, out;
+  cv::undistortPoints(in, out, cv::Mat(cam.K), cv::Mat(cam.distortion), cv::noArray(),
+                      cv::noArray(),
+                      cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 50, 1e-12));
+  return (pose.R_w_c() * Eigen::Vector3d(out[0].x, out[0].y, 1.0)).normalized();
+}
+
+namespace {
+
+// The ray through `uv` meets up = height at distance s along it.
+std::optional<Eigen::Vector3d> hit(const CameraModel& cam, const CameraPose& pose, double height,
+                                   const Eigen::Vector2d& uv) {
+  const Eigen::Vector3d d = ray(cam, pose, uv);
+  if (std::fabs(d.z()) < 1e-9) return std::nullopt;
+  const double s = (height - pose.position.z()) / d.z();
+  if (!(s > 0.0)) return std::nullopt;
+  return Eigen::Vector3d(pose.position + s * d);
+}
+
+}  // namespace
+
+std::optional<PlaneFix> place_on_plane(const CameraModel& cam, const CameraPose& pose,
+                                       double height, const Eigen::Vector2d& uv,
+                                       double pixel_sigma) {
+  const std::optional<Eigen::Vector3d> p = hit(cam, pose, height, uv);
+  if (!p) return std::nullopt;
+  // Central differences over half a pixel: the chain is smooth at that
+  // scale, and undistortPoints is iterative, so an analytic form would not
+  // be exact either.
+  constexpr double h = 0.5;
+  Mat2 J;
+  for (int k = 0; k < 2; ++k) {
+    Eigen::Vector2d step = Eigen::Vector2d::Zero();
+    step[k] = h;
+    const auto a = hit(cam, pose, height, uv + step);
+    const auto b = hit(cam, pose, height, uv - step);
+    if (!a || !b) return std::nullopt;  // at the horizon: no useful covariance
+    J.col(k) = (*a - *b).head<2>() / (2 * h);
+  }
+  PlaneFix fix;
+  fix.p = p->head<2>();
+  fix.R = pixel_sigma * pixel_sigma * J * J.transpose();
+  fix.R(0, 1) = fix.R(1, 0) = 0.5 * (fix.R(0, 1) + fix.R(1, 0));
+  fix.range = (*p - pose.position).norm();
+  return fix;
+}
+
+}  // namespace tsp::vision

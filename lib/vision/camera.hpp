@@ -1,0 +1,71 @@
+#pragma once
+// From a pixel to a place: the camera's calibration (OpenCV's own format),
+// its fixed pose in the world (a ground camera), the ray through the pixel
+// and its intersection with a horizontal plane of known height.
+//
+//   const CameraModel cam = read_calibration("calib.yaml");   // K, distortion, size
+//   CameraPose pose{{0, 0, 1.5}, 90, 10, 0};                  // ENU m; yaw, pitch, roll deg
+//   if (auto fix = place_on_plane(cam, pose, 30.0, {u, v}, 0.5))
+//     log(fix->p, fix->R);                                     // pe,pn and their covariance
+//
+// World: east-north-up metres. Camera body: forward, left, up; yaw turns
+// the optical axis counter-clockwise from east, pitch raises it, roll turns
+// the image about it. Pixels: OpenCV's (u right, v down).
+
+#include <Eigen/Core>
+#include <filesystem>
+#include <opencv2/core.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/types.hpp"
+
+namespace tsp::vision {
+
+struct CameraModel {
+  cv::Matx33d K = cv::Matx33d::eye();  ///< camera_matrix
+  std::vector<double> distortion;      ///< distortion_coefficients (OpenCV's order)
+  cv::Size size;                       ///< image_width, image_height
+};
+
+/// Reads a FileStorage file (YAML, XML or JSON) as OpenCV's calibration
+/// writes it: camera_matrix, distortion_coefficients, image_width,
+/// image_height. Throws InputError naming the file and the missing or bad field.
+CameraModel read_calibration(const std::filesystem::path& path);
+
+/// `cam` as YAML text in the same format (for tsp-simulate's videos).
+std::string calibration_yaml(const CameraModel& cam);
+
+struct CameraPose {
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();  ///< [m] ENU
+  double yaw_deg = 0.0, pitch_deg = 0.0, roll_deg = 0.0;
+  /// Rotation from camera (x right, y down, z forward) to world (ENU).
+  Eigen::Matrix3d R_w_c() const;
+};
+
+/// The pixel where world point `p_w` is seen, with distortion; nothing when
+/// it is behind the camera.
+std::optional<Eigen::Vector2d> project(const CameraModel& cam, const CameraPose& pose,
+                                       const Eigen::Vector3d& p_w);
+
+/// The unit ray through pixel `uv` in the world frame (distortion removed).
+Eigen::Vector3d ray(const CameraModel& cam, const CameraPose& pose, const Eigen::Vector2d& uv);
+
+/// A position on the plane and its covariance.
+struct PlaneFix {
+  Vec2 p = Vec2::Zero();  ///< [pe, pn] [m]
+  Mat2 R = Mat2::Zero();  ///< covariance [m^2]: J (sigma^2 I) J^T, J = d(pe,pn)/d(u,v)
+  double range = 0.0;     ///< camera to the point [m]
+};
+
+/// Where the ray through `uv` meets the plane up = `height`, with the
+/// covariance from an isotropic pixel noise `pixel_sigma` [px] through the
+/// Jacobian of the whole chain (undistortion, rotation, intersection), by
+/// central differences. Nothing when the ray does not reach the plane
+/// (parallel, or the plane behind the camera).
+std::optional<PlaneFix> place_on_plane(const CameraModel& cam, const CameraPose& pose,
+                                       double height, const Eigen::Vector2d& uv,
+                                       double pixel_sigma);
+
+}  // namespace tsp::vision

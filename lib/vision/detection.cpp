@@ -1,0 +1,311 @@
+#include "vision/detection.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <opencv2/imgproc.hpp>
+#include <opencv2/video/background_segm.hpp>
+#include <string>
+
+#include "core/error.hpp"
+
+namespace tsp::vision {
+
+namespace {
+
+using detail::Blob;
+
+cv::Mat disc(int radius) {
+  return cv::getStructuringElement(cv::MORPH_ELLIPSE, {2 * radius + 1, 2 * radius + 1});
+}
+
+void require(bool ok, const std::string& what) {
+  if (!ok) throw ConfigError(what);
+}
+
+// Mean and std of `gray` on the ring between `inner` and `outer` (both
+// clipped to the image): the target's immediate surroundings.
+void ring_stats(const cv::Mat& gray, const cv::Rect& inner, const cv::Rect& outer, double& mean,
+                double& std) {
+  double sum = 0.0, sum2 = 0.0;
+  std::size_t n = 0;
+  for (int y = outer.y; y < outer.y + outer.height; ++y) {
+    const uchar* row = gray.ptr<uchar>(y);
+    for (int x = outer.x; x < outer.x + outer.width; ++x) {
+      if (inner.contains({x, y})) continue;
+      sum += row[x];
+      sum2 += double(row[x]) * row[x];
+      ++n;
+    }
+  }
+  mean = n ? sum / double(n) : 0.0;
+  std = n ? std::sqrt(std::max(0.0, sum2 / double(n) - mean * mean)) : 0.0;
+}
+
+// The 8-connected blobs of `binary` (cleared as it goes), their pixels in
+// `pixels`. A flood fill from each set pixel: the candidate pixels are few,
+// and connectedComponentsWithStats cost more than the rest of a windowed
+// search together.
+void label_blobs(cv::Mat& binary, std::vector<cv::Point>& pixels, std::vector<Blob>& blobs) {
+  pixels.clear();
+  blobs.clear();
+  const int w = binary.cols, h = binary.rows;
+  for (int y0 = 0; y0 < h; ++y0) {
+    uchar* row = binary.ptr<uchar>(y0);
+    for (int x0 = 0; x0 < w; ++x0) {
+      if (!row[x0]) continue;
+      Blob blob;
+      blob.first = pixels.size();
+      row[x0] = 0;
+      pixels.emplace_back(x0, y0);
+      int x_min = x0, x_max = x0, y_max = y0;
+      for (std::size_t q = blob.first; q < pixels.size(); ++q) {
+        const cv::Point p = pixels[q];
+        for (int y = std::max(0, p.y - 1); y <= std::min(h - 1, p.y + 1); ++y) {
+          uchar* r = binary.ptr<uchar>(y);
+          for (int x = std::max(0, p.x - 1); x <= std::min(w - 1, p.x + 1); ++x) {
+            if (!r[x]) continue;
+            r[x] = 0;
+            pixels.emplace_back(x, y);
+            x_min = std::min(x_min, x);
+            x_max = std::max(x_max, x);
+            y_max = std::max(y_max, y);
+          }
+        }
+      }
+      blob.count = pixels.size() - blob.first;
+      blob.box = cv::Rect(x_min, y0, x_max - x_min + 1, y_max - y0 + 1);
+      blobs.push_back(blob);
+    }
+  }
+}
+
+}  // namespace
+
+void validate(const DetectorSettings& s) {
+  for (const cv::Rect& m : s.masks)
+    require(m.width > 0 && m.height > 0 && m.x >= 0 && m.y >= 0,
+            "mask: a rectangle x,y,w,h needs x,y >= 0 and w,h > 0");
+  require(s.close_radius >= 0 && s.close_radius <= 10, "close-radius: must be in 0..10 px");
+  require(s.open_radius >= 0 && s.open_radius <= 10, "open-radius: must be in 0..10 px");
+  require(s.min_area >= 1, "min-area: must be at least 1 px");
+  require(s.max_area >= s.min_area, "max-area: must be at least min-area");
+  require(s.max_extent >= 1, "max-extent: must be at least 1 px");
+  require(s.max_aspect >= 1.0, "max-aspect: must be at least 1");
+  require(s.min_score >= 0.0, "min-score: must not be negative");
+  require(s.noise_floor > 0.0, "noise-floor: must be positive");
+  require(s.window >= 0, "window: must not be negative (0 = whole frame)");
+  require(s.lost_after >= 1, "lost-after: must be at least 1 frame");
+  require(s.max_jump >= 0.0, "max-jump: must not be negative");
+}
+
+Detector::Detector(DetectorSettings settings) : settings_(std::move(settings)) {
+  validate(settings_);
+  if (settings_.close_radius > 0) close_kernel_ = disc(settings_.close_radius);
+  if (settings_.open_radius > 0) open_kernel_ = disc(settings_.open_radius);
+}
+
+std::optional<Detection> Detector::detect(const cv::Mat& frame) {
+  if (frame.depth() != CV_8U || (frame.channels() != 1 && frame.channels() != 3))
+    throw InputError("frame", 0, 0, "expected an 8-bit grey or BGR image");
+  const cv::Rect whole(0, 0, frame.cols, frame.rows);
+  const bool colour = frame.channels() == 3;
+  if (colour) gray_.create(frame.size(), CV_8UC1);  // kept from frame to frame
+  const cv::Mat& gray = colour ? gray_ : frame;
+
+  // Grey only where the search looks (the window, the background square and
+  // the ring about a candidate): converting whole frames cost a fifth of
+  // the decode time.
+  const int pad = std::max({pad_, settings_.max_extent, 3}) + 1;
+  auto grey = [&](const cv::Rect& roi) {
+    if (!colour) return;
+    const cv::Rect r =
+        cv::Rect(roi.x - pad, roi.y - pad, roi.width + 2 * pad, roi.height + 2 * pad) & whole;
+    cv::Mat dst = gray_(r);
+    cv::cvtColor(frame(r), dst, cv::COLOR_BGR2GRAY);
+  };
+
+  std::optional<Detection> found;
+  const bool tracking = last_ && settings_.window > 0 && frames_since_last_ < settings_.lost_after;
+  if (tracking) {
+    // Constant velocity from the last two detections, per frame.
+    cv::Point2d predicted = *last_;
+    if (previous_) predicted += (*last_ - *previous_) * double(frames_since_last_ + 1);
+    const int w = settings_.window;
+    const cv::Rect roi = cv::Rect(int(std::lround(predicted.x)) - w,
+                                  int(std::lround(predicted.y)) - w, 2 * w + 1, 2 * w + 1) &
+                         whole;
+    if (roi.area() > 0) {
+      if (needs_full_frame()) {
+        // A learnt background must see every pixel each frame; candidates
+        // are still taken from the window only.
+        grey(whole);
+        found = search(frame, gray, whole, &predicted);
+        if (found && !roi.contains({int(found->u), int(found->v)})) found.reset();
+      } else {
+        grey(roi);
+        found = search(frame, gray, roi, &predicted);
+      }
+    }
+  } else {
+    ++full_searches_;
+    grey(whole);
+    found = search(frame, gray, whole, nullptr);
+  }
+
+  if (found) {
+    const cv::Point2d p(found->u, found->v);
+    // Keep the previous point only when it was the frame before, so the
+    // velocity is per frame.
+    if (last_ && frames_since_last_ == 0)
+      previous_ = last_;
+    else
+      previous_.reset();
+    last_ = p;
+    frames_since_last_ = 0;
+  } else {
+    ++frames_since_last_;
+  }
+  return found;
+}
+
+std::optional<Detection> Detector::search(const cv::Mat& frame, const cv::Mat& gray,
+                                          const cv::Rect& roi, const cv::Point2d* predicted) {
+  respond(frame, gray, roi, binary_, weight_);
+  for (const cv::Rect& m : settings_.masks) {
+    const cv::Rect inside = m & roi;
+    if (inside.area() > 0) binary_(inside - roi.tl()).setTo(0);
+  }
+  if (!close_kernel_.empty()) cv::morphologyEx(binary_, binary_, cv::MORPH_CLOSE, close_kernel_);
+  if (!open_kernel_.empty()) cv::morphologyEx(binary_, binary_, cv::MORPH_OPEN, open_kernel_);
+  label_blobs(binary_, pixels_, blobs_);
+
+  const DetectorSettings& s = settings_;
+  const double max_jump = s.max_jump > 0.0 ? s.max_jump : 1e300;
+  std::optional<Detection> best;
+  double best_rank = 0.0;
+  for (const Blob& blob : blobs_) {
+    const int area = int(blob.count);
+    const int bw = blob.box.width, bh = blob.box.height;
+    if (area < s.min_area || area > s.max_area) continue;
+    if (std::max(bw, bh) > s.max_extent) continue;
+    if (double(std::max(bw, bh)) / std::min(bw, bh) > s.max_aspect) continue;
+    const cv::Point* px = pixels_.data() + blob.first;
+
+    // Sub-pixel centre: the centroid of the blob's pixels weighted by how
+    // much each stands out (for the top-hat: its contrast).
+    double sw = 0.0, su = 0.0, sv = 0.0;
+    for (std::size_t k = 0; k < blob.count; ++k) {
+      const double w = std::max(0.0f, weight_.at<float>(px[k]));
+      sw += w;
+      su += w * px[k].x;
+      sv += w * px[k].y;
+    }
+    if (!(sw > 0.0)) continue;
+    const cv::Point2d centre(roi.x + su / sw, roi.y + sv / sw);
+    if (predicted && cv::norm(centre - *predicted) > max_jump) continue;
+
+    // Score: contrast over the surroundings' noise; low on textured
+    // backgrounds (trees), which is the uniform-background gate.
+    const cv::Rect box = blob.box + roi.tl();
+    const int margin = std::max(3, std::max(bw, bh));
+    const cv::Rect whole(0, 0, gray.cols, gray.rows);
+    const cv::Rect inner(box.x - 1, box.y - 1, box.width + 2, box.height + 2);
+    const cv::Rect outer =
+        cv::Rect(box.x - margin, box.y - margin, box.width + 2 * margin, box.height + 2 * margin) &
+        whole;
+    double mean = 0.0, std = 0.0;
+    ring_stats(gray, inner, outer, mean, std);
+    double contrast = 0.0;
+    for (std::size_t k = 0; k < blob.count; ++k)
+      contrast = std::max(contrast, std::fabs(gray.at<uchar>(px[k] + roi.tl()) - mean));
+    const double score = contrast / std::max(std, s.noise_floor);
+    if (score < s.min_score) continue;
+    // Near a prediction the nearest candidate wins (a flock of birds may
+    // stand out more than the drone); on a whole-frame search the strongest.
+    const double rank = predicted ? -cv::norm(centre - *predicted) : score;
+    if (best && best_rank >= rank) continue;
+    best_rank = rank;
+    best = Detection{centre.x, centre.y, std::sqrt(4.0 * area / M_PI), score, area, box};
+  }
+  return best;
+}
+
+// ------------------------------------------------------------------ blob
+
+BlobDetector::BlobDetector(DetectorSettings settings, BlobSettings blob)
+    : Detector(std::move(settings)), blob_(blob) {
+  set_pad(blob_.background_radius);
+  require(blob_.background_radius >= 1 && blob_.background_radius <= 100,
+          "background-radius: must be in 1..100 px");
+  require(blob_.threshold > 0.0, "threshold: must be positive");
+  kernel_ = cv::getStructuringElement(
+      cv::MORPH_RECT, {2 * blob_.background_radius + 1, 2 * blob_.background_radius + 1});
+}
+
+void BlobDetector::respond(const cv::Mat&, const cv::Mat& gray, const cv::Rect& roi,
+                           cv::Mat& binary, cv::Mat& weight) {
+  // The top-hat near the window's edge needs the background beyond it.
+  const int r = blob_.background_radius;
+  const cv::Rect padded = cv::Rect(roi.x - r, roi.y - r, roi.width + 2 * r, roi.height + 2 * r) &
+                          cv::Rect(0, 0, gray.cols, gray.rows);
+  cv::morphologyEx(gray(padded), tophat_,
+                   blob_.polarity == Polarity::bright ? cv::MORPH_TOPHAT : cv::MORPH_BLACKHAT,
+                   kernel_);
+  const cv::Mat inner = tophat_(roi - padded.tl());
+  cv::threshold(inner, binary, blob_.threshold, 255, cv::THRESH_BINARY);
+  inner.convertTo(weight, CV_32F);
+}
+
+// ------------------------------------------------------------------ colour
+
+ColorDetector::ColorDetector(DetectorSettings settings, ColorSettings color)
+    : Detector(std::move(settings)), color_(color) {
+  for (int k = 0; k < 3; ++k) {
+    const double top = k == 0 ? 180.0 : 255.0;
+    require(color_.hsv_min[k] >= 0 && color_.hsv_min[k] <= top && color_.hsv_max[k] >= 0 &&
+                color_.hsv_max[k] <= top,
+            "hsv-min/hsv-max: H must be in 0..180, S and V in 0..255");
+    require(k == 0 || color_.hsv_min[k] <= color_.hsv_max[k],
+            "hsv-min/hsv-max: S and V minimum above maximum");
+  }
+}
+
+void ColorDetector::respond(const cv::Mat& frame, const cv::Mat&, const cv::Rect& roi,
+                            cv::Mat& binary, cv::Mat& weight) {
+  if (frame.channels() != 3) throw InputError("frame", 0, 0, "the colour detector needs colour");
+  cv::cvtColor(frame(roi), hsv_, cv::COLOR_BGR2HSV);
+  const cv::Scalar& a = color_.hsv_min;
+  const cv::Scalar& b = color_.hsv_max;
+  if (a[0] <= b[0]) {
+    cv::inRange(hsv_, a, b, binary);
+  } else {  // the hue range wraps around red
+    cv::inRange(hsv_, a, cv::Scalar(180, b[1], b[2]), lo_);
+    cv::inRange(hsv_, cv::Scalar(0, a[1], a[2]), b, hi_);
+    cv::bitwise_or(lo_, hi_, binary);
+  }
+  binary.convertTo(weight, CV_32F, 1.0 / 255.0);
+}
+
+// ------------------------------------------------------------------ motion
+
+struct MotionDetector::Model {
+  cv::Ptr<cv::BackgroundSubtractorMOG2> mog2;
+};
+
+MotionDetector::MotionDetector(DetectorSettings settings, MotionSettings motion)
+    : Detector(std::move(settings)), model_(std::make_unique<Model>()) {
+  require(motion.history >= 2, "history: must be at least 2 frames");
+  require(motion.var_threshold > 0.0, "var-threshold: must be positive");
+  model_->mog2 = cv::createBackgroundSubtractorMOG2(motion.history, motion.var_threshold, false);
+}
+
+MotionDetector::~MotionDetector() = default;
+
+void MotionDetector::respond(const cv::Mat& frame, const cv::Mat&, const cv::Rect& roi,
+                             cv::Mat& binary, cv::Mat& weight) {
+  model_->mog2->apply(frame, foreground_);
+  binary = foreground_(roi).clone();
+  binary.convertTo(weight, CV_32F, 1.0 / 255.0);
+}
+
+}  // namespace tsp::vision

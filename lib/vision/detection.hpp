@@ -1,0 +1,170 @@
+#pragma once
+// Finding the target in one video frame: a bright or dark blob on a uniform
+// background (infrared against sky), a colour range, or motion against a
+// learnt background. All three share the search window, the overlay masks,
+// the morphology, the gates and the sub-pixel centre (detection.cpp).
+//
+//   tsp::vision::DetectorSettings s;           // gates, masks, window
+//   s.masks.push_back({0, 0, 640, 100});       // on-screen text at the top
+//   tsp::vision::BlobDetector blob(s, {});     // bright blob by default
+//   while (video.read(frame))
+//     if (auto d = blob.detect(frame)) use(d->u, d->v);   // else: a gap
+//
+// A detector keeps state between frames (the last detection, the learnt
+// background): feed it the frames in order, one detector per video.
+
+#include <memory>
+#include <opencv2/core.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace tsp::vision {
+
+/// The target as seen in one frame, in pixels (u right, v down, the centre
+/// of the top-left pixel at 0,0 as OpenCV has it).
+struct Detection {
+  double u = 0.0;      ///< sub-pixel centre, column [px]
+  double v = 0.0;      ///< sub-pixel centre, row [px]
+  double size = 0.0;   ///< apparent size: diameter of the disc of the blob's area [px]
+  double score = 0.0;  ///< contrast over the local background's noise (peak - mean) / std
+  int area = 0;        ///< pixels in the blob
+  cv::Rect box;        ///< bounding box of the blob's pixels
+};
+
+/// What every detector shares: where to look, what counts as a target.
+struct DetectorSettings {
+  std::vector<cv::Rect> masks;  ///< never detect inside these (overlays); pixels of the frame
+  // Morphology on the binary image, radius in pixels (0 = off). Closing
+  // first joins a target split by a dark stripe; opening removes single
+  // noise pixels.
+  int close_radius = 1;
+  int open_radius = 0;
+  // Gates on the blob.
+  int min_area = 3;          ///< [px]
+  int max_area = 600;        ///< [px]
+  int max_extent = 40;       ///< the box's longer side at most this [px]
+  double max_aspect = 5.0;   ///< longer over shorter side of the box
+  double min_score = 6.0;    ///< contrast-to-noise against its surroundings
+  double noise_floor = 2.0;  ///< grey levels: the std used when the sky is flat (clipped)
+  // Search window: a square of this half-size about where the last
+  // detection predicts the target; the whole frame when there is none.
+  int window = 32;        ///< half-size [px]; 0 = always the whole frame
+  int lost_after = 3;     ///< frames without a detection before searching the whole frame
+  double max_jump = 0.0;  ///< in the window: the farthest from the prediction [px]; 0 = window
+};
+
+namespace detail {
+/// A connected set of candidate pixels (the detector's working data).
+struct Blob {
+  cv::Rect box;                      ///< in the search region
+  std::size_t first = 0, count = 0;  ///< its pixels in the detector's shared list
+};
+}  // namespace detail
+
+/// Checks a settings struct; throws ConfigError naming the setting.
+void validate(const DetectorSettings& s);
+
+class Detector {
+ public:
+  explicit Detector(DetectorSettings settings);
+  virtual ~Detector() = default;
+  Detector(const Detector&) = delete;
+  Detector& operator=(const Detector&) = delete;
+
+  /// The target in `frame` (8-bit, 1 or 3 channels, the same size every
+  /// call), or nothing: a gap.
+  std::optional<Detection> detect(const cv::Mat& frame);
+
+  const DetectorSettings& settings() const { return settings_; }
+  /// Frames searched whole (lost or first) so far; the rest used the window.
+  std::size_t full_searches() const { return full_searches_; }
+
+ protected:
+  /// Fills `binary` (CV_8U, 0/255: candidate pixels) and `weight` (CV_32F,
+  /// how much each pixel stands out; the centre is weighted by it) for
+  /// `roi` of the frame. `gray` is the whole frame in grey.
+  virtual void respond(const cv::Mat& frame, const cv::Mat& gray, const cv::Rect& roi,
+                       cv::Mat& binary, cv::Mat& weight) = 0;
+  /// Whether the detector must see every frame whole (a learnt background).
+  virtual bool needs_full_frame() const { return false; }
+  /// How far beyond the search region `respond` reads `gray` [px].
+  void set_pad(int pad) { pad_ = pad; }
+
+ private:
+  std::optional<Detection> search(const cv::Mat& frame, const cv::Mat& gray, const cv::Rect& roi,
+                                  const cv::Point2d* predicted);
+  DetectorSettings settings_;
+  cv::Mat gray_, binary_, weight_;
+  std::vector<cv::Point> pixels_;
+  std::vector<detail::Blob> blobs_;
+  cv::Mat close_kernel_, open_kernel_;
+  std::optional<cv::Point2d> last_, previous_;  ///< last two detections (for the prediction)
+  int frames_since_last_ = 0;
+  int pad_ = 0;
+  std::size_t full_searches_ = 0;
+};
+
+enum class Polarity { bright, dark };
+
+/// A blob brighter (or darker) than its surroundings by a top-hat filter:
+/// the frame minus its morphological opening with a square of side
+/// 2*background_radius+1, so the sky's slow gradients and anything larger
+/// than the square (trees, clouds) go, and small warm things stay.
+struct BlobSettings {
+  Polarity polarity = Polarity::bright;
+  int background_radius = 12;  ///< [px]; larger than the target's half-size
+  double threshold = 20.0;     ///< top-hat response of a candidate pixel [grey levels]
+};
+
+class BlobDetector final : public Detector {
+ public:
+  BlobDetector(DetectorSettings settings, BlobSettings blob);
+
+ private:
+  void respond(const cv::Mat& frame, const cv::Mat& gray, const cv::Rect& roi, cv::Mat& binary,
+               cv::Mat& weight) override;
+  BlobSettings blob_;
+  cv::Mat kernel_, tophat_;
+};
+
+/// Pixels whose HSV colour lies in a box (OpenCV's ranges: H 0..180, S and V
+/// 0..255; h_min > h_max wraps around red).
+struct ColorSettings {
+  cv::Scalar hsv_min{0, 100, 100};
+  cv::Scalar hsv_max{10, 255, 255};
+};
+
+class ColorDetector final : public Detector {
+ public:
+  ColorDetector(DetectorSettings settings, ColorSettings color);
+
+ private:
+  void respond(const cv::Mat& frame, const cv::Mat& gray, const cv::Rect& roi, cv::Mat& binary,
+               cv::Mat& weight) override;
+  ColorSettings color_;
+  cv::Mat hsv_, lo_, hi_;
+};
+
+/// Moving pixels against a background learnt over the last `history`
+/// frames (OpenCV's MOG2); needs the whole frame every time.
+struct MotionSettings {
+  int history = 100;            ///< frames
+  double var_threshold = 25.0;  ///< squared Mahalanobis distance of a foreground pixel
+};
+
+class MotionDetector final : public Detector {
+ public:
+  MotionDetector(DetectorSettings settings, MotionSettings motion);
+  ~MotionDetector() override;
+
+ private:
+  void respond(const cv::Mat& frame, const cv::Mat& gray, const cv::Rect& roi, cv::Mat& binary,
+               cv::Mat& weight) override;
+  bool needs_full_frame() const override { return true; }
+  struct Model;
+  std::unique_ptr<Model> model_;
+  cv::Mat foreground_;
+};
+
+}  // namespace tsp::vision

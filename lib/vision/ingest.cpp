@@ -1,0 +1,192 @@
+#include "vision/ingest.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <opencv2/videoio.hpp>
+
+#include "core/error.hpp"
+#include "io/csv_writer.hpp"
+
+namespace tsp::vision {
+
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr std::size_t kChunk = 1 << 16;
+
+cv::VideoCapture open_video(const std::filesystem::path& video) {
+  const std::string name = video.string();
+  if (!std::filesystem::is_regular_file(video)) throw InputError(name, 0, 0, "cannot be read");
+  cv::VideoCapture cap;
+  try {
+    cap.open(name, cv::CAP_FFMPEG);
+  } catch (const cv::Exception&) {
+  }
+  if (!cap.isOpened()) throw InputError(name, 0, 0, "not a video OpenCV (FFmpeg) can read");
+  return cap;
+}
+
+}  // namespace
+
+IngestSummary ingest(const std::filesystem::path& video, Detector& detector,
+                     const FrameTiming& timing, const PlaneProjection* projection,
+                     const IngestSinks& sinks) {
+  const std::string name = video.string();
+  cv::VideoCapture cap = open_video(video);
+  IngestSummary sum;
+  sum.container_fps = cap.get(cv::CAP_PROP_FPS);
+  const double stated = cap.get(cv::CAP_PROP_FRAME_COUNT);
+  sum.container_frames = stated > 0 ? std::size_t(stated) : 0;
+  sum.time_source = !timing.times.empty() ? "timestamps" : timing.fps > 0 ? "fps" : "container";
+
+  CsvWriter det(kChunk + 256), meas(projection ? kChunk + 256 : 0);
+  det.header("frame,t,u,v,size,score");
+  if (projection) meas.header("t,pe,pn,r_ee,r_en,r_nn");
+
+  const auto start = std::chrono::steady_clock::now();
+  cv::Mat frame;
+  double last_t = -1e300;
+  while (true) {
+    bool ok = false;
+    try {
+      ok = cap.read(frame);
+    } catch (const cv::Exception& e) {
+      throw InputError(name, 0, 0, "frame " + std::to_string(sum.frames) + ": " + e.err);
+    }
+    if (!ok || frame.empty()) break;
+    const std::size_t k = sum.frames;
+    if (k == 0) {
+      sum.width = frame.cols;
+      sum.height = frame.rows;
+      if (projection && projection->camera.size != frame.size())
+        throw InputError(name, 0, 0,
+                         "frame size " + std::to_string(frame.cols) + "x" +
+                             std::to_string(frame.rows) + " is not the calibration's " +
+                             std::to_string(projection->camera.size.width) + "x" +
+                             std::to_string(projection->camera.size.height));
+    } else if (frame.cols != sum.width || frame.rows != sum.height) {
+      throw InputError(name, 0, 0, "frame " + std::to_string(k) + " changes size");
+    }
+    if (!timing.times.empty() && k >= timing.times.size())
+      throw InputError(
+          timing.times_file, 0, 0,
+          "has " + std::to_string(timing.times.size()) + " times but the video has more frames");
+    double t = !timing.times.empty() ? timing.times[k]
+               : timing.fps > 0      ? timing.start + double(k) / timing.fps
+                                     : cap.get(cv::CAP_PROP_POS_MSEC) / 1000.0;
+    t += timing.offset;
+    if (!(t > last_t))
+      throw InputError(name, 0, 0,
+                       "frame " + std::to_string(k) + ": time " + std::to_string(t) +
+                           " s does not increase (container times); give --fps or --timestamps");
+    last_t = t;
+    if (k == 0) sum.t_first = t;
+    sum.t_last = t;
+
+    const std::optional<Detection> d = detector.detect(frame);
+    det.integer(std::int64_t(k));
+    det.fixed(t, 6);
+    det.fixed(d ? d->u : kNaN, 3);
+    det.fixed(d ? d->v : kNaN, 3);
+    det.fixed(d ? d->size : kNaN, 2);
+    det.fixed(d ? d->score : kNaN, 2);
+    det.end_row();
+    d ? ++sum.detections : ++sum.gaps;
+    if (sinks.frame)
+      sinks.frame(frame, d ? &*d : nullptr,
+                  sum.container_fps > 0 ? sum.container_fps
+                  : timing.fps > 0      ? timing.fps
+                                        : 25.0);
+
+    if (projection) {
+      std::optional<PlaneFix> fix;
+      if (d) {
+        fix = place_on_plane(projection->camera, projection->pose, projection->plane_height,
+                             {d->u, d->v}, projection->pixel_sigma);
+        fix ? ++sum.placed : ++sum.not_placed;
+      }
+      meas.fixed(t, 6);  // a gap row when there is no fix: empty pe,pn and R
+      meas.fixed(fix ? fix->p.x() : kNaN, 4);
+      meas.fixed(fix ? fix->p.y() : kNaN, 4);
+      meas.exact(fix ? fix->R(0, 0) : kNaN);
+      meas.exact(fix ? fix->R(0, 1) : kNaN);
+      meas.exact(fix ? fix->R(1, 1) : kNaN);
+      meas.end_row();
+    }
+    ++sum.frames;
+    if (det.size() > kChunk) {
+      sinks.detections(det.str());
+      det.clear();
+    }
+    if (projection && meas.size() > kChunk) {
+      sinks.measurements(meas.str());
+      meas.clear();
+    }
+    if (sinks.progress && (k % 16 == 0)) sinks.progress(k, sum.container_frames);
+  }
+  sum.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (sum.frames == 0) throw InputError(name, 0, 0, "no frame could be decoded");
+  // FFmpeg stops quietly at a cut: a container that states more frames than
+  // could be decoded is truncated (1% slack for counts estimated from the
+  // duration).
+  const std::size_t slack = std::max<std::size_t>(2, sum.container_frames / 100);
+  if (sum.container_frames > 0 && sum.frames + slack < sum.container_frames)
+    throw InputError(name, 0, 0,
+                     "truncated: " + std::to_string(sum.frames) + " frames decoded of " +
+                         std::to_string(sum.container_frames) + " the container states");
+  if (!timing.times.empty() && timing.times.size() != sum.frames)
+    throw InputError(timing.times_file, 0, 0,
+                     "has " + std::to_string(timing.times.size()) + " times for " +
+                         std::to_string(sum.frames) + " frames");
+  if (det.size()) sinks.detections(det.str());
+  if (projection && meas.size()) sinks.measurements(meas.str());
+  if (sinks.progress) sinks.progress(sum.frames, sum.frames);
+  sum.full_searches = detector.full_searches();
+  return sum;
+}
+
+std::vector<double> read_frame_times(const std::filesystem::path& path) {
+  const std::string name = path.string();
+  std::ifstream in(path);
+  if (!std::filesystem::is_regular_file(path) || !in)
+    throw InputError(name, 0, 0, "cannot be read");
+  std::vector<double> times;
+  std::size_t line_no = 0;
+  for (std::string line; std::getline(in, line);) {
+    ++line_no;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    const std::size_t first = line.find_first_not_of(" \t");
+    if (first == std::string::npos || line[first] == '#') continue;
+    const std::size_t last = line.find_last_not_of(" \t");
+    const std::string cell = line.substr(first, last - first + 1);
+    std::size_t used = 0;
+    double t = kNaN;
+    try {
+      t = std::stod(cell, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used == 0 || used != cell.size() || !std::isfinite(t))
+      throw InputError(name, line_no, first + 1, "expected a time in seconds, got '" + cell + "'");
+    if (!times.empty() && !(t > times.back()))
+      throw InputError(name, line_no, first + 1, "time does not increase");
+    times.push_back(t);
+  }
+  if (times.empty()) throw InputError(name, 0, 0, "no times");
+  return times;
+}
+
+double decode_fps(const std::filesystem::path& video, std::size_t* frames) {
+  cv::VideoCapture cap = open_video(video);
+  cv::Mat frame;
+  std::size_t n = 0;
+  const auto start = std::chrono::steady_clock::now();
+  while (cap.read(frame) && !frame.empty())
+    ++n;
+  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (frames) *frames = n;
+  return s > 0 ? double(n) / s : 0.0;
+}
+
+}  // namespace tsp::vision

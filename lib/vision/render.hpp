@@ -1,0 +1,52 @@
+#pragma once
+// Synthetic video for round trips: a sphere of known radius and colour seen
+// by a camera of known calibration and fixed pose, drawn exactly (each
+// pixel's coverage by the sphere from its sub-pixel rays), so the detector's
+// error is its own and not the drawing's.
+
+#include <Eigen/Core>
+#include <filesystem>
+#include <opencv2/core.hpp>
+#include <opencv2/videoio.hpp>
+#include <optional>
+
+#include "vision/camera.hpp"
+#include "vision/detection.hpp"
+
+namespace tsp::vision {
+
+struct SphereScene {
+  CameraModel camera;
+  CameraPose pose;
+  double radius = 0.5;                 ///< sphere radius [m]
+  cv::Scalar color{40, 140, 255};      ///< BGR of the sphere (orange: bright and saturated)
+  cv::Scalar background{120, 90, 60};  ///< BGR of the sky
+  int supersample = 4;                 ///< rays per pixel side
+};
+
+/// Draws `scene` with the sphere centred at `centre_w` into `frame`
+/// (CV_8UC3, the calibration's size). Returns the pixel where the centre
+/// projects, or nothing when it is behind the camera (then the frame is
+/// background only).
+std::optional<Eigen::Vector2d> render_sphere(const SphereScene& scene,
+                                             const Eigen::Vector3d& centre_w, cv::Mat& frame);
+
+/// Marks `detection` on `frame` (a circle of its size and a cross at its
+/// centre, with the score), or "no detection" in a gap.
+void draw_detection(cv::Mat& frame, const Detection* detection);
+
+/// A video file written frame by frame: lossless FFV1 in .avi or .mkv when
+/// FFmpeg has it (or when not `lossless`), MJPG at full quality otherwise.
+/// Throws OutputError.
+class VideoSink {
+ public:
+  VideoSink(const std::filesystem::path& path, double fps, cv::Size size, bool lossless = true);
+  void write(const cv::Mat& frame);
+  void close() { writer_.release(); }
+
+ private:
+  cv::VideoWriter writer_;
+  std::filesystem::path path_;
+};
+
+}  // namespace tsp::vision

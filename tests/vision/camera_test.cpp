@@ -1,0 +1,129 @@
+// The camera model: calibration files, projection and its inverse onto a
+// plane, and the covariance carried from pixels to metres.
+
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+#include <Eigen/Dense>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "core/error.hpp"
+#include "vision/camera.hpp"
+
+namespace fs = std::filesystem;
+using tsp::vision::CameraModel;
+using tsp::vision::CameraPose;
+
+namespace {
+
+CameraModel camera(std::vector<double> distortion = {-0.05, 0.01, 0, 0, 0}) {
+  CameraModel cam;
+  cam.K = cv::Matx33d(600, 0, 319.5, 0, 600, 239.5, 0, 0, 1);
+  cam.distortion = std::move(distortion);
+  cam.size = {640, 480};
+  return cam;
+}
+
+struct TempDir {
+  fs::path path = fs::temp_directory_path() / ("tsp_camera_test_" + std::to_string(::getpid()));
+  TempDir() { fs::create_directories(path); }
+  ~TempDir() { fs::remove_all(path); }
+};
+
+void spit(const fs::path& p, const std::string& text) {
+  std::ofstream(p) << text;
+}
+
+}  // namespace
+
+TEST(CameraPose, AxesFollowYawPitchRoll) {
+  CameraPose pose;
+  pose.yaw_deg = 90;  // looking north
+  const Eigen::Matrix3d R = pose.R_w_c();
+  EXPECT_TRUE(R.col(2).isApprox(Eigen::Vector3d(0, 1, 0), 1e-12));   // forward = north
+  EXPECT_TRUE(R.col(0).isApprox(Eigen::Vector3d(1, 0, 0), 1e-12));   // right = east
+  EXPECT_TRUE(R.col(1).isApprox(Eigen::Vector3d(0, 0, -1), 1e-12));  // down = -up
+  pose.pitch_deg = 30;
+  EXPECT_NEAR(pose.R_w_c().col(2).z(), 0.5, 1e-12);  // pitched up
+}
+
+TEST(CameraModel, PlaneFixInvertsTheProjection) {
+  const CameraModel cam = camera();
+  CameraPose pose{{0, -60, 1.5}, 90, 9.5, 2.0};
+  for (const Eigen::Vector3d& p :
+       {Eigen::Vector3d(0, 0, 10), Eigen::Vector3d(-18, 7, 10), Eigen::Vector3d(20, -9, 10)}) {
+    const auto uv = tsp::vision::project(cam, pose, p);
+    ASSERT_TRUE(uv);
+    const auto fix = tsp::vision::place_on_plane(cam, pose, 10.0, *uv, 0.5);
+    ASSERT_TRUE(fix);
+    EXPECT_NEAR(fix->p.x(), p.x(), 1e-6);
+    EXPECT_NEAR(fix->p.y(), p.y(), 1e-6);
+    EXPECT_NEAR(fix->range, (p - pose.position).norm(), 1e-6);
+  }
+}
+
+TEST(CameraModel, CovarianceIsTheJacobianSandwich) {
+  // Without distortion the Jacobian has a closed form: the point moves by
+  // range / (f cos) along the plane; check R against moving the pixel.
+  const CameraModel cam = camera({0, 0, 0, 0, 0});
+  CameraPose pose{{0, -60, 0}, 90, 9.5, 0};
+  const Eigen::Vector2d uv(400, 200);
+  const auto fix = tsp::vision::place_on_plane(cam, pose, 10.0, uv, 0.5);
+  ASSERT_TRUE(fix);
+  Eigen::Matrix2d J;
+  for (int k = 0; k < 2; ++k) {
+    Eigen::Vector2d d = Eigen::Vector2d::Zero();
+    d[k] = 1e-3;
+    const auto a = tsp::vision::place_on_plane(cam, pose, 10.0, uv + d, 0.5);
+    const auto b = tsp::vision::place_on_plane(cam, pose, 10.0, uv - d, 0.5);
+    J.col(k) = (a->p - b->p) / 2e-3;
+  }
+  const Eigen::Matrix2d R = 0.25 * J * J.transpose();
+  EXPECT_TRUE(fix->R.isApprox(R, 1e-4)) << fix->R << "\n" << R;
+  EXPECT_EQ(fix->R(0, 1), fix->R(1, 0));
+  EXPECT_GT(fix->R.determinant(), 0);
+}
+
+TEST(CameraModel, NoFixWhenTheRayMissesThePlane) {
+  const CameraModel cam = camera();
+  CameraPose pose{{0, 0, 0}, 90, 0, 0};
+  // Below the horizon (v > cy) a level camera looks down: a plane above is
+  // never met.
+  EXPECT_FALSE(tsp::vision::place_on_plane(cam, pose, 10.0, {320, 400}, 0.5));
+  EXPECT_TRUE(tsp::vision::place_on_plane(cam, pose, 10.0, {320, 100}, 0.5));
+}
+
+TEST(Calibration, ReadsWhatItWritesAndNamesAMissingField) {
+  TempDir dir;
+  const CameraModel cam = camera();
+  spit(dir.path / "c.yaml", tsp::vision::calibration_yaml(cam));
+  const CameraModel back = tsp::vision::read_calibration(dir.path / "c.yaml");
+  EXPECT_EQ(back.size, cam.size);
+  EXPECT_EQ(back.distortion, cam.distortion);
+  EXPECT_EQ(cv::norm(cv::Mat(back.K), cv::Mat(cam.K)), 0.0);
+
+  spit(dir.path / "no_dist.yaml",
+       "%YAML:1.0\n---\nimage_width: 640\nimage_height: 480\n"
+       "camera_matrix: !!opencv-matrix\n   rows: 3\n   cols: 3\n   dt: d\n"
+       "   data: [ 600., 0., 319.5, 0., 600., 239.5, 0., 0., 1. ]\n");
+  try {
+    tsp::vision::read_calibration(dir.path / "no_dist.yaml");
+    FAIL() << "no error";
+  } catch (const tsp::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("distortion_coefficients: missing"), std::string::npos)
+        << e.what();
+  }
+  spit(dir.path / "c.json",
+       R"({"image_width": 640, "image_height": 480,
+           "camera_matrix": {"type_id": "opencv-matrix", "rows": 3, "cols": 3, "dt": "d",
+                             "data": [600, 0, 319.5, 0, 600, 239.5, 0, 0, 1]},
+           "distortion_coefficients": {"type_id": "opencv-matrix", "rows": 1, "cols": 5,
+                                       "dt": "d", "data": [0, 0, 0, 0, 0]}})");
+  EXPECT_EQ(tsp::vision::read_calibration(dir.path / "c.json").size, cv::Size(640, 480));
+  spit(dir.path / "junk.yaml", "this is: [not, a calibration\n");
+  EXPECT_THROW(tsp::vision::read_calibration(dir.path / "junk.yaml"), tsp::InputError);
+  EXPECT_THROW(tsp::vision::read_calibration(dir.path / "absent.yaml"), tsp::InputError);
+}

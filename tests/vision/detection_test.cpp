@@ -1,0 +1,212 @@
+// Detectors on drawn frames (exact answers known) and on the real infrared
+// clip against its truth boxes (skipped when the clip is absent).
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <opencv2/imgproc.hpp>
+#include <opencv2/videoio.hpp>
+#include <optional>
+#include <sstream>
+#include <vector>
+
+#include "core/error.hpp"
+#include "vision/detection.hpp"
+
+namespace fs = std::filesystem;
+using tsp::vision::BlobDetector;
+using tsp::vision::Detection;
+using tsp::vision::DetectorSettings;
+
+namespace {
+
+const fs::path kClip = fs::path(TSP_REAL_DATA_DIR) / "antiuav-ir" / "clip4.avi";
+const fs::path kBoxes = fs::path(TSP_REAL_DATA_DIR) / "antiuav-ir" / "clip4_truth_boxes.txt";
+
+// A grey frame with a Gaussian spot: its centre is known to far below a pixel.
+cv::Mat spot(cv::Size size, double u, double v, double sigma, double peak, double background) {
+  cv::Mat f(size, CV_8UC1);
+  for (int y = 0; y < size.height; ++y)
+    for (int x = 0; x < size.width; ++x) {
+      const double r2 = (x - u) * (x - u) + (y - v) * (y - v);
+      f.at<uchar>(y, x) =
+          cv::saturate_cast<uchar>(background + peak * std::exp(-r2 / (2 * sigma * sigma)));
+    }
+  return f;
+}
+
+}  // namespace
+
+TEST(BlobDetector, FindsAGaussianSpotToATenthOfAPixel) {
+  BlobDetector blob({}, {});
+  for (double u : {100.0, 100.3, 100.5, 100.77}) {
+    const std::optional<Detection> d = blob.detect(spot({320, 240}, u, 80.25, 1.5, 150, 40));
+    ASSERT_TRUE(d);
+    EXPECT_NEAR(d->u, u, 0.1);
+    EXPECT_NEAR(d->v, 80.25, 0.1);
+  }
+}
+
+TEST(BlobDetector, DarkPolarityFindsADarkSpot) {
+  tsp::vision::BlobSettings dark;
+  dark.polarity = tsp::vision::Polarity::dark;
+  BlobDetector blob({}, dark);
+  const std::optional<Detection> d = blob.detect(spot({200, 200}, 50.4, 60.6, 1.5, -150, 200));
+  ASSERT_TRUE(d);
+  EXPECT_NEAR(d->u, 50.4, 0.1);
+  EXPECT_NEAR(d->v, 60.6, 0.1);
+  BlobDetector bright({}, {});
+  EXPECT_FALSE(bright.detect(spot({200, 200}, 50.4, 60.6, 1.5, -150, 200)));
+}
+
+TEST(BlobDetector, AnEmptyFrameIsAGapAndAMaskHidesWhatIsInIt) {
+  BlobDetector blob({}, {});
+  EXPECT_FALSE(blob.detect(cv::Mat(240, 320, CV_8UC1, cv::Scalar(60))));
+  DetectorSettings s;
+  s.masks.push_back({0, 0, 320, 40});
+  BlobDetector masked(s, {});
+  EXPECT_FALSE(masked.detect(spot({320, 240}, 100, 20, 1.5, 150, 40)));
+  EXPECT_TRUE(masked.detect(spot({320, 240}, 100, 60, 1.5, 150, 40)));
+}
+
+TEST(BlobDetector, GatesOnSizeAndShape) {
+  cv::Mat f(240, 320, CV_8UC1, cv::Scalar(30));
+  cv::rectangle(f, cv::Rect(50, 50, 30, 2), cv::Scalar(200), cv::FILLED);  // a wire: too thin
+  BlobDetector blob({}, {});
+  EXPECT_FALSE(blob.detect(f));
+  cv::Mat g(240, 320, CV_8UC1, cv::Scalar(30));
+  g.at<uchar>(100, 100) = 255;  // one hot pixel: too small
+  EXPECT_FALSE(blob.detect(g));
+}
+
+TEST(BlobDetector, FollowsAMovingSpotInItsWindowAndFindsItAgainWhenLost) {
+  DetectorSettings s;
+  s.window = 20;
+  s.lost_after = 2;
+  BlobDetector blob(s, {});
+  for (int k = 0; k < 10; ++k) {
+    const double u = 50 + 4.0 * k, v = 60 + 2.5 * k;
+    const auto d = blob.detect(spot({320, 240}, u, v, 1.5, 150, 40));
+    ASSERT_TRUE(d) << k;
+    EXPECT_NEAR(d->u, u, 0.1);
+  }
+  EXPECT_EQ(blob.full_searches(), 1u);
+  // It jumps far away: two frames of gaps in the window, then the whole frame.
+  EXPECT_FALSE(blob.detect(spot({320, 240}, 250, 200, 1.5, 150, 40)));
+  EXPECT_FALSE(blob.detect(spot({320, 240}, 250, 200, 1.5, 150, 40)));
+  const auto d = blob.detect(spot({320, 240}, 250, 200, 1.5, 150, 40));
+  ASSERT_TRUE(d);
+  EXPECT_NEAR(d->u, 250, 0.1);
+  EXPECT_EQ(blob.full_searches(), 2u);
+}
+
+TEST(DetectorSettings, BadValuesAreConfigErrors) {
+  DetectorSettings s;
+  s.max_area = 1;
+  EXPECT_THROW(BlobDetector(s, {}), tsp::ConfigError);
+  tsp::vision::BlobSettings b;
+  b.threshold = 0;
+  EXPECT_THROW(BlobDetector({}, b), tsp::ConfigError);
+}
+
+// ------------------------------------------------------------------ clip4
+
+namespace {
+
+struct ClipScore {
+  int frames = 0, truth_frames = 0, detected = 0, false_detections = 0;
+  double median_error = 0.0, p95_error = 0.0;
+  double mean_du = 0.0, mean_dv = 0.0;  ///< the detections' bias against the box centres
+};
+
+// Detection against the truth boxes: a detection is true when its centre is
+// inside the box grown by `grow` px, its error the distance to the box centre.
+ClipScore score_clip(tsp::vision::Detector& detector, double grow = 3.0) {
+  std::ifstream in(kBoxes);
+  std::vector<cv::Rect2d> boxes;
+  for (std::string line; std::getline(in, line);) {
+    std::istringstream ss(line);
+    cv::Rect2d b;
+    ss >> b.x >> b.y >> b.width >> b.height;
+    boxes.push_back(b);
+  }
+  cv::VideoCapture video(kClip.string());
+  cv::Mat frame;
+  ClipScore s;
+  std::vector<double> errors;
+  for (; video.read(frame); ++s.frames) {
+    const std::optional<Detection> d = detector.detect(frame);
+    const bool has_truth = s.frames < int(boxes.size()) && boxes[s.frames].width > 0;
+    s.truth_frames += has_truth;
+    if (!d) continue;
+    if (!has_truth) {
+      ++s.false_detections;
+      continue;
+    }
+    const cv::Rect2d& b = boxes[s.frames];
+    const bool inside = d->u >= b.x - grow && d->u <= b.x + b.width + grow && d->v >= b.y - grow &&
+                        d->v <= b.y + b.height + grow;
+    if (!inside) {
+      ++s.false_detections;
+      continue;
+    }
+    ++s.detected;
+    const double du = d->u - (b.x + b.width / 2), dv = d->v - (b.y + b.height / 2);
+    errors.push_back(std::hypot(du, dv));
+    s.mean_du += du / double(boxes.size());
+    s.mean_dv += dv / double(boxes.size());
+  }
+  if (!errors.empty()) {
+    std::sort(errors.begin(), errors.end());
+    s.median_error = errors[errors.size() / 2];
+    s.p95_error = errors[errors.size() * 95 / 100];
+  }
+  return s;
+}
+
+DetectorSettings clip4_settings() {
+  DetectorSettings s;
+  s.masks.push_back({0, 0, 640, 90});  // the text overlay
+  return s;
+}
+
+}  // namespace
+
+TEST(RealData, Clip4BlobDetectorAgainstTruthBoxes) {
+  if (!fs::exists(kClip) || !fs::exists(kBoxes)) GTEST_SKIP() << "no " << kClip;
+  BlobDetector blob(clip4_settings(), {});
+  const ClipScore s = score_clip(blob);
+  const double rate = double(s.detected) / s.truth_frames;
+  const double false_rate = double(s.false_detections) / s.frames;
+  std::printf(
+      "clip4: %d frames, %d with truth, %d detected (%.1f%%), %d false (%.2f%%), "
+      "centre error median %.2f px, p95 %.2f px, mean (%.2f, %.2f) px, %zu full-frame "
+      "searches\n",
+      s.frames, s.truth_frames, s.detected, 100 * rate, s.false_detections, 100 * false_rate,
+      s.median_error, s.p95_error, s.mean_du, s.mean_dv, blob.full_searches());
+  // Targets of issue 5: >= 95% detected, median error < 2 px, <= 1% false.
+  // Achieved (2026-12): 501 of 501, median 1.64 px, none false; the error is
+  // mostly a bias of about (-1, -1) px against the box centres.
+  EXPECT_EQ(s.frames, 501);
+  EXPECT_GE(rate, 0.99);
+  EXPECT_LT(s.median_error, 1.8);
+  EXPECT_LE(s.false_detections, 1);
+}
+
+TEST(RealData, Clip4WithoutTheWindowABirdIsTakenForTheDrone) {
+  // From frame 240 a flock of birds crosses below the drone; searched whole
+  // every frame, the strongest blob is sometimes a bird. The window (nearest
+  // candidate to the prediction) is what keeps the track on the drone.
+  if (!fs::exists(kClip) || !fs::exists(kBoxes)) GTEST_SKIP() << "no " << kClip;
+  DetectorSettings s = clip4_settings();
+  s.window = 0;
+  BlobDetector blob(s, {});
+  const ClipScore score = score_clip(blob);
+  std::printf("clip4, whole frame every frame: %d detected, %d false\n", score.detected,
+              score.false_detections);
+  EXPECT_GT(score.false_detections, 5);
+}
