@@ -18,6 +18,7 @@
 
 #include <opencv2/videoio.hpp>
 
+#include "../support/tool_runner.hpp"
 #include "vision/camera.hpp"
 
 namespace fs = std::filesystem;
@@ -31,30 +32,8 @@ const std::string kFilter = std::string(TSP_BINARY_DIR) + "/apps/tsp-filter/tsp-
 const fs::path kClip = fs::path(TSP_REAL_DATA_DIR) / "antiuav-ir" / "clip4.avi";
 const std::string kPose = "0,-60,0,90,9.5,0";  // tsp-simulate's default camera
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream os;
-  os << in.rdbuf();
-  return os.str();
-}
-
-struct Result {
-  int code = -1;
-  std::string err;
-};
-
-// Runs `command` in `dir`, stdout dropped, stderr kept.
-Result run(const fs::path& dir, const std::string& command) {
-  const fs::path err = dir / "stderr.txt";
-  const std::string full =
-      "cd '" + dir.string() + "' && " + command + " >/dev/null 2>'" + err.string() + "'";
-  const int status = std::system(full.c_str());
-  Result r;
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.err = slurp(err);
-  fs::remove(err);
-  return r;
-}
+using tsp::testing::slurp;
+using Result = tsp::testing::ToolResult;
 
 // Rows of a CSV (header and '#' lines skipped), cells split on ','.
 std::vector<std::vector<std::string>> rows(const fs::path& p) {
@@ -82,31 +61,26 @@ std::vector<std::vector<std::string>> rows(const fs::path& p) {
 
 class Ingest : public ::testing::Test {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("tsp_ingest_test_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
+  // A shell command line, run in the test's own folder.
+  Result run(const std::string& command) const { return scratch_.shell(command); }
   // A rendered flight: sim.csv (truth), sim.avi, sim.yaml.
   void simulate(const std::string& extra = "") {
-    const Result r = run(dir_, kSimulate +
-                                   " --shape gerono --rate 25 --duration 8 --sigma 0 -o sim.csv "
-                                   "--video sim.avi -q " +
-                                   extra);
+    const Result r = run(kSimulate +
+                         " --shape gerono --rate 25 --duration 8 --sigma 0 -o sim.csv "
+                         "--video sim.avi -q " +
+                         extra);
     ASSERT_EQ(r.code, 0) << r.err;
   }
-  fs::path dir_;
+  tsp::testing::Scratch scratch_{"tsp-ingest-test"};
+  const fs::path& dir_ = scratch_.work();
 };
 
 }  // namespace
 
 TEST_F(Ingest, RoundTripRecoversPixelCentresAndPositions) {
   simulate();
-  const Result r = run(dir_, kIngest + " sim.avi -o out -q --calib sim.yaml --camera-pose " +
-                                 kPose + " --plane-height 10 --pixel-sigma 0.5");
+  const Result r = run(kIngest + " sim.avi -o out -q --calib sim.yaml --camera-pose " + kPose +
+                       " --plane-height 10 --pixel-sigma 0.5");
   ASSERT_EQ(r.code, 0) << r.err;
   const auto truth = rows(dir_ / "sim.csv");  // t,pe,pn,truth_pe,truth_pn
   const auto det = rows(dir_ / "out" / "detections.csv");
@@ -150,16 +124,15 @@ TEST_F(Ingest, RoundTripRecoversPixelCentresAndPositions) {
   EXPECT_NEAR(s["time"]["covered"].get<double>(), 7.96, 1e-9);
 
   // The measurement log is one tsp-filter reads, with its own covariance.
-  const Result f = run(dir_, kFilter + " out/measurements.csv -o filtered -q");
+  const Result f = run(kFilter + " out/measurements.csv -o filtered -q");
   EXPECT_EQ(f.code, 0) << f.err;
 }
 
 TEST_F(Ingest, FramesWithoutTheTargetAreGapRowsInBothFiles) {
   // A long lens: the eight is wider than the view, the sphere leaves it.
   simulate("--focal 1500");
-  const Result r =
-      run(dir_, kIngest + " sim.avi -o out -q --calib sim.yaml --camera-pose " + kPose +
-                    " --plane-height 10 --fps 10 --start 100 --time-offset 0.5");
+  const Result r = run(kIngest + " sim.avi -o out -q --calib sim.yaml --camera-pose " + kPose +
+                       " --plane-height 10 --fps 10 --start 100 --time-offset 0.5");
   ASSERT_EQ(r.code, 0) << r.err;
   const auto det = rows(dir_ / "out" / "detections.csv");
   const auto meas = rows(dir_ / "out" / "measurements.csv");
@@ -180,7 +153,7 @@ TEST_F(Ingest, FramesWithoutTheTargetAreGapRowsInBothFiles) {
   EXPECT_LT(gaps, 180u);
   const json s = json::parse(slurp(dir_ / "out" / "summary.json"));
   EXPECT_EQ(s["gaps"], gaps);
-  const Result f = run(dir_, kFilter + " out/measurements.csv -o filtered -q");
+  const Result f = run(kFilter + " out/measurements.csv -o filtered -q");
   EXPECT_EQ(f.code, 0) << f.err;
 }
 
@@ -215,7 +188,7 @@ TEST_F(Ingest, BadInputsFailWithOneLineAndWriteNothing) {
       {"sim.avi -o sim.avi", "sim.avi", 1},
   };
   for (const Case& c : cases) {
-    const Result r = run(dir_, kIngest + " " + c.args);
+    const Result r = run(kIngest + " " + c.args);
     EXPECT_EQ(r.code, c.code) << c.args << ": " << r.err;
     EXPECT_EQ(r.err.rfind("tsp-ingest: error: ", 0), 0u) << r.err;
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
@@ -231,7 +204,7 @@ TEST_F(Ingest, ColorAndMotionDetectorsFindTheSphere) {
        {std::string("--detector color --hsv-min 5,150,150 --hsv-max 25,255,255"),
         std::string("--detector motion")}) {
     fs::remove_all(dir_ / "out");
-    const Result r = run(dir_, kIngest + " sim.avi -o out -q " + args);
+    const Result r = run(kIngest + " sim.avi -o out -q " + args);
     ASSERT_EQ(r.code, 0) << args << ": " << r.err;
     const json s = json::parse(slurp(dir_ / "out" / "summary.json"));
     // MOG2 needs a few frames to learn the sky.
@@ -241,7 +214,7 @@ TEST_F(Ingest, ColorAndMotionDetectorsFindTheSphere) {
 
 TEST_F(Ingest, OverlayVideoHasEveryFrame) {
   simulate();
-  const Result r = run(dir_, kIngest + " sim.avi -o out -q --overlay");
+  const Result r = run(kIngest + " sim.avi -o out -q --overlay");
   ASSERT_EQ(r.code, 0) << r.err;
   cv::VideoCapture overlay((dir_ / "out" / "overlay.avi").string());
   ASSERT_TRUE(overlay.isOpened());
@@ -252,14 +225,14 @@ TEST_F(Ingest, OverlayVideoHasEveryFrame) {
   EXPECT_FALSE(fs::exists(dir_ / "out" / ".overlay.partial.avi"));
   // A failure after the overlay began (times run out at frame 3) leaves nothing.
   std::ofstream(dir_ / "short.txt") << "1\n2\n3\n";
-  const Result bad = run(dir_, kIngest + " sim.avi -o out2 -q --overlay --timestamps short.txt");
+  const Result bad = run(kIngest + " sim.avi -o out2 -q --overlay --timestamps short.txt");
   EXPECT_EQ(bad.code, 1);
   EXPECT_FALSE(fs::exists(dir_ / "out2"));
 }
 
 TEST_F(Ingest, RealClip4ThroughTheTool) {
   if (!fs::exists(kClip)) GTEST_SKIP() << "no " << kClip;
-  const Result r = run(dir_, kIngest + " '" + kClip.string() + "' -o out -q --mask 0,0,640,90");
+  const Result r = run(kIngest + " '" + kClip.string() + "' -o out -q --mask 0,0,640,90");
   ASSERT_EQ(r.code, 0) << r.err;
   const json s = json::parse(slurp(dir_ / "out" / "summary.json"));
   EXPECT_EQ(s["frames"], 501);
@@ -271,17 +244,17 @@ TEST_F(Ingest, RealClip4ThroughTheTool) {
 TEST_F(Ingest, ConfigTomlRepeatsTheRun) {
   simulate();
   const std::string proj = " --calib sim.yaml --camera-pose " + kPose + " --plane-height 10";
-  Result r = run(dir_, kIngest + " sim.avi -o a -q --mask 0,0,100,50 --window 20" + proj);
+  Result r = run(kIngest + " sim.avi -o a -q --mask 0,0,100,50 --window 20" + proj);
   ASSERT_EQ(r.code, 0) << r.err;
-  r = run(dir_, kIngest + " sim.avi -o b -q --config a/config.toml");
+  r = run(kIngest + " sim.avi -o b -q --config a/config.toml");
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_EQ(slurp(dir_ / "a" / "config.toml"), slurp(dir_ / "b" / "config.toml"));
   EXPECT_EQ(slurp(dir_ / "a" / "detections.csv"), slurp(dir_ / "b" / "detections.csv"));
   EXPECT_EQ(slurp(dir_ / "a" / "measurements.csv"), slurp(dir_ / "b" / "measurements.csv"));
   // Without a projection too (unset settings are left out, not written empty).
-  r = run(dir_, kIngest + " sim.avi -o c -q");
+  r = run(kIngest + " sim.avi -o c -q");
   ASSERT_EQ(r.code, 0) << r.err;
-  r = run(dir_, kIngest + " sim.avi -o d -q --config c/config.toml");
+  r = run(kIngest + " sim.avi -o d -q --config c/config.toml");
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_EQ(slurp(dir_ / "c" / "detections.csv"), slurp(dir_ / "d" / "detections.csv"));
   EXPECT_FALSE(fs::exists(dir_ / "d" / "measurements.csv"));
@@ -295,7 +268,7 @@ TEST_F(Ingest, TimestampFileGivesEachFrameItsTime) {
     for (int k = 0; k < 200; ++k)
       t << 50.0 + 0.04 * k + (k % 2) * 0.003 << "\n";
   }
-  Result r = run(dir_, kIngest + " sim.avi -o out -q --timestamps times.txt --time-offset -1");
+  Result r = run(kIngest + " sim.avi -o out -q --timestamps times.txt --time-offset -1");
   ASSERT_EQ(r.code, 0) << r.err;
   const auto det = rows(dir_ / "out" / "detections.csv");
   ASSERT_EQ(det.size(), 200u);
@@ -308,7 +281,7 @@ TEST_F(Ingest, TimestampFileGivesEachFrameItsTime) {
   for (const auto& [file, message] :
        {std::pair{"short.txt", "has 3 times but the video has more frames"},
         std::pair{"back.txt", "back.txt:3:1: time does not increase"}}) {
-    r = run(dir_, kIngest + " sim.avi -o bad --timestamps " + file);
+    r = run(kIngest + " sim.avi -o bad --timestamps " + file);
     EXPECT_EQ(r.code, 1);
     EXPECT_NE(r.err.find(message), std::string::npos) << r.err;
     EXPECT_FALSE(fs::exists(dir_ / "bad"));
