@@ -24,6 +24,7 @@
 #include <string_view>
 #include <vector>
 
+#include "../support/csv_table.hpp"
 #include "../support/tool_runner.hpp"
 
 namespace fs = std::filesystem;
@@ -66,65 +67,11 @@ std::map<std::string, std::string> snapshot(const fs::path& dir) {
 
 // ------------------------------------------------------------------ CSV
 
-std::vector<std::string> split(std::string_view line) {
-  std::vector<std::string> cells;
-  std::size_t start = 0;
-  while (true) {
-    const std::size_t end = line.find(',', start);
-    cells.emplace_back(line.substr(start, end == std::string_view::npos ? end : end - start));
-    if (end == std::string_view::npos) break;
-    start = end + 1;
-  }
-  return cells;
-}
-
-bool is_data_line(std::string_view line) {
-  const std::size_t i = line.find_first_not_of(" \t");
-  return i != std::string_view::npos && line[i] != '#';
-}
-
-std::vector<std::string> lines_of(const std::string& text) {
-  std::vector<std::string> lines;
-  std::istringstream in(text);
-  for (std::string line; std::getline(in, line);) {
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    lines.push_back(line);
-  }
-  return lines;
-}
-
-// A CSV: '#' comments and blank lines skipped, the first other line the header.
-struct Csv {
-  std::vector<std::string> header;
-  std::vector<std::vector<std::string>> rows;
-
-  std::size_t col(const std::string& name) const {
-    const auto it = std::find(header.begin(), header.end(), name);
-    EXPECT_NE(it, header.end()) << "no column " << name;
-    return it == header.end() ? 0 : static_cast<std::size_t>(it - header.begin());
-  }
-  std::vector<std::string> column(const std::string& name) const {
-    const std::size_t c = col(name);
-    std::vector<std::string> v;
-    for (const auto& r : rows)
-      v.push_back(c < r.size() ? r[c] : std::string());
-    return v;
-  }
-};
-
-Csv parse_csv(const std::string& text) {
-  Csv csv;
-  bool header = true;
-  for (const std::string& line : lines_of(text)) {
-    if (!is_data_line(line)) continue;
-    if (header)
-      csv.header = split(line);
-    else
-      csv.rows.push_back(split(line));
-    header = false;
-  }
-  return csv;
-}
+using tsp::testing::Csv;
+using tsp::testing::is_data_line;
+using tsp::testing::lines_of;
+using tsp::testing::parse_csv;
+using tsp::testing::split;
 
 double num(const std::string& s) {
   return s.empty() ? kNaN : std::stod(s);

@@ -24,6 +24,7 @@
 #include <string>
 #include <vector>
 
+#include "../support/csv_table.hpp"
 #include "../support/tool_runner.hpp"
 
 namespace fs = std::filesystem;
@@ -41,45 +42,9 @@ using tsp::testing::spit;
 
 // ------------------------------------------------------------------ CSV
 
-std::vector<std::string> split(const std::string& line, char sep = ',') {
-  std::vector<std::string> cells;
-  std::string cell;
-  std::istringstream in(line);
-  while (std::getline(in, cell, sep))
-    cells.push_back(cell);
-  if (!line.empty() && line.back() == sep) cells.emplace_back();
-  return cells;
-}
-
-struct Csv {
-  std::vector<std::string> header;
-  std::vector<std::vector<std::string>> rows;
-  std::size_t col(const std::string& name) const {
-    const auto it = std::find(header.begin(), header.end(), name);
-    EXPECT_NE(it, header.end()) << "no column " << name;
-    return static_cast<std::size_t>(it - header.begin());
-  }
-  std::string cell(std::size_t row, const std::string& name) const {
-    return rows.at(row).at(col(name));
-  }
-  double num(std::size_t row, const std::string& name) const {
-    const std::string s = cell(row, name);
-    return s.empty() ? kNaN : std::stod(s);
-  }
-};
-
-Csv parse_csv(const std::string& text) {
-  Csv csv;
-  std::istringstream in(text);
-  for (std::string line; std::getline(in, line);) {
-    if (line.empty() || line[0] == '#') continue;
-    if (csv.header.empty())
-      csv.header = split(line);
-    else
-      csv.rows.push_back(split(line));
-  }
-  return csv;
-}
+using tsp::testing::Csv;
+using tsp::testing::parse_csv;
+using tsp::testing::split;
 
 // ------------------------------------------------------------------ PNG
 
