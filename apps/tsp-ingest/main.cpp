@@ -29,9 +29,18 @@ const char* kDescription =
     "target in each: a bright or dark blob on a uniform background (infrared against\n"
     "sky; the default), a colour range, or motion against a learnt background. Writes\n"
     "into OUTDIR: detections.csv (frame,t,u,v,size,score; a frame without a detection\n"
-    "is a gap row with empty u,v) and summary.json. With --calib, --camera-pose and\n"
-    "--plane-height also measurements.csv, a position log for tsp-filter\n"
-    "(t,pe,pn,r_ee,r_en,r_nn; the covariance from --pixel-sigma through the geometry).\n"
+    "is a gap row with empty u,v) and summary.json. With --calib, --plane-height and\n"
+    "a camera pose (--camera-pose for a fixed camera, or --pose with the own UAV's\n"
+    "pose log and --mount for a moving one) also measurements.csv, a position log for\n"
+    "tsp-filter (t,pe,pn,r_ee,r_en,r_nn; the covariance from --pixel-sigma through\n"
+    "the geometry).\n"
+    "\n"
+    "Angles: world east-north-up, body forward-left-up. yaw,pitch,roll [deg] turn a\n"
+    "frame in that order (ZYX): yaw about up, counter-clockwise from east; pitch\n"
+    "nose up; roll about forward, right side down. The pose log (CSV, header):\n"
+    "t; pe,pn,pu (or x,y,z) [m]; attitude body to world as qw,qx,qy,qz or\n"
+    "roll,pitch,yaw [deg]; other columns skipped. It is interpolated to each\n"
+    "frame's time (position linear, attitude slerp) and must cover the video.\n"
     "\n"
     "Example: tsp-ingest clip4.avi -o out/clip4 --mask 0,0,640,90\n";
 
@@ -60,8 +69,10 @@ std::vector<double> numbers(const std::string& option, const std::string& text, 
 }
 
 nlohmann::json summary_json(const std::string& video, const std::string& detector,
-                            const tsp::vision::IngestSummary& s, bool projected, bool overlay,
+                            const tsp::vision::IngestSummary& s,
+                            const tsp::vision::PlaneProjection* projection, bool overlay,
                             double decode_fps) {
+  const bool projected = projection != nullptr;
   using nlohmann::json;
   json j;
   j["tool"] = kName;
@@ -82,6 +93,16 @@ nlohmann::json summary_json(const std::string& video, const std::string& detecto
   if (projected) {
     j["placed"] = s.placed;
     j["not_placed"] = s.not_placed;
+    if (const auto& log = projection->pose_log) {
+      const tsp::vision::CameraMount& m = projection->mount;
+      j["camera"] = {{"pose_log", std::filesystem::absolute(log->name).lexically_normal().string()},
+                     {"pose_rows", log->rows.size()},
+                     {"pose_covers", {log->t_first(), log->t_last()}},
+                     {"mount_yaw_pitch_roll_deg", {m.yaw_deg, m.pitch_deg, m.roll_deg}},
+                     {"mount_offset", {m.offset.x(), m.offset.y(), m.offset.z()}}};
+    } else {
+      j["camera"] = "fixed";
+    }
     j["outputs"].push_back("measurements.csv");
   }
   j["elapsed_seconds"] = s.seconds;
@@ -123,7 +144,7 @@ int main(int argc, char** argv) {
   tsp::vision::MotionSettings motion;
   std::string hsv_min = "0,100,100", hsv_max = "10,255,255";
   tsp::vision::FrameTiming timing;
-  std::string calib, camera_pose;
+  std::string calib, camera_pose, pose_file, mount = "0,0,0", mount_offset = "0,0,0";
   double plane_height = std::nan(""), pixel_sigma = 0.5;
 
   app.option_defaults()->always_capture_default();
@@ -199,7 +220,8 @@ int main(int argc, char** argv) {
   app.add_option("--time-offset", timing.offset, "added to every frame time (video to log) [s]")
       ->group(g_time);
 
-  const std::string g_proj = "Projection (all of --calib, --camera-pose, --plane-height)";
+  const std::string g_proj =
+      "Projection (--calib, --plane-height and one of --camera-pose, --pose)";
   app.add_option("--calib", calib,
                  "OpenCV calibration (FileStorage YAML/XML/JSON: camera_matrix, "
                  "distortion_coefficients, image_width, image_height)")
@@ -207,6 +229,17 @@ int main(int argc, char** argv) {
   app.add_option("--camera-pose", camera_pose,
                  "fixed camera: e,n,u [m] and yaw,pitch,roll [deg] (yaw: optical axis "
                  "counter-clockwise from east; pitch up)")
+      ->group(g_proj);
+  app.add_option("--pose", pose_file,
+                 "moving camera: the own UAV's pose log (CSV: t, pe,pn,pu, qw,qx,qy,qz or "
+                 "roll,pitch,yaw [deg])")
+      ->group(g_proj);
+  app.add_option("--mount", mount,
+                 "with --pose: yaw,pitch,roll [deg] of the camera on the body (0,0,0: looking "
+                 "along body +x, image up = body up)")
+      ->group(g_proj);
+  app.add_option("--mount-offset", mount_offset,
+                 "with --pose: x,y,z of the camera in the body frame (forward, left, up) [m]")
       ->group(g_proj);
   app.add_option("--plane-height", plane_height, "the target flies at up = this [m]")
       ->capture_default_str()
@@ -249,23 +282,34 @@ int main(int argc, char** argv) {
     if (timing.fps < 0 || !std::isfinite(timing.fps))
       throw tsp::ConfigError("fps: must be positive (or 0 for the container's times)");
 
-    const int given = !calib.empty() + !camera_pose.empty() + !std::isnan(plane_height);
+    if (!camera_pose.empty() && !pose_file.empty())
+      throw tsp::ConfigError("camera-pose and pose: give one (a fixed camera or a pose log)");
+    const bool has_pose = !camera_pose.empty() || !pose_file.empty();
+    const int given = !calib.empty() + has_pose + !std::isnan(plane_height);
     if (given != 0 && given != 3)
-      throw tsp::ConfigError("projection needs all of --calib, --camera-pose and --plane-height");
+      throw tsp::ConfigError(
+          "projection needs all of --calib, --camera-pose (or --pose) and --plane-height");
     if (!(pixel_sigma > 0)) throw tsp::ConfigError("pixel-sigma: must be positive");
     std::optional<PlaneProjection> projection;
     std::vector<std::filesystem::path> inputs{video};
     if (auto* c = app.get_config_ptr(); c && c->count() > 0)
       inputs.emplace_back(c->as<std::string>());
     if (!timestamps.empty()) inputs.emplace_back(timestamps);
+    const std::vector<double> m = numbers("mount", mount, 3);
+    const std::vector<double> mo = numbers("mount-offset", mount_offset, 3);
     if (given == 3) {
-      const std::vector<double> p = numbers("camera-pose", camera_pose, 6);
       inputs.emplace_back(calib);
       projection.emplace();
-      projection->pose.position = {p[0], p[1], p[2]};
-      projection->pose.yaw_deg = p[3];
-      projection->pose.pitch_deg = p[4];
-      projection->pose.roll_deg = p[5];
+      if (!camera_pose.empty()) {
+        const std::vector<double> p = numbers("camera-pose", camera_pose, 6);
+        projection->pose.position = {p[0], p[1], p[2]};
+        projection->pose.yaw_deg = p[3];
+        projection->pose.pitch_deg = p[4];
+        projection->pose.roll_deg = p[5];
+      } else {
+        inputs.emplace_back(pose_file);
+        projection->mount = {m[0], m[1], m[2], {mo[0], mo[1], mo[2]}};
+      }
       projection->plane_height = plane_height;
       projection->pixel_sigma = pixel_sigma;
     }
@@ -274,6 +318,7 @@ int main(int argc, char** argv) {
     // of them appear or none does.
     tsp::OutputSet out(out_dir, inputs);
     if (projection) projection->camera = read_calibration(calib);
+    if (projection && !pose_file.empty()) projection->pose_log = read_pose_log(pose_file);
     if (!timestamps.empty()) {
       timing.times = read_frame_times(timestamps);
       timing.times_file = timestamps;
@@ -321,10 +366,10 @@ int main(int argc, char** argv) {
     if (show_progress) std::fprintf(stderr, "\r%*s\r", 70, "");
     const double decode = benchmark ? decode_fps(video) : 0.0;
 
-    out.stage(
-        "summary.json",
-        summary_json(video, detector_name, s, projection.has_value(), overlay, decode).dump(2) +
-            "\n");
+    out.stage("summary.json", summary_json(video, detector_name, s,
+                                           projection ? &*projection : nullptr, overlay, decode)
+                                      .dump(2) +
+                                  "\n");
     // Every setting, so that `--config OUTDIR/config.toml` repeats the run.
     out.stage("config.toml", config_text(app, video));
     if (overlay_sink) overlay_sink->close();
@@ -341,6 +386,10 @@ int main(int argc, char** argv) {
       if (projection)
         std::printf("  placed on the plane up = %g m: %zu (%zu rays missed it)\n", plane_height,
                     s.placed, s.not_placed);
+      if (projection && projection->pose_log)
+        std::printf("  camera moving with %s (%zu rows over %.2f..%.2f s)\n", pose_file.c_str(),
+                    projection->pose_log->rows.size(), projection->pose_log->t_first(),
+                    projection->pose_log->t_last());
       const double fps = s.seconds > 0 ? double(s.frames) / s.seconds : 0.0;
       if (benchmark)
         std::printf("  speed: ingest %.1f fps, decode alone %.1f fps (ratio %.2f)\n", fps, decode,

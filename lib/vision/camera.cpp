@@ -76,18 +76,26 @@ std::string calibration_yaml(const CameraModel& cam) {
   return fs.releaseAndGetString();
 }
 
-Eigen::Matrix3d CameraPose::R_w_c() const {
+Eigen::Matrix3d yaw_pitch_roll(double yaw_deg, double pitch_deg, double roll_deg) {
   using Eigen::AngleAxisd;
   using Eigen::Vector3d;
-  // Body forward-left-up in the world: yaw about up, then pitch (nose up is
-  // a negative turn about left), then roll about forward.
-  const Eigen::Matrix3d R_w_b = (AngleAxisd(radians(yaw_deg), Vector3d::UnitZ()) *
-                                 AngleAxisd(-radians(pitch_deg), Vector3d::UnitY()) *
-                                 AngleAxisd(radians(roll_deg), Vector3d::UnitX()))
-                                    .toRotationMatrix();
-  Eigen::Matrix3d R_b_c;  // columns: camera x (right), y (down), z (forward) in the body
+  // Yaw about up, then pitch (nose up is a negative turn about left), then
+  // roll about forward.
+  return (AngleAxisd(radians(yaw_deg), Vector3d::UnitZ()) *
+          AngleAxisd(-radians(pitch_deg), Vector3d::UnitY()) *
+          AngleAxisd(radians(roll_deg), Vector3d::UnitX()))
+      .toRotationMatrix();
+}
+
+Eigen::Matrix3d camera_axes_in_forward_left_up() {
+  Eigen::Matrix3d R_b_c;
   R_b_c << 0, 0, 1, -1, 0, 0, 0, -1, 0;
-  return R_w_b * R_b_c;
+  return R_b_c;
+}
+
+Eigen::Matrix3d CameraPose::R_w_c() const {
+  if (rotation) return *rotation;
+  return yaw_pitch_roll(yaw_deg, pitch_deg, roll_deg) * camera_axes_in_forward_left_up();
 }
 
 std::optional<Eigen::Vector2d> project(const CameraModel& cam, const CameraPose& pose,

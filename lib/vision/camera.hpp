@@ -37,9 +37,23 @@ CameraModel read_calibration(const std::filesystem::path& path);
 /// `cam` as YAML text in the same format (for tsp-simulate's videos).
 std::string calibration_yaml(const CameraModel& cam);
 
+/// Rotation from a forward-left-up frame turned by yaw (about up,
+/// counter-clockwise from east), pitch (nose up) and roll (about forward,
+/// right side down), applied in that order (ZYX), to the frame it turned
+/// from. The one convention for --camera-pose, the pose log's
+/// roll,pitch,yaw and the camera mount.
+Eigen::Matrix3d yaw_pitch_roll(double yaw_deg, double pitch_deg, double roll_deg);
+
+/// Columns: the camera's x (right), y (down), z (forward) in its own
+/// forward-left-up frame.
+Eigen::Matrix3d camera_axes_in_forward_left_up();
+
 struct CameraPose {
   Eigen::Vector3d position = Eigen::Vector3d::Zero();  ///< [m] ENU
   double yaw_deg = 0.0, pitch_deg = 0.0, roll_deg = 0.0;
+  /// A moving camera's rotation camera to world for this frame (from the
+  /// pose log and the mount); when set the angles are not used.
+  std::optional<Eigen::Matrix3d> rotation = std::nullopt;
   /// Rotation from camera (x right, y down, z forward) to world (ENU).
   Eigen::Matrix3d R_w_c() const;
 };

@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <opencv2/videoio.hpp>
 
@@ -27,6 +28,23 @@ cv::VideoCapture open_video(const std::filesystem::path& video) {
   return cap;
 }
 
+// "12.0", "12.25": seconds as a person reads them in a message.
+std::string seconds(double t) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.3f", t);
+  std::string s = buf;
+  while (s.size() > 1 && s.back() == '0' && s[s.size() - 2] != '.')
+    s.pop_back();
+  return s;
+}
+
+InputError not_covered(const PoseLog& log, double t_first, double t_last) {
+  return InputError(log.name, 0, 0,
+                    "pose log covers " + seconds(log.t_first()) + ".." + seconds(log.t_last()) +
+                        " s but the video runs " + seconds(t_first) + ".." + seconds(t_last) +
+                        " s");
+}
+
 }  // namespace
 
 IngestSummary ingest(const std::filesystem::path& video, Detector& detector,
@@ -39,6 +57,15 @@ IngestSummary ingest(const std::filesystem::path& video, Detector& detector,
   const double stated = cap.get(cv::CAP_PROP_FRAME_COUNT);
   sum.container_frames = stated > 0 ? std::size_t(stated) : 0;
   sum.time_source = !timing.times.empty() ? "timestamps" : timing.fps > 0 ? "fps" : "container";
+
+  // Known times are checked against the pose log before any work.
+  const PoseLog* pose_log = projection && projection->pose_log ? &*projection->pose_log : nullptr;
+  if (pose_log && !timing.times.empty() &&
+      (!interpolate(*pose_log, timing.times.front() + timing.offset) ||
+       !interpolate(*pose_log, timing.times.back() + timing.offset)))
+    throw not_covered(*pose_log, timing.times.front() + timing.offset,
+                      timing.times.back() + timing.offset);
+  bool uncovered = false;  // a frame outside the pose log: an error once the span is known
 
   CsvWriter det(kChunk + 256), meas(projection ? kChunk + 256 : 0);
   det.header("frame,t,u,v,size,score");
@@ -101,9 +128,15 @@ IngestSummary ingest(const std::filesystem::path& video, Detector& detector,
 
     if (projection) {
       std::optional<PlaneFix> fix;
-      if (d) {
-        fix = place_on_plane(projection->camera, projection->pose, projection->plane_height,
-                             {d->u, d->v}, projection->pixel_sigma);
+      std::optional<CameraPose> pose = projection->pose;
+      if (pose_log) {
+        const std::optional<BodyPose> body = interpolate(*pose_log, t);
+        pose = body ? std::optional(camera_pose(*body, projection->mount)) : std::nullopt;
+        uncovered = uncovered || !body;
+      }
+      if (d && pose) {
+        fix = place_on_plane(projection->camera, *pose, projection->plane_height, {d->u, d->v},
+                             projection->pixel_sigma);
         fix ? ++sum.placed : ++sum.not_placed;
       }
       meas.fixed(t, 6);  // a gap row when there is no fix: empty pe,pn and R
@@ -139,6 +172,7 @@ IngestSummary ingest(const std::filesystem::path& video, Detector& detector,
     throw InputError(timing.times_file, 0, 0,
                      "has " + std::to_string(timing.times.size()) + " times for " +
                          std::to_string(sum.frames) + " frames");
+  if (uncovered) throw not_covered(*pose_log, sum.t_first, sum.t_last);
   if (det.size()) sinks.detections(det.str());
   if (projection && meas.size()) sinks.measurements(meas.str());
   if (sinks.progress) sinks.progress(sum.frames, sum.frames);

@@ -13,6 +13,7 @@
 
 #include "vision/camera.hpp"
 #include "vision/detection.hpp"
+#include "vision/pose_log.hpp"
 
 namespace tsp::vision {
 
@@ -32,10 +33,14 @@ struct FrameTiming {
 /// line for a malformed, non-finite or non-increasing time.
 std::vector<double> read_frame_times(const std::filesystem::path& path);
 
-/// A fixed camera placing the target on the plane up = plane_height.
+/// A camera placing the target on the plane up = plane_height: fixed at
+/// `pose`, or, with `pose_log`, moving with the own UAV (`pose_log`
+/// interpolated to each frame's time, then `mount`).
 struct PlaneProjection {
   CameraModel camera;
   CameraPose pose;
+  std::optional<PoseLog> pose_log;
+  CameraMount mount;
   double plane_height = 0.0;  ///< [m]
   double pixel_sigma = 0.5;   ///< detection noise per axis [px]
 };
@@ -65,8 +70,9 @@ struct IngestSummary {
 /// Runs `detector` over every frame of `video`. Throws InputError for a
 /// video that cannot be opened, has no frames, stops short of the frame
 /// count its container states, changes size, or whose container times do
-/// not increase; and when the projection's calibration size is not the
-/// frame size.
+/// not increase; when the projection's calibration size is not the frame
+/// size; and when the projection's pose log does not cover every frame's
+/// time.
 IngestSummary ingest(const std::filesystem::path& video, Detector& detector,
                      const FrameTiming& timing, const PlaneProjection* projection,
                      const IngestSinks& sinks);

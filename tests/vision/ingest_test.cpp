@@ -128,6 +128,42 @@ TEST_F(Ingest, RoundTripRecoversPixelCentresAndPositions) {
   EXPECT_EQ(f.code, 0) << f.err;
 }
 
+TEST_F(Ingest, PoseLogOfAStillCameraGivesTheFixedCamerasPositions) {
+  // The fixed camera as a pose log: a body at its place with its angles and
+  // the camera on the default mount, the rows off the frame times.
+  simulate();
+  {
+    std::ofstream(dir_ / "euler.csv") << "t,x,y,z,roll,pitch,yaw\n"
+                                         "-1,0,-60,0,0,9.5,90\n3.3,0,-60,0,0,9.5,90\n"
+                                         "9,0,-60,0,0,9.5,90\n";
+    // Or a body facing east 1 m south of it, the camera 1 m to its left
+    // (north) and turned left by 90 with the pitch: the same camera again,
+    // through the mount and its offset.
+    std::ofstream(dir_ / "turned.csv") << "t,pe,pn,pu,roll,pitch,yaw\n"
+                                          "0,0,-61,0,0,0,0\n8,0,-61,0,0,0,0\n";
+  }
+  const std::string common = " --calib sim.yaml --plane-height 10 -q";
+  ASSERT_EQ(run(kIngest + " sim.avi -o fixed --camera-pose " + kPose + common).code, 0);
+  const Result a = run(kIngest + " sim.avi -o euler --pose euler.csv" + common);
+  ASSERT_EQ(a.code, 0) << a.err;
+  const Result b = run(kIngest +
+                       " sim.avi -o turned --pose turned.csv --mount 90,9.5,0 "
+                       "--mount-offset 0,1,0" +
+                       common);
+  ASSERT_EQ(b.code, 0) << b.err;
+  const auto fixed = rows(dir_ / "fixed" / "measurements.csv");
+  ASSERT_EQ(fixed.size(), 200u);
+  for (const char* run_dir : {"euler", "turned"}) {
+    const auto moving = rows(dir_ / run_dir / "measurements.csv");
+    ASSERT_EQ(moving.size(), fixed.size());
+    for (std::size_t k = 0; k < fixed.size(); ++k)
+      for (std::size_t c = 0; c < 6; ++c) {
+        const double x = std::stod(fixed[k][c]), y = std::stod(moving[k][c]);
+        EXPECT_NEAR(x, y, 1e-4 + 1e-6 * std::fabs(x)) << run_dir << " row " << k << " col " << c;
+      }
+  }
+}
+
 TEST_F(Ingest, FramesWithoutTheTargetAreGapRowsInBothFiles) {
   // A long lens: the eight is wider than the view, the sphere leaves it.
   simulate("--focal 1500");
@@ -169,7 +205,15 @@ TEST_F(Ingest, BadInputsFailWithOneLineAndWriteNothing) {
     wrong.replace(wrong.find("image_width: 640"), 16, "image_width: 800");
     std::ofstream(dir_ / "wrong_size.yaml") << wrong;
     std::ofstream(dir_ / "not_video.avi") << "hello\n";
+    // The video runs 0..7.96 s.
+    std::ofstream(dir_ / "short.csv") << "t,pe,pn,pu,roll,pitch,yaw\n"
+                                         "1,0,-60,0,0,9.5,90\n5,0,-60,0,0,9.5,90\n";
+    std::ofstream times(dir_ / "times.txt");
+    for (int k = 0; k < 200; ++k)
+      times << 20 + 0.04 * k << "\n";
+    std::ofstream(dir_ / "bad.csv") << "t,pe,pn,pu,roll,pitch,yaw\n0,0,-60,0,0,9.5,ninety\n";
   }
+  const std::string moving = " --calib sim.yaml --plane-height 10 --pose ";
   const std::string proj = " --camera-pose " + kPose + " --plane-height 10";
   struct Case {
     std::string args, message;
@@ -182,6 +226,16 @@ TEST_F(Ingest, BadInputsFailWithOneLineAndWriteNothing) {
       {"sim.avi -o out --calib no_k.yaml" + proj, "camera_matrix: missing", 1},
       {"sim.avi -o out --calib wrong_size.yaml" + proj, "is not the calibration's 800x480", 1},
       {"sim.avi -o out --calib sim.yaml", "needs all of --calib, --camera-pose", 2},
+      {"sim.avi -o out" + moving + "short.csv",
+       "short.csv: pose log covers 1.0..5.0 s but the video runs 0.0..7.96 s", 1},
+      {"sim.avi -o out --fps 25 --start 3" + moving + "short.csv",
+       "short.csv: pose log covers 1.0..5.0 s but the video runs 3.0..10.96 s", 1},
+      {"sim.avi -o out --timestamps times.txt" + moving + "short.csv",
+       "short.csv: pose log covers 1.0..5.0 s but the video runs 20.0..27.96 s", 1},
+      {"sim.avi -o out" + moving + "bad.csv", "bad.csv:2:17: expected a number for yaw", 1},
+      {"sim.avi -o out" + moving + "absent.csv", "absent.csv: cannot be read", 1},
+      {"sim.avi -o out" + moving + "short.csv --camera-pose " + kPose, "give one", 2},
+      {"sim.avi -o out" + moving + "short.csv --mount 1,2", "mount: expected 3", 2},
       {"sim.avi -o out --mask 1,2,3", "mask: expected 4", 2},
       {"sim.avi -o out --detector nope", "--detector", 2},
       {"sim.avi -o out --max-area 0", "max-area", 2},
