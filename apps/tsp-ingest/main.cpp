@@ -33,7 +33,10 @@ const char* kDescription =
     "a camera pose (--camera-pose for a fixed camera, or --pose with the own UAV's\n"
     "pose log and --mount for a moving one) also measurements.csv, a position log for\n"
     "tsp-filter (t,pe,pn,r_ee,r_en,r_nn; the covariance from --pixel-sigma through\n"
-    "the geometry).\n"
+    "the geometry). --overlay writes overlay.avi, each frame with its detection; with\n"
+    "--track RUN_DIR (a tsp-filter output on these measurements) also the filtered\n"
+    "track (the last --track-tail seconds, a polyline) and the predicted path made at\n"
+    "the last track row before the frame (dots), seen from that frame's camera pose.\n"
     "\n"
     "Angles: world east-north-up, body forward-left-up. yaw,pitch,roll [deg] turn a\n"
     "frame in that order (ZYX): yaw about up, counter-clockwise from east; pitch\n"
@@ -144,6 +147,8 @@ int main(int argc, char** argv) {
   tsp::vision::MotionSettings motion;
   std::string hsv_min = "0,100,100", hsv_max = "10,255,255";
   tsp::vision::FrameTiming timing;
+  std::string track_dir;
+  double track_tail = 3.0;
   std::string calib, camera_pose, pose_file, mount = "0,0,0", mount_offset = "0,0,0";
   double plane_height = std::nan(""), pixel_sigma = 0.5;
 
@@ -249,6 +254,13 @@ int main(int argc, char** argv) {
   app.add_flag("--overlay", overlay,
                "also write overlay.avi: every frame with its detection marked (MJPG)")
       ->group("Output");
+  app.add_option("--track", track_dir,
+                 "with --overlay and a projection: a tsp-filter output folder; draws its "
+                 "filtered track (polyline) and predicted path (dots) on each frame")
+      ->group("Output");
+  app.add_option("--track-tail", track_tail,
+                 "with --track: seconds of track drawn behind each frame")
+      ->group("Output");
   app.add_flag("--benchmark", benchmark,
                "also decode the video alone and report ingest fps against decode fps")
       ->group("Output");
@@ -289,6 +301,12 @@ int main(int argc, char** argv) {
     if (given != 0 && given != 3)
       throw tsp::ConfigError(
           "projection needs all of --calib, --camera-pose (or --pose) and --plane-height");
+    if (!track_dir.empty() && !overlay)
+      throw tsp::ConfigError("track: draws on the overlay; give --overlay");
+    if (!track_dir.empty() && given != 3)
+      throw tsp::ConfigError(
+          "track: needs the projection (--calib, --camera-pose or --pose, --plane-height)");
+    if (!(track_tail > 0)) throw tsp::ConfigError("track-tail: must be positive");
     if (!(pixel_sigma > 0)) throw tsp::ConfigError("pixel-sigma: must be positive");
     std::optional<PlaneProjection> projection;
     std::vector<std::filesystem::path> inputs{video};
@@ -319,6 +337,8 @@ int main(int argc, char** argv) {
     tsp::OutputSet out(out_dir, inputs);
     if (projection) projection->camera = read_calibration(calib);
     if (projection && !pose_file.empty()) projection->pose_log = read_pose_log(pose_file);
+    std::optional<FilteredRun> run;
+    if (!track_dir.empty()) run = read_filtered_run(track_dir);
     if (!timestamps.empty()) {
       timing.times = read_frame_times(timestamps);
       timing.times_file = timestamps;
@@ -352,12 +372,16 @@ int main(int argc, char** argv) {
     std::unique_ptr<VideoSink> overlay_sink;
     cv::Mat marked;
     if (overlay)
-      sinks.frame = [&](const cv::Mat& frame, const Detection* d, double fps) {
+      sinks.frame = [&](const cv::Mat& frame, const Detection* d, double fps, double t,
+                        const CameraPose* pose) {
         if (!overlay_sink) {
           overlay_sink =
               std::make_unique<VideoSink>(overlay_temp, fps, frame.size(), /*lossless=*/false);
         }
         frame.copyTo(marked);
+        if (run && pose)
+          draw_track(marked, projection->camera, *pose, projection->plane_height, *run, t,
+                     track_tail);
         draw_detection(marked, d);
         overlay_sink->write(marked);
       };

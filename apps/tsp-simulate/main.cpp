@@ -14,6 +14,7 @@
 #include "io/atomic_output.hpp"
 #include "simulate/scenario.hpp"
 #include "vision/camera.hpp"
+#include "vision/pose_log.hpp"
 #include "vision/render.hpp"
 
 namespace {
@@ -80,12 +81,37 @@ std::vector<double> numbers(const std::string& option, const std::string& text, 
 }
 
 // The video of the scenario's true path at up = height, frame k at k/rate,
-// seen by a fixed camera; written beside its calibration (YAML).
+// seen by a fixed or moving camera; written beside its calibration (YAML)
+// and, for a moving camera, its pose log (CSV).
 struct VideoOptions {
   std::string path, calib, size = "640x480", distortion = "-0.05,0.01,0,0,0";
   std::string pose = "0,-60,0,90,9.5,0";
   double focal = 600.0, height = 10.0, radius = 0.5;
+  std::string motion = "still";                    ///< still, line or orbit
+  double camera_speed = 2.0, camera_radius = 5.0;  ///< [m/s], [m] (orbit)
 };
+
+// The own UAV carrying the camera (mounted 0,0,0: the body is the camera's
+// forward-left-up frame) at time t, starting from the --camera-pose.
+// line: flies east at camera_speed, attitude fixed. orbit: circles its
+// start at camera_radius, swaying in yaw (8 deg) and roll (4 deg) as it goes,
+// so that the attitude changes every frame too.
+tsp::vision::BodyPose camera_body(const VideoOptions& o, const std::vector<double>& p, double t) {
+  tsp::vision::BodyPose b;
+  b.t = t;
+  b.position = {p[0], p[1], p[2]};
+  double yaw = p[3], roll = p[5];
+  if (o.motion == "line") {
+    b.position.x() += o.camera_speed * t;
+  } else if (o.motion == "orbit") {
+    const double phi = o.camera_speed * t / o.camera_radius;
+    b.position += o.camera_radius * Eigen::Vector3d(std::cos(phi) - 1, std::sin(phi), 0);
+    yaw += 8.0 * std::sin(phi);
+    roll += 4.0 * std::sin(2 * phi);
+  }
+  b.attitude = Eigen::Quaterniond(tsp::vision::yaw_pitch_roll(yaw, p[4], roll));
+  return b;
+}
 
 void write_video(const tsp::sim::Scenario& s, const VideoOptions& o,
                  const std::vector<std::filesystem::path>& inputs) {
@@ -109,12 +135,18 @@ void write_video(const tsp::sim::Scenario& s, const VideoOptions& o,
   scene.pose.pitch_deg = p[4];
   scene.pose.roll_deg = p[5];
   scene.radius = o.radius;
+  const bool moving = o.motion != "still";
+  if (moving && !(o.camera_speed >= 0 && std::isfinite(o.camera_speed)))
+    throw tsp::ConfigError("camera-speed: must be 0 or positive");
+  if (moving && !(o.camera_radius > 0)) throw tsp::ConfigError("camera-radius: must be positive");
 
   const fs::path video = o.path;
   const fs::path calib =
       o.calib.empty() ? fs::path(video).replace_extension(".yaml") : fs::path(o.calib);
+  const fs::path pose_log = fs::path(video).replace_extension(".pose.csv");
   for (const fs::path& in : inputs)
-    if (tsp::same_file(in, video) || tsp::same_file(in, calib))
+    if (tsp::same_file(in, video) || tsp::same_file(in, calib) ||
+        (moving && tsp::same_file(in, pose_log)))
       throw tsp::OutputError(video.string() + ": would replace an input");
   // The writer picks the format from the extension: the temporary keeps it.
   const fs::path temp =
@@ -123,13 +155,28 @@ void write_video(const tsp::sim::Scenario& s, const VideoOptions& o,
     tsp::vision::VideoSink sink(temp, s.rate, scene.camera.size);
     cv::Mat frame;
     const std::size_t n = tsp::sim::sample_count(s);
-    for (std::size_t k = 0; k < n; ++k) {
+    std::string log = "t,pe,pn,pu,qw,qx,qy,qz\n";
+    // One row past the last frame, so that the log covers the video whatever
+    // the rounding of the container's last time.
+    for (std::size_t k = 0; k <= n; ++k) {
+      const double t = double(k) / s.rate;
+      if (moving) {
+        const tsp::vision::BodyPose b = camera_body(o, p, t);
+        char row[256];
+        std::snprintf(row, sizeof row, "%.6f,%.9f,%.9f,%.9f,%.12f,%.12f,%.12f,%.12f\n", t,
+                      b.position.x(), b.position.y(), b.position.z(), b.attitude.w(),
+                      b.attitude.x(), b.attitude.y(), b.attitude.z());
+        log += row;
+        scene.pose = tsp::vision::camera_pose(b, {});
+      }
+      if (k == n) break;
       const tsp::Vec2 q = tsp::sim::path_position(s, s.speed * double(k) / s.rate);
       tsp::vision::render_sphere(scene, {q.x(), q.y(), o.height}, frame);
       sink.write(frame);
     }
     sink.close();
     tsp::write_file_atomically(calib, tsp::vision::calibration_yaml(scene.camera), inputs);
+    if (moving) tsp::write_file_atomically(pose_log, log, inputs);
     fs::rename(temp, video);
   } catch (...) {
     std::error_code ec;
@@ -224,7 +271,7 @@ int main(int argc, char** argv) {
     app.add_flag("--write-sigma", s.write_sigma, "Write a per-row sigma column [m]")->group(output);
     app.add_flag("-q,--quiet", quiet, "No summary line on stderr")->group(output);
 
-    const std::string video = "Video (a sphere on the true path, seen by a fixed camera)";
+    const std::string video = "Video (a sphere on the true path, seen by a fixed or moving camera)";
     VideoOptions vo;
     app.add_option("--video", vo.path,
                    "Also write this video (.avi/.mkv), frame k at k/rate, and its calibration")
@@ -238,6 +285,16 @@ int main(int argc, char** argv) {
     app.add_option("--camera-pose", vo.pose,
                    "e,n,u [m], yaw,pitch,roll [deg] (yaw: optical axis counter-clockwise from "
                    "east; pitch up)")
+        ->group(video);
+    app.add_option("--camera-motion", vo.motion,
+                   "still (fixed at --camera-pose), line (flies east from it at --camera-speed) "
+                   "or orbit (circles it at --camera-radius, swaying in yaw and roll); a moving "
+                   "camera's pose log goes beside the video as NAME.pose.csv "
+                   "(t,pe,pn,pu,qw,qx,qy,qz; camera mount 0,0,0)")
+        ->check(CLI::IsMember({"still", "line", "orbit"}))
+        ->group(video);
+    app.add_option("--camera-speed", vo.camera_speed, "Moving camera's speed [m/s]")->group(video);
+    app.add_option("--camera-radius", vo.camera_radius, "orbit: radius of the circle [m]")
         ->group(video);
     app.add_option("--target-height", vo.height, "The sphere flies at up = this [m]")->group(video);
     app.add_option("--target-radius", vo.radius, "Sphere radius [m]")->group(video);
@@ -276,7 +333,9 @@ int main(int argc, char** argv) {
       std::cerr << "wrote " << out << ": " << sum.samples << " samples, " << sum.gaps << " gaps"
                 << (s.omit_missing ? " (omitted)" : "") << ", " << sum.outliers << " outliers, "
                 << seconds(s.duration) << " s\n";
-      if (!vo.path.empty()) std::cerr << "wrote " << vo.path << " and its calibration\n";
+      if (!vo.path.empty())
+        std::cerr << "wrote " << vo.path << " and its calibration"
+                  << (vo.motion != "still" ? " and pose log" : "") << "\n";
     }
     return 0;
   } catch (const tsp::ConfigError& e) {

@@ -120,20 +120,24 @@ IngestSummary ingest(const std::filesystem::path& video, Detector& detector,
     det.fixed(d ? d->score : kNaN, 2);
     det.end_row();
     d ? ++sum.detections : ++sum.gaps;
-    if (sinks.frame)
-      sinks.frame(frame, d ? &*d : nullptr,
-                  sum.container_fps > 0 ? sum.container_fps
-                  : timing.fps > 0      ? timing.fps
-                                        : 25.0);
-
+    std::optional<CameraPose> pose;
     if (projection) {
-      std::optional<PlaneFix> fix;
-      std::optional<CameraPose> pose = projection->pose;
+      pose = projection->pose;
       if (pose_log) {
         const std::optional<BodyPose> body = interpolate(*pose_log, t);
         pose = body ? std::optional(camera_pose(*body, projection->mount)) : std::nullopt;
         uncovered = uncovered || !body;
       }
+    }
+    if (sinks.frame)
+      sinks.frame(frame, d ? &*d : nullptr,
+                  sum.container_fps > 0 ? sum.container_fps
+                  : timing.fps > 0      ? timing.fps
+                                        : 25.0,
+                  t, pose ? &*pose : nullptr);
+
+    if (projection) {
+      std::optional<PlaneFix> fix;
       if (d && pose) {
         fix = place_on_plane(projection->camera, *pose, projection->plane_height, {d->u, d->v},
                              projection->pixel_sigma);

@@ -49,10 +49,13 @@ struct IngestSinks {
   std::function<void(std::string_view)> detections;    ///< detections.csv, in chunks
   std::function<void(std::string_view)> measurements;  ///< measurements.csv (with a projection)
   std::function<void(std::size_t done, std::size_t total)> progress;  ///< total 0 when unknown
-  /// Each frame with its detection (nullptr in a gap) and the video's frame
-  /// rate (the container's, else 1 / the median frame interval of --fps),
-  /// e.g. for an overlay video.
-  std::function<void(const cv::Mat& frame, const Detection* detection, double fps)> frame;
+  /// Each frame with its detection (nullptr in a gap), the video's frame
+  /// rate (the container's, else --fps, else 25), the frame's time and,
+  /// with a projection, the camera's pose then (nullptr outside the pose
+  /// log), e.g. for an overlay video.
+  std::function<void(const cv::Mat& frame, const Detection* detection, double fps, double t,
+                     const CameraPose* pose)>
+      frame;
 };
 
 struct IngestSummary {

@@ -1,9 +1,13 @@
 #include "vision/render.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <fstream>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
+#include <sstream>
+#include <string>
 #include <vector>
 
 #include "core/error.hpp"
@@ -102,6 +106,142 @@ VideoSink::VideoSink(const std::filesystem::path& path, double fps, cv::Size siz
 
 void VideoSink::write(const cv::Mat& frame) {
   writer_.write(frame);
+}
+
+}  // namespace tsp::vision
+
+namespace tsp::vision {
+
+namespace {
+
+// A CSV with a header, read into columns by name ('#' and blank lines skipped).
+struct Table {
+  std::string name;
+  std::vector<std::string> header;
+  std::vector<std::vector<std::string>> rows;
+  std::vector<std::size_t> lines;  // file line of each row
+  std::size_t column(const std::string& c) const {
+    const auto it = std::find(header.begin(), header.end(), c);
+    if (it == header.end()) throw InputError(name, 1, 1, "missing column '" + c + "'");
+    return std::size_t(it - header.begin());
+  }
+  // Nothing for an empty cell (a lost row).
+  std::optional<double> number(std::size_t row, std::size_t col) const {
+    const std::string& cell = col < rows[row].size() ? rows[row][col] : std::string();
+    if (cell.empty()) return std::nullopt;
+    std::size_t used = 0;
+    double x = 0;
+    try {
+      x = std::stod(cell, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used != cell.size() || !std::isfinite(x))
+      throw InputError(name, lines[row], 1,
+                       "expected a number for " + header[col] + ", got '" + cell + "'");
+    return x;
+  }
+};
+
+Table read_table(const std::filesystem::path& path) {
+  Table t{path.string(), {}, {}, {}};
+  std::ifstream in(path);
+  if (!std::filesystem::is_regular_file(path) || !in)
+    throw InputError(t.name, 0, 0, "cannot be read (not a tsp-filter output folder)");
+  auto split = [](const std::string& line) {
+    std::vector<std::string> cells;
+    std::stringstream ss(line);
+    for (std::string c; std::getline(ss, c, ',');)
+      cells.push_back(c);
+    if (!line.empty() && line.back() == ',') cells.emplace_back();
+    return cells;
+  };
+  std::size_t n = 0;
+  for (std::string line; std::getline(in, line);) {
+    ++n;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.empty() || line[0] == '#') continue;
+    if (t.header.empty()) {
+      t.header = split(line);
+    } else {
+      t.rows.push_back(split(line));
+      t.lines.push_back(n);
+    }
+  }
+  if (t.header.empty()) throw InputError(t.name, 0, 0, "empty (not a tsp-filter output)");
+  return t;
+}
+
+}  // namespace
+
+FilteredRun read_filtered_run(const std::filesystem::path& dir) {
+  FilteredRun run;
+  const Table track = read_table(dir / "track.csv");
+  const std::size_t t = track.column("t"), pe = track.column("pe"), pn = track.column("pn");
+  track.column("status");  // what tells a tsp-filter track from another CSV
+  for (std::size_t r = 0; r < track.rows.size(); ++r) {
+    const std::optional<double> time = track.number(r, t);
+    if (!time) throw InputError(track.name, track.lines[r], 1, "empty t");
+    const std::optional<double> e = track.number(r, pe), n = track.number(r, pn);
+    if (!run.track.empty() && *time < run.track.back().t)
+      throw InputError(track.name, track.lines[r], 1, "time goes back");
+    run.track.push_back({*time, e && n ? std::optional(Eigen::Vector2d(*e, *n)) : std::nullopt});
+  }
+  const Table pred = read_table(dir / "predictions.csv");
+  const std::size_t pt = pred.column("t"), ph = pred.column("horizon"), ppe = pred.column("pe"),
+                    ppn = pred.column("pn");
+  for (std::size_t r = 0; r < pred.rows.size(); ++r) {
+    const auto time = pred.number(r, pt), h = pred.number(r, ph), e = pred.number(r, ppe),
+               n = pred.number(r, ppn);
+    if (!time || !h || !e || !n) continue;  // no estimate to predict from
+    if (!run.predictions.empty() && *time < run.predictions.back().t)
+      throw InputError(pred.name, pred.lines[r], 1, "time goes back");
+    run.predictions.push_back({*time, *h, {*e, *n}});
+  }
+  return run;
+}
+
+void draw_track(cv::Mat& frame, const CameraModel& cam, const CameraPose& pose, double plane_height,
+                const FilteredRun& run, double t, double tail) {
+  const cv::Scalar yellow(0, 255, 255), magenta(255, 0, 255);
+  // 4 fractional bits, as draw_detection; far-off points (nearly on the
+  // horizon) would overflow the fixed-point coordinates.
+  auto pixel = [&](const Eigen::Vector2d& p) -> std::optional<cv::Point> {
+    const auto uv = project(cam, pose, {p.x(), p.y(), plane_height});
+    if (!uv || std::abs(uv->x()) > 1e5 || std::abs(uv->y()) > 1e5) return std::nullopt;
+    return cv::Point(int(std::lround(uv->x() * 16)), int(std::lround(uv->y() * 16)));
+  };
+  // The track: a polyline broken where a row is lost or behind the camera.
+  std::vector<cv::Point> piece;
+  auto flush = [&] {
+    if (piece.size() >= 2) cv::polylines(frame, piece, false, yellow, 2, cv::LINE_AA, 4);
+    piece.clear();
+  };
+  const auto first =
+      std::lower_bound(run.track.begin(), run.track.end(), t - tail,
+                       [](const FilteredRun::TrackPoint& a, double time) { return a.t < time; });
+  for (auto it = first; it != run.track.end() && it->t <= t; ++it) {
+    const auto px = it->p ? pixel(*it->p) : std::nullopt;
+    if (px)
+      piece.push_back(*px);
+    else
+      flush();
+  }
+  flush();
+  // The predicted path made at the last row at or before t (predictions.csv
+  // has the track's times; rows without an estimate have none, so a stale
+  // path older than the tail is not drawn).
+  auto after =
+      std::upper_bound(run.predictions.begin(), run.predictions.end(), t,
+                       [](double time, const FilteredRun::Prediction& a) { return time < a.t; });
+  if (after == run.predictions.begin()) return;
+  const double made = std::prev(after)->t;
+  if (made < t - tail) return;
+  for (auto it = std::prev(after); it->t == made; --it) {
+    if (const auto px = pixel(it->p))
+      cv::circle(frame, *px, 4 * 16, magenta, cv::FILLED, cv::LINE_AA, 4);
+    if (it == run.predictions.begin()) break;
+  }
 }
 
 }  // namespace tsp::vision

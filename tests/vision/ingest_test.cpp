@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -20,6 +21,8 @@
 
 #include "../support/tool_runner.hpp"
 #include "vision/camera.hpp"
+#include "vision/pose_log.hpp"
+#include "vision/render.hpp"
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -340,4 +343,219 @@ TEST_F(Ingest, TimestampFileGivesEachFrameItsTime) {
     EXPECT_NE(r.err.find(message), std::string::npos) << r.err;
     EXPECT_FALSE(fs::exists(dir_ / "bad"));
   }
+}
+
+namespace {
+
+// The pixel of world point `p` for a camera at `c` with yaw and pitch (roll
+// 0), by the test's own pinhole and Brown-Conrady distortion (k1,k2,p1,p2):
+// right = (sin y, -cos y, 0), forward = (cos p cos y, cos p sin y, sin p),
+// down = forward x right.
+Eigen::Vector2d own_pixel(const Eigen::Vector3d& c, double yaw_deg, double pitch_deg,
+                          const Eigen::Vector3d& p, double f, double cx, double cy, double k1,
+                          double k2, double p1, double p2) {
+  const double y = yaw_deg * M_PI / 180, a = pitch_deg * M_PI / 180;
+  const Eigen::Vector3d right(std::sin(y), -std::cos(y), 0);
+  const Eigen::Vector3d fwd(std::cos(a) * std::cos(y), std::cos(a) * std::sin(y), std::sin(a));
+  const Eigen::Vector3d down = fwd.cross(right);
+  const Eigen::Vector3d d = p - c;
+  const double xn = right.dot(d) / fwd.dot(d), yn = down.dot(d) / fwd.dot(d);
+  const double r2 = xn * xn + yn * yn, radial = 1 + k1 * r2 + k2 * r2 * r2;
+  const double xd = xn * radial + 2 * p1 * xn * yn + p2 * (r2 + 2 * xn * xn);
+  const double yd = yn * radial + p1 * (r2 + 2 * yn * yn) + 2 * p2 * xn * yn;
+  return {f * xd + cx, f * yd + cy};
+}
+
+// Intensity-weighted centre of the non-black pixels of `img` (one channel).
+Eigen::Vector2d centroid(const cv::Mat& img) {
+  double s = 0, su = 0, sv = 0;
+  for (int v = 0; v < img.rows; ++v)
+    for (int u = 0; u < img.cols; ++u) {
+      const double w = img.at<uchar>(v, u);
+      s += w;
+      su += w * u;
+      sv += w * v;
+    }
+  return s > 0 ? Eigen::Vector2d(su / s, sv / s) : Eigen::Vector2d(-1, -1);
+}
+
+// Frames of DRAWN/overlay.avi that differ from PLAIN/overlay.avi (the same
+// run without --track) by more than MJPG's noise within 15 px of the
+// detection in PLAIN/detections.csv.
+int frames_marked_near_the_detection(const fs::path& plain, const fs::path& drawn) {
+  const auto det = rows(plain / "detections.csv");
+  cv::VideoCapture a((plain / "overlay.avi").string()), b((drawn / "overlay.avi").string());
+  if (!a.isOpened() || !b.isOpened()) return -1;
+  int marked = 0;
+  cv::Mat fa, fb, diff;
+  for (std::size_t k = 0; k < det.size() && a.read(fa) && b.read(fb); ++k) {
+    if (det[k][2].empty()) continue;
+    cv::absdiff(fa, fb, diff);
+    const cv::Point c(int(std::stod(det[k][2])), int(std::stod(det[k][3])));
+    const cv::Rect near =
+        cv::Rect(c - cv::Point(15, 15), cv::Size(31, 31)) & cv::Rect({}, fa.size());
+    double most = 0;
+    cv::minMaxLoc(diff(near).reshape(1), nullptr, &most);
+    if (most > 60) ++marked;
+  }
+  return marked;
+}
+
+}  // namespace
+
+TEST(TrackOverlay, DrawsTheTrackAndPredictedPathWhereTheCameraSeesThem) {
+  using namespace tsp::vision;
+  CameraModel cam;
+  cam.K = cv::Matx33d(500, 0, 320, 0, 500, 240, 0, 0, 1);
+  cam.distortion = {-0.25, 0.05, 0.005, -0.004, 0};
+  cam.size = {640, 480};
+  const CameraPose pose{{0, -60, 0}, 90, 9.5, 0};
+  FilteredRun run;
+  run.track = {{0.5, Eigen::Vector2d(-15, 0)},
+               {0.9, std::nullopt},
+               {1.0, Eigen::Vector2d(-5, 2)},
+               {1.5, Eigen::Vector2d(5, 4)}};
+  // Made at 1.0 (the last row before 1.2) and at 1.5 (after it: not drawn).
+  run.predictions = {{1.0, 1.0, {25, -3}}, {1.5, 1.0, {-20, 8}}};
+  const auto own = [](const Eigen::Vector2d& p) {
+    return own_pixel({0, -60, 0}, 90, 9.5, {p.x(), p.y(), 10}, 500, 320, 240, -0.25, 0.05, 0.005,
+                     -0.004);
+  };
+
+  cv::Mat frame(cam.size, CV_8UC3, cv::Scalar(0, 0, 0)), ch[3];
+  draw_track(frame, cam, pose, 10, run, 1.2);
+  cv::split(frame, ch);
+  // The dot (magenta: blue and red, no green) is centred on the predicted point.
+  cv::Mat dot = ch[0].clone();
+  dot.setTo(0, ch[1] > 0);
+  const Eigen::Vector2d uv = own({25, -3});
+  EXPECT_LT((centroid(dot) - uv).norm(), 0.5)
+      << centroid(dot).transpose() << " vs " << uv.transpose();
+  EXPECT_GT(uv.x(), 0);  // in the image
+  EXPECT_LT(uv.x(), 640);
+  // The track (yellow: green and red) runs from the 1.0 row to nothing newer
+  // than 1.2: a lost row breaks it, so only one point remains and no line.
+  EXPECT_EQ(cv::countNonZero(ch[1]), 0);
+
+  // At 1.6 the track over the last 3 s is two polylines' worth: 0.5 (alone,
+  // before the lost row) then 1.0..1.5, drawn through their pixels.
+  frame.setTo(cv::Scalar(0, 0, 0));
+  draw_track(frame, cam, pose, 10, run, 1.6);
+  cv::split(frame, ch);
+  const Eigen::Vector2d mid = 0.5 * (own({-5, 2}) + own({5, 4}));
+  EXPECT_GT(ch[1].at<uchar>(int(std::lround(mid.y())), int(std::lround(mid.x()))), 100);
+  const Eigen::Vector2d lone = own({-15, 0});
+  EXPECT_EQ(ch[1].at<uchar>(int(std::lround(lone.y())), int(std::lround(lone.x()))), 0);
+  cv::Mat dot2 = ch[0].clone();
+  dot2.setTo(0, ch[1] > 0);
+  EXPECT_LT((centroid(dot2) - own({-20, 8})).norm(), 0.5);
+}
+
+TEST_F(Ingest, OverlayDrawsTheFilteredTrackOnEveryFrame) {
+  simulate();
+  const std::string proj = " --calib sim.yaml --camera-pose " + kPose + " --plane-height 10";
+  ASSERT_EQ(run(kIngest + " sim.avi -o plain -q --overlay" + proj).code, 0);
+  ASSERT_EQ(run(kFilter + " plain/measurements.csv -o filtered -q").code, 0);
+  const Result r = run(kIngest + " sim.avi -o out -q --overlay --track filtered" + proj);
+  ASSERT_EQ(r.code, 0) << r.err;
+
+  // Every frame is there, with the track drawn near the detection.
+  cv::VideoCapture drawn((dir_ / "out" / "overlay.avi").string());
+  ASSERT_TRUE(drawn.isOpened());
+  int frames = 0;
+  for (cv::Mat f; drawn.read(f); ++frames)
+    EXPECT_EQ(f.size(), cv::Size(640, 480));
+  EXPECT_EQ(frames, 200);
+  const int marked = frames_marked_near_the_detection(dir_ / "plain", dir_ / "out");
+  // Frame 0 has no track behind it yet (one row, no line).
+  EXPECT_GE(marked, 195);
+
+  fs::create_directory(dir_ / "other");
+  std::ofstream(dir_ / "other" / "track.csv") << "t,pe,pn\n0,1,2\n";
+  std::ofstream(dir_ / "other" / "predictions.csv") << "t,horizon,pe,pn\n";
+  struct Case {
+    std::string args, message;
+    int code;
+  };
+  const std::vector<Case> cases = {
+      {"--overlay --track filtered --calib sim.yaml", "needs all of --calib", 2},
+      {"--overlay --track filtered", "track: needs the projection", 2},
+      {"--track filtered" + proj, "give --overlay", 2},
+      {"--overlay --track plain" + proj, "plain/track.csv: cannot be read", 1},
+      {"--overlay --track absent" + proj, "absent/track.csv: cannot be read", 1},
+      {"--overlay --track other" + proj, "other/track.csv:1:1: missing column 'status'", 1},
+  };
+  for (const Case& c : cases) {
+    const Result e = run(kIngest + " sim.avi -o bad " + c.args);
+    EXPECT_EQ(e.code, c.code) << c.args << ": " << e.err;
+    EXPECT_EQ(std::count(e.err.begin(), e.err.end(), '\n'), 1) << e.err;
+    EXPECT_NE(e.err.find(c.message), std::string::npos) << c.args << ": " << e.err;
+    EXPECT_FALSE(fs::exists(dir_ / "bad")) << c.args;
+  }
+}
+
+TEST_F(Ingest, MovingCameraRoundTripRecoversPixelCentresAndPositions) {
+  using namespace tsp::vision;
+  for (const std::string motion : {"line", "orbit"}) {
+    SCOPED_TRACE(motion);
+    simulate("--camera-motion " + motion);
+    const Result r = run(kIngest + " sim.avi -o " + motion +
+                         " -q --calib sim.yaml --pose sim.pose.csv --plane-height 10");
+    ASSERT_EQ(r.code, 0) << r.err;
+    const auto truth = rows(dir_ / "sim.csv");
+    const auto det = rows(dir_ / motion / "detections.csv");
+    const auto meas = rows(dir_ / motion / "measurements.csv");
+    ASSERT_EQ(det.size(), 200u);
+    ASSERT_EQ(meas.size(), 200u);
+    // The log has every frame's time (and one past the last); the camera moves.
+    const PoseLog log = read_pose_log(dir_ / "sim.pose.csv");
+    ASSERT_EQ(log.rows.size(), 201u);
+    double flown = 0;  // 2 m/s over 8 s
+    for (std::size_t k = 1; k < log.rows.size(); ++k)
+      flown += (log.rows[k].position - log.rows[k - 1].position).norm();
+    EXPECT_GT(flown, 15.0);
+
+    const CameraModel cam = read_calibration(dir_ / "sim.yaml");
+    double worst_px = 0, worst_ratio = 0;
+    for (std::size_t k = 0; k < truth.size(); ++k) {
+      const double t = std::stod(det[k][1]);
+      const CameraPose pose = camera_pose(*interpolate(log, t), {});
+      const Eigen::Vector3d p(std::stod(truth[k][3]), std::stod(truth[k][4]), 10.0);
+      const Eigen::Vector2d uv = *project(cam, pose, p);
+      ASSERT_FALSE(det[k][2].empty()) << "frame " << k << " not detected";
+      const double px = std::hypot(std::stod(det[k][2]) - uv.x(), std::stod(det[k][3]) - uv.y());
+      worst_px = std::max(worst_px, px);
+      EXPECT_LT(px, 0.5) << "frame " << k;
+      // As for the fixed camera: within what half a pixel moves the point.
+      Eigen::Matrix2d R;
+      R << std::stod(meas[k][3]), std::stod(meas[k][4]), std::stod(meas[k][4]),
+          std::stod(meas[k][5]);
+      const double half_px_m =
+          std::sqrt(Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(R).eigenvalues().maxCoeff());
+      const double err = std::hypot(std::stod(meas[k][1]) - p.x(), std::stod(meas[k][2]) - p.y());
+      worst_ratio = std::max(worst_ratio, err / half_px_m);
+      EXPECT_LT(err, half_px_m) << "frame " << k;
+    }
+    std::printf(
+        "moving camera (%s): worst pixel error %.3f px; worst position error %.2f of what "
+        "half a pixel allows\n",
+        motion.c_str(), worst_px, worst_ratio);
+  }
+  // The overlay of the orbit's filtered track follows the moving camera: drawn
+  // with each frame's pose, it lands on the detection.
+  const std::string proj = " --calib sim.yaml --pose sim.pose.csv --plane-height 10";
+  ASSERT_EQ(run(kFilter + " orbit/measurements.csv -o filtered -q").code, 0);
+  ASSERT_EQ(run(kIngest + " sim.avi -o plain -q --overlay" + proj).code, 0);
+  const Result o = run(kIngest + " sim.avi -o drawn -q --overlay --track filtered" + proj);
+  ASSERT_EQ(o.code, 0) << o.err;
+  EXPECT_GE(frames_marked_near_the_detection(dir_ / "plain", dir_ / "drawn"), 195);
+
+  // A still camera writes no pose log; an unknown motion is refused.
+  fs::remove(dir_ / "sim.pose.csv");
+  simulate();
+  EXPECT_FALSE(fs::exists(dir_ / "sim.pose.csv"));
+  const Result bad = run(kSimulate + " -o x.csv --video x.avi -q --camera-motion spin");
+  EXPECT_EQ(bad.code, 2) << bad.err;
+  EXPECT_FALSE(fs::exists(dir_ / "x.avi"));
+  EXPECT_FALSE(fs::exists(dir_ / "x.pose.csv"));
 }
