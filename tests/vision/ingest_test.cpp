@@ -78,6 +78,17 @@ class Ingest : public ::testing::Test {
   const fs::path& dir_ = scratch_.work();
 };
 
+// A measurements.csv row's position error against (pe, pn), in units of
+// what half a pixel allows there: R is sigma^2 J J^T with sigma 0.5 px, so
+// sqrt(largest eigenvalue of R) is how far half a pixel moves the point.
+double half_pixels_off(const std::vector<std::string>& meas, double pe, double pn) {
+  Eigen::Matrix2d R;
+  R << std::stod(meas[3]), std::stod(meas[4]), std::stod(meas[4]), std::stod(meas[5]);
+  const double half_px_m =
+      std::sqrt(Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(R).eigenvalues().maxCoeff());
+  return std::hypot(std::stod(meas[1]) - pe, std::stod(meas[2]) - pn) / half_px_m;
+}
+
 }  // namespace
 
 TEST_F(Ingest, RoundTripRecoversPixelCentresAndPositions) {
@@ -103,16 +114,9 @@ TEST_F(Ingest, RoundTripRecoversPixelCentresAndPositions) {
     worst_px = std::max(worst_px, px);
     EXPECT_LT(px, 0.5) << "frame " << k;
     EXPECT_NEAR(std::stod(meas[k][0]), std::stod(truth[k][0]), 1e-6);
-    // The position error against what half a pixel allows there: R is
-    // sigma^2 J J^T with sigma 0.5 px, so sqrt(largest eigenvalue of R) is
-    // how far half a pixel moves the point at most.
-    Eigen::Matrix2d R;
-    R << std::stod(meas[k][3]), std::stod(meas[k][4]), std::stod(meas[k][4]), std::stod(meas[k][5]);
-    const double half_px_m =
-        std::sqrt(Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(R).eigenvalues().maxCoeff());
-    const double err = std::hypot(std::stod(meas[k][1]) - p.x(), std::stod(meas[k][2]) - p.y());
-    worst_ratio = std::max(worst_ratio, err / half_px_m);
-    EXPECT_LT(err, half_px_m) << "frame " << k;
+    const double off = half_pixels_off(meas[k], p.x(), p.y());
+    worst_ratio = std::max(worst_ratio, off);
+    EXPECT_LT(off, 1.0) << "frame " << k;
   }
   std::printf(
       "round trip: worst pixel error %.3f px; worst position error %.2f of what half a "
@@ -526,15 +530,9 @@ TEST_F(Ingest, MovingCameraRoundTripRecoversPixelCentresAndPositions) {
       const double px = std::hypot(std::stod(det[k][2]) - uv.x(), std::stod(det[k][3]) - uv.y());
       worst_px = std::max(worst_px, px);
       EXPECT_LT(px, 0.5) << "frame " << k;
-      // As for the fixed camera: within what half a pixel moves the point.
-      Eigen::Matrix2d R;
-      R << std::stod(meas[k][3]), std::stod(meas[k][4]), std::stod(meas[k][4]),
-          std::stod(meas[k][5]);
-      const double half_px_m =
-          std::sqrt(Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(R).eigenvalues().maxCoeff());
-      const double err = std::hypot(std::stod(meas[k][1]) - p.x(), std::stod(meas[k][2]) - p.y());
-      worst_ratio = std::max(worst_ratio, err / half_px_m);
-      EXPECT_LT(err, half_px_m) << "frame " << k;
+      const double off = half_pixels_off(meas[k], p.x(), p.y());
+      worst_ratio = std::max(worst_ratio, off);
+      EXPECT_LT(off, 1.0) << "frame " << k;
     }
     std::printf(
         "moving camera (%s): worst pixel error %.3f px; worst position error %.2f of what "
