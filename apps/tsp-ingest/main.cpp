@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -29,11 +30,13 @@ const char* kDescription =
     "target in each: a bright or dark blob on a uniform background (infrared against\n"
     "sky; the default), a colour range, or motion against a learnt background. Writes\n"
     "into OUTDIR: detections.csv (frame,t,u,v,size,score; a frame without a detection\n"
-    "is a gap row with empty u,v) and summary.json. With --calib, --plane-height and\n"
-    "a camera pose (--camera-pose for a fixed camera, or --pose with the own UAV's\n"
-    "pose log and --mount for a moving one) also measurements.csv, a position log for\n"
-    "tsp-filter (t,pe,pn,r_ee,r_en,r_nn; the covariance from --pixel-sigma through\n"
-    "the geometry). --overlay writes overlay.avi, each frame with its detection; with\n"
+    "is a gap row with empty u,v) and summary.json. With --calib, a camera pose\n"
+    "(--camera-pose for a fixed camera, or --pose with the own UAV's pose log and\n"
+    "--mount for a moving one) and where along the ray the target is (--plane-height:\n"
+    "on that plane; --target-size: at the range its apparent size gives) also\n"
+    "measurements.csv, a position log for tsp-filter (t,pe,pn,r_ee,r_en,r_nn, and pu\n"
+    "by size; the covariance from --pixel-sigma and --size-sigma through the\n"
+    "geometry). --overlay writes overlay.avi, each frame with its detection; with\n"
     "--track RUN_DIR (a tsp-filter output on these measurements) also the filtered\n"
     "track (the last --track-tail seconds, a polyline) and the predicted path made at\n"
     "the last track row before the frame (dots), seen from that frame's camera pose.\n"
@@ -71,10 +74,18 @@ std::vector<double> numbers(const std::string& option, const std::string& text, 
   return v;
 }
 
+// The median of `v` (sorted in place); 0 when empty.
+double median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
 nlohmann::json summary_json(const std::string& video, const std::string& detector,
                             const tsp::vision::IngestSummary& s,
-                            const tsp::vision::PlaneProjection* projection, bool overlay,
-                            double decode_fps) {
+                            const tsp::vision::Projection* projection, bool overlay,
+                            const std::string& track_dir, double decode_fps) {
   const bool projected = projection != nullptr;
   using nlohmann::json;
   json j;
@@ -93,9 +104,22 @@ nlohmann::json summary_json(const std::string& video, const std::string& detecto
                {"container_fps", s.container_fps}};
   j["outputs"] = {"detections.csv", "summary.json", "config.toml"};
   if (overlay) j["outputs"].push_back("overlay.avi");
+  if (!track_dir.empty())
+    j["overlay_track"] = std::filesystem::absolute(track_dir).lexically_normal().string();
   if (projected) {
     j["placed"] = s.placed;
     j["not_placed"] = s.not_placed;
+    if (projection->by_size())
+      j["placement"] = {{"by", "size"},
+                        {"target_size", *projection->target_size},
+                        {"size_sigma", projection->size_sigma}};
+    else
+      j["placement"] = {{"by", "plane"}, {"plane_height", projection->plane_height}};
+    j["placement"]["pixel_sigma"] = projection->pixel_sigma;
+    if (!s.ranges.empty())
+      j["range"] = {{"min", *std::min_element(s.ranges.begin(), s.ranges.end())},
+                    {"median", median(s.ranges)},
+                    {"max", *std::max_element(s.ranges.begin(), s.ranges.end())}};
     if (const auto& log = projection->pose_log) {
       const tsp::vision::CameraMount& m = projection->mount;
       j["camera"] = {{"pose_log", std::filesystem::absolute(log->name).lexically_normal().string()},
@@ -118,8 +142,9 @@ nlohmann::json summary_json(const std::string& video, const std::string& detecto
 }
 
 // Every setting as TOML, leaving out the unset ones (an empty list or
-// string would not read back).
-std::string config_text(const CLI::App& app, const std::string& video) {
+// string would not read back) and the camera mount of a run without a pose
+// log (a fixed camera refuses one).
+std::string config_text(const CLI::App& app, const std::string& video, bool pose_log) {
   std::string text = "# tsp-ingest settings of the run on " + video +
                      "\n# repeat it with: tsp-ingest VIDEO -o OUTDIR --config config.toml\n";
   std::istringstream in(app.config_to_str(true, false));
@@ -129,7 +154,8 @@ std::string config_text(const CLI::App& app, const std::string& video) {
              line.compare(line.size() - tail.size(), tail.size(), tail) == 0;
     };
     const bool unset = ends("=[]") || ends("=\"[]\"") || ends("=\"\"");
-    if (!unset) text += line + "\n";
+    const bool mount = line.rfind("mount", 0) == 0;
+    if (!unset && (pose_log || !mount)) text += line + "\n";
   }
   return text;
 }
@@ -150,7 +176,8 @@ int main(int argc, char** argv) {
   std::string track_dir;
   double track_tail = 3.0;
   std::string calib, camera_pose, pose_file, mount = "0,0,0", mount_offset = "0,0,0";
-  double plane_height = std::nan(""), pixel_sigma = 0.5;
+  double plane_height = std::nan(""), target_size = std::nan(""), pixel_sigma = 0.5,
+         size_sigma = 0.5;
 
   app.option_defaults()->always_capture_default();
   app.add_option("VIDEO", video, "the video to read")->required()->configurable(false);
@@ -226,7 +253,8 @@ int main(int argc, char** argv) {
       ->group(g_time);
 
   const std::string g_proj =
-      "Projection (--calib, --plane-height and one of --camera-pose, --pose)";
+      "Projection (--calib, one of --camera-pose, --pose and one of --plane-height, "
+      "--target-size)";
   app.add_option("--calib", calib,
                  "OpenCV calibration (FileStorage YAML/XML/JSON: camera_matrix, "
                  "distortion_coefficients, image_width, image_height)")
@@ -250,7 +278,17 @@ int main(int argc, char** argv) {
       ->capture_default_str()
       ->default_str("")
       ->group(g_proj);
-  app.add_option("--pixel-sigma", pixel_sigma, "detection noise per axis [px]")->group(g_proj);
+  app.add_option("--target-size", target_size,
+                 "the target is this wide [m] (a sphere's diameter; else the disc of its mean "
+                 "apparent area): placed at the range its apparent size gives, with pu")
+      ->capture_default_str()
+      ->default_str("")
+      ->group(g_proj);
+  app.add_option("--pixel-sigma", pixel_sigma, "detection noise of the centre, per axis [px]")
+      ->group(g_proj);
+  app.add_option("--size-sigma", size_sigma,
+                 "with --target-size: detection noise of the apparent size [px]")
+      ->group(g_proj);
   app.add_flag("--overlay", overlay,
                "also write overlay.avi: every frame with its detection marked (MJPG)")
       ->group("Output");
@@ -296,25 +334,40 @@ int main(int argc, char** argv) {
 
     if (!camera_pose.empty() && !pose_file.empty())
       throw tsp::ConfigError("camera-pose and pose: give one (a fixed camera or a pose log)");
+    if (!std::isnan(plane_height) && !std::isnan(target_size))
+      throw tsp::ConfigError(
+          "plane-height and target-size: give one (the target on a plane, or at the range "
+          "its size gives)");
     const bool has_pose = !camera_pose.empty() || !pose_file.empty();
-    const int given = !calib.empty() + has_pose + !std::isnan(plane_height);
+    const bool has_place = !std::isnan(plane_height) || !std::isnan(target_size);
+    const int given = !calib.empty() + has_pose + has_place;
     if (given != 0 && given != 3)
       throw tsp::ConfigError(
-          "projection needs all of --calib, --camera-pose (or --pose) and --plane-height");
+          "projection needs all of --calib, --camera-pose (or --pose) and --plane-height (or "
+          "--target-size)");
     if (!track_dir.empty() && !overlay)
       throw tsp::ConfigError("track: draws on the overlay; give --overlay");
     if (!track_dir.empty() && given != 3)
       throw tsp::ConfigError(
-          "track: needs the projection (--calib, --camera-pose or --pose, --plane-height)");
+          "track: needs the projection (--calib, --camera-pose or --pose, --plane-height or "
+          "--target-size)");
     if (!(track_tail > 0)) throw tsp::ConfigError("track-tail: must be positive");
     if (!(pixel_sigma > 0)) throw tsp::ConfigError("pixel-sigma: must be positive");
-    std::optional<PlaneProjection> projection;
+    if (!(size_sigma > 0)) throw tsp::ConfigError("size-sigma: must be positive");
+    if (!std::isnan(target_size) && !(target_size > 0 && std::isfinite(target_size)))
+      throw tsp::ConfigError("target-size: must be positive");
+    std::optional<Projection> projection;
     std::vector<std::filesystem::path> inputs{video};
     if (auto* c = app.get_config_ptr(); c && c->count() > 0)
       inputs.emplace_back(c->as<std::string>());
     if (!timestamps.empty()) inputs.emplace_back(timestamps);
     const std::vector<double> m = numbers("mount", mount, 3);
     const std::vector<double> mo = numbers("mount-offset", mount_offset, 3);
+    const bool mounted = m != std::vector<double>(3, 0.0) || mo != std::vector<double>(3, 0.0);
+    if (mounted && pose_file.empty())
+      throw tsp::ConfigError(
+          "mount, mount-offset: place the camera on the body of a --pose log; a fixed "
+          "--camera-pose gives the camera's own position and angles");
     if (given == 3) {
       inputs.emplace_back(calib);
       projection.emplace();
@@ -328,8 +381,12 @@ int main(int argc, char** argv) {
         inputs.emplace_back(pose_file);
         projection->mount = {m[0], m[1], m[2], {mo[0], mo[1], mo[2]}};
       }
-      projection->plane_height = plane_height;
+      if (std::isnan(target_size))
+        projection->plane_height = plane_height;
+      else
+        projection->target_size = target_size;
       projection->pixel_sigma = pixel_sigma;
+      projection->size_sigma = size_sigma;
     }
 
     // Refuse a bad output folder before the work; stage every file so all
@@ -372,17 +429,17 @@ int main(int argc, char** argv) {
     std::unique_ptr<VideoSink> overlay_sink;
     cv::Mat marked;
     if (overlay)
-      sinks.frame = [&](const cv::Mat& frame, const Detection* d, double fps, double t,
-                        const CameraPose* pose) {
+      sinks.frame = [&](const FrameView& f) {
         if (!overlay_sink) {
           overlay_sink =
-              std::make_unique<VideoSink>(overlay_temp, fps, frame.size(), /*lossless=*/false);
+              std::make_unique<VideoSink>(overlay_temp, f.fps, f.image.size(), /*lossless=*/false);
         }
-        frame.copyTo(marked);
-        if (run && pose)
-          draw_track(marked, projection->camera, *pose, projection->plane_height, *run, t,
-                     track_tail);
-        draw_detection(marked, d);
+        f.image.copyTo(marked);
+        // The track has no height: it is drawn at the plane's, or at the
+        // target's last measured one.
+        if (run && f.pose && f.target_up)
+          draw_track(marked, projection->camera, *f.pose, *f.target_up, *run, f.t, track_tail);
+        draw_detection(marked, f.detection);
         overlay_sink->write(marked);
       };
     const IngestSummary s =
@@ -390,12 +447,13 @@ int main(int argc, char** argv) {
     if (show_progress) std::fprintf(stderr, "\r%*s\r", 70, "");
     const double decode = benchmark ? decode_fps(video) : 0.0;
 
-    out.stage("summary.json", summary_json(video, detector_name, s,
-                                           projection ? &*projection : nullptr, overlay, decode)
-                                      .dump(2) +
-                                  "\n");
+    out.stage("summary.json",
+              summary_json(video, detector_name, s, projection ? &*projection : nullptr, overlay,
+                           track_dir, decode)
+                      .dump(2) +
+                  "\n");
     // Every setting, so that `--config OUTDIR/config.toml` repeats the run.
-    out.stage("config.toml", config_text(app, video));
+    out.stage("config.toml", config_text(app, video, !pose_file.empty()));
     if (overlay_sink) overlay_sink->close();
     out.commit();
     if (overlay) {
@@ -407,7 +465,10 @@ int main(int argc, char** argv) {
       std::printf("%s: %s: %zu frames (%dx%d) over %.2f s, %zu detections, %zu gaps\n", kName,
                   video.c_str(), s.frames, s.width, s.height, s.t_last - s.t_first, s.detections,
                   s.gaps);
-      if (projection)
+      if (projection && projection->by_size())
+        std::printf("  placed by the apparent size of a %g m target: %zu, median range %.1f m\n",
+                    target_size, s.placed, median(s.ranges));
+      else if (projection)
         std::printf("  placed on the plane up = %g m: %zu (%zu rays missed it)\n", plane_height,
                     s.placed, s.not_placed);
       if (projection && projection->pose_log)

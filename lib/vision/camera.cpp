@@ -109,12 +109,21 @@ std::optional<Eigen::Vector2d> project(const CameraModel& cam, const CameraPose&
   return Eigen::Vector2d(out[0].x, out[0].y);
 }
 
-Eigen::Vector3d ray(const CameraModel& cam, const CameraPose& pose, const Eigen::Vector2d& uv) {
+namespace {
+
+// The undistorted image point of pixel `uv` on the plane z = 1 of the camera.
+Eigen::Vector2d normalized(const CameraModel& cam, const Eigen::Vector2d& uv) {
   std::vector<cv::Point2d> in{{uv.x(), uv.y()}}, out;
   cv::undistortPoints(in, out, cv::Mat(cam.K), cv::Mat(cam.distortion), cv::noArray(),
                       cv::noArray(),
                       cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 50, 1e-12));
-  return (pose.R_w_c() * Eigen::Vector3d(out[0].x, out[0].y, 1.0)).normalized();
+  return {out[0].x, out[0].y};
+}
+
+}  // namespace
+
+Eigen::Vector3d ray(const CameraModel& cam, const CameraPose& pose, const Eigen::Vector2d& uv) {
+  return (pose.R_w_c() * normalized(cam, uv).homogeneous()).normalized();
 }
 
 namespace {
@@ -153,6 +162,66 @@ std::optional<PlaneFix> place_on_plane(const CameraModel& cam, const CameraPose&
   fix.p = p->head<2>();
   fix.R = pixel_sigma * pixel_sigma * J * J.transpose();
   fix.R(0, 1) = fix.R(1, 0) = 0.5 * (fix.R(0, 1) + fix.R(1, 0));
+  fix.range = (*p - pose.position).norm();
+  return fix;
+}
+
+namespace {
+
+// The target's centre from its apparent size: the range at which its
+// angular radius is what `size_px` spans at `uv`.
+std::optional<Eigen::Vector3d> sized(const CameraModel& cam, const CameraPose& pose,
+                                     double target_size, const Eigen::Vector2d& uv,
+                                     double size_px) {
+  if (!(size_px > 0.0)) return std::nullopt;
+  // The solid angle of one pixel at uv: the area it covers on the plane
+  // z = 1 (the undistortion's Jacobian), foreshortened by cos^3 of the
+  // angle off the axis. Distortion and the off-axis view both show in it.
+  constexpr double h = 0.5;
+  const Eigen::Vector2d x = normalized(cam, uv);
+  Eigen::Matrix2d dx;
+  dx.col(0) =
+      normalized(cam, uv + Eigen::Vector2d(h, 0)) - normalized(cam, uv - Eigen::Vector2d(h, 0));
+  dx.col(1) =
+      normalized(cam, uv + Eigen::Vector2d(0, h)) - normalized(cam, uv - Eigen::Vector2d(0, h));
+  const double pixel_solid_angle =
+      std::fabs(dx.determinant()) / (4 * h * h) / std::pow(1.0 + x.squaredNorm(), 1.5);
+  // A sphere of angular radius a on the axis of a pinhole camera of focal
+  // length f images as a disc 2 f tan(a) across.
+  const double alpha = std::atan(0.5 * size_px * std::sqrt(pixel_solid_angle));
+  if (!(alpha > 0.0 && alpha < M_PI / 2)) return std::nullopt;
+  const double range = 0.5 * target_size / std::sin(alpha);
+  return Eigen::Vector3d(pose.position + range * (pose.R_w_c() * x.homogeneous()).normalized());
+}
+
+}  // namespace
+
+std::optional<SizeFix> place_by_size(const CameraModel& cam, const CameraPose& pose,
+                                     double target_size, const Eigen::Vector2d& uv, double size_px,
+                                     double pixel_sigma, double size_sigma) {
+  const std::optional<Eigen::Vector3d> p = sized(cam, pose, target_size, uv, size_px);
+  if (!p) return std::nullopt;
+  // Columns: d p / d(u, v, size), by central differences: over half a
+  // pixel for the centre (undistortion is iterative, as in place_on_plane),
+  // over a thousandth of the size for the size, where the range goes as
+  // 1 / size and a wider step would overstate the slope by (step / size)^2.
+  Eigen::Matrix3d J;
+  for (int k = 0; k < 3; ++k) {
+    const double h = k < 2 ? 0.5 : 1e-3 * size_px;
+    Eigen::Vector2d step = Eigen::Vector2d::Zero();
+    if (k < 2) step[k] = h;
+    const double ds = k == 2 ? h : 0.0;
+    const auto a = sized(cam, pose, target_size, uv + step, size_px + ds);
+    const auto b = sized(cam, pose, target_size, uv - step, size_px - ds);
+    if (!a || !b) return std::nullopt;
+    J.col(k) = (*a - *b) / (2 * h);
+  }
+  const Eigen::Vector3d noise(pixel_sigma * pixel_sigma, pixel_sigma * pixel_sigma,
+                              size_sigma * size_sigma);
+  SizeFix fix;
+  fix.p = *p;
+  fix.P = J * noise.asDiagonal() * J.transpose();
+  fix.P = 0.5 * (fix.P + fix.P.transpose()).eval();
   fix.range = (*p - pose.position).norm();
   return fix;
 }

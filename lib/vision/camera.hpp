@@ -1,7 +1,8 @@
 #pragma once
 // From a pixel to a place: the camera's calibration (OpenCV's own format),
-// its fixed pose in the world (a ground camera), the ray through the pixel
-// and its intersection with a horizontal plane of known height.
+// its pose in the world, the ray through the pixel and where the target is
+// along it: on a horizontal plane of known height, or at the range its known
+// size gives.
 //
 //   const CameraModel cam = read_calibration("calib.yaml");   // K, distortion, size
 //   CameraPose pose{{0, 0, 1.5}, 90, 10, 0};                  // ENU m; yaw, pitch, roll deg
@@ -81,5 +82,27 @@ struct PlaneFix {
 std::optional<PlaneFix> place_on_plane(const CameraModel& cam, const CameraPose& pose,
                                        double height, const Eigen::Vector2d& uv,
                                        double pixel_sigma);
+
+/// A position from the target's known size, with its covariance.
+struct SizeFix {
+  Eigen::Vector3d p = Eigen::Vector3d::Zero();  ///< the target's centre [pe, pn, pu] [m]
+  Eigen::Matrix3d P = Eigen::Matrix3d::Zero();  ///< its covariance [m^2]
+  double range = 0.0;                           ///< camera to the centre [m]
+  /// The horizontal block, what the measurement log carries as r_ee,r_en,r_nn.
+  Mat2 R() const { return P.topLeftCorner<2, 2>(); }
+};
+
+/// Where a target of diameter `target_size` [m] is when it is seen centred
+/// at `uv` and `size_px` across: on the ray through `uv`, at the range where
+/// its angular radius a = atan(size_px / (2 f)), f the focal length the
+/// undistorted image has at `uv` (1 / sqrt of the solid angle of a pixel
+/// there), is asin(target_size / 2 / range). Exact on the optical axis of a
+/// pinhole camera, first order in a elsewhere. The covariance comes from an
+/// isotropic centre noise `pixel_sigma` and a size noise `size_sigma` [px]
+/// through the Jacobian of the chain, by central differences. Nothing for a
+/// size that is not positive.
+std::optional<SizeFix> place_by_size(const CameraModel& cam, const CameraPose& pose,
+                                     double target_size, const Eigen::Vector2d& uv, double size_px,
+                                     double pixel_sigma, double size_sigma);
 
 }  // namespace tsp::vision

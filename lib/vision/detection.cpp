@@ -182,7 +182,8 @@ std::optional<Detection> Detector::search(const cv::Mat& frame, const cv::Mat& g
   const DetectorSettings& s = settings_;
   const double max_jump = s.max_jump > 0.0 ? s.max_jump : 1e300;
   std::optional<Detection> best;
-  double best_rank = 0.0;
+  double best_rank = 0.0, best_background = 0.0;
+  const Blob* best_blob = nullptr;
   for (const Blob& blob : blobs_) {
     const int area = int(blob.count);
     const int bw = blob.box.width, bh = blob.box.height;
@@ -226,8 +227,55 @@ std::optional<Detection> Detector::search(const cv::Mat& frame, const cv::Mat& g
     if (best && best_rank >= rank) continue;
     best_rank = rank;
     best = Detection{centre.x, centre.y, std::sqrt(4.0 * area / M_PI), score, area, box};
+    best_blob = &blob;
+    best_background = mean;
   }
+  if (best) best->size = coverage_diameter(gray, *best_blob, roi.tl(), best_background, best->size);
   return best;
+}
+
+double Detector::coverage_diameter(const cv::Mat& gray, const Blob& blob, cv::Point offset,
+                                   double background, double fallback) {
+  // The blob's pixels on a map one pixel larger all round, then the rim
+  // (the 8-neighbours it touches, where the edge pixels below the threshold
+  // are) and the interior (pixels whose 4-neighbours are all in it).
+  const cv::Rect box = blob.box + offset;
+  cv::Mat& in = coverage_map_;
+  in.create(box.height + 4, box.width + 4, CV_8UC1);
+  in.setTo(0);
+  const cv::Point* px = pixels_.data() + blob.first;
+  const cv::Point origin = box.tl() - cv::Point(2, 2) - offset;
+  for (std::size_t k = 0; k < blob.count; ++k)
+    in.at<uchar>(px[k] - origin) = 1;
+  const cv::Rect whole(0, 0, gray.cols, gray.rows);
+  double interior = 0.0;
+  int n_interior = 0;
+  for (int y = 1; y + 1 < in.rows; ++y)
+    for (int x = 1; x + 1 < in.cols; ++x)
+      if (in.at<uchar>(y, x) && in.at<uchar>(y - 1, x) && in.at<uchar>(y + 1, x) &&
+          in.at<uchar>(y, x - 1) && in.at<uchar>(y, x + 1)) {
+        interior += gray.at<uchar>(cv::Point(x, y) + box.tl() - cv::Point(2, 2));
+        ++n_interior;
+      }
+  // Too small to have an inside, or too faint in grey (a colour target as
+  // bright as the sky): the thresholded area is all there is.
+  if (n_interior == 0) return fallback;
+  const double contrast = interior / n_interior - background;
+  if (std::fabs(contrast) < 8.0) return fallback;
+  double covered = 0.0;
+  for (int y = 1; y + 1 < in.rows; ++y)
+    for (int x = 1; x + 1 < in.cols; ++x) {
+      bool near = false;
+      for (int dy = -1; dy <= 1 && !near; ++dy)
+        for (int dx = -1; dx <= 1 && !near; ++dx)
+          near = in.at<uchar>(y + dy, x + dx) != 0;
+      const cv::Point p = cv::Point(x, y) + box.tl() - cv::Point(2, 2);
+      if (!near || !whole.contains(p)) continue;
+      // A pixel's share of the target, from where its grey lies between the
+      // sky's and the inside's: exact for a flat target on a flat sky.
+      covered += std::clamp((gray.at<uchar>(p) - background) / contrast, 0.0, 1.0);
+    }
+  return std::sqrt(4.0 * covered / M_PI);
 }
 
 // ------------------------------------------------------------------ blob

@@ -24,9 +24,13 @@ namespace tsp::vision {
 /// The target as seen in one frame, in pixels (u right, v down, the centre
 /// of the top-left pixel at 0,0 as OpenCV has it).
 struct Detection {
-  double u = 0.0;      ///< sub-pixel centre, column [px]
-  double v = 0.0;      ///< sub-pixel centre, row [px]
-  double size = 0.0;   ///< apparent size: diameter of the disc of the blob's area [px]
+  double u = 0.0;  ///< sub-pixel centre, column [px]
+  double v = 0.0;  ///< sub-pixel centre, row [px]
+  /// Apparent size: diameter of the disc of the target's area [px], the
+  /// edge pixels counted by the share of them it covers (from their grey
+  /// between the surroundings' and the inside's), so it is sub-pixel on a
+  /// flat target; the thresholded area for one too small or too faint in grey.
+  double size = 0.0;
   double score = 0.0;  ///< contrast over the local background's noise (peak - mean) / std
   int area = 0;        ///< pixels in the blob
   cv::Rect box;        ///< bounding box of the blob's pixels
@@ -94,8 +98,10 @@ class Detector {
  private:
   std::optional<Detection> search(const cv::Mat& frame, const cv::Mat& gray, const cv::Rect& roi,
                                   const cv::Point2d* predicted);
+  double coverage_diameter(const cv::Mat& gray, const detail::Blob& blob, cv::Point offset,
+                           double background, double fallback);
   DetectorSettings settings_;
-  cv::Mat gray_, binary_, weight_;
+  cv::Mat gray_, binary_, weight_, coverage_map_;
   std::vector<cv::Point> pixels_;
   std::vector<detail::Blob> blobs_;
   cv::Mat close_kernel_, open_kernel_;

@@ -48,7 +48,7 @@ InputError not_covered(const PoseLog& log, double t_first, double t_last) {
 }  // namespace
 
 IngestSummary ingest(const std::filesystem::path& video, Detector& detector,
-                     const FrameTiming& timing, const PlaneProjection* projection,
+                     const FrameTiming& timing, const Projection* projection,
                      const IngestSinks& sinks) {
   const std::string name = video.string();
   cv::VideoCapture cap = open_video(video);
@@ -69,7 +69,10 @@ IngestSummary ingest(const std::filesystem::path& video, Detector& detector,
 
   CsvWriter det(kChunk + 256), meas(projection ? kChunk + 256 : 0);
   det.header("frame,t,u,v,size,score");
-  if (projection) meas.header("t,pe,pn,r_ee,r_en,r_nn");
+  const bool by_size = projection && projection->by_size();
+  if (projection) meas.header(by_size ? "t,pe,pn,pu,r_ee,r_en,r_nn" : "t,pe,pn,r_ee,r_en,r_nn");
+  std::optional<double> target_up;
+  if (projection && !by_size) target_up = projection->plane_height;
 
   const auto start = std::chrono::steady_clock::now();
   cv::Mat frame;
@@ -116,7 +119,7 @@ IngestSummary ingest(const std::filesystem::path& video, Detector& detector,
     det.fixed(t, 6);
     det.fixed(d ? d->u : kNaN, 3);
     det.fixed(d ? d->v : kNaN, 3);
-    det.fixed(d ? d->size : kNaN, 2);
+    det.fixed(d ? d->size : kNaN, 3);
     det.fixed(d ? d->score : kNaN, 2);
     det.end_row();
     d ? ++sum.detections : ++sum.gaps;
@@ -129,28 +132,46 @@ IngestSummary ingest(const std::filesystem::path& video, Detector& detector,
         uncovered = uncovered || !body;
       }
     }
-    if (sinks.frame)
-      sinks.frame(frame, d ? &*d : nullptr,
-                  sum.container_fps > 0 ? sum.container_fps
-                  : timing.fps > 0      ? timing.fps
-                                        : 25.0,
-                  t, pose ? &*pose : nullptr);
-
     if (projection) {
-      std::optional<PlaneFix> fix;
-      if (d && pose) {
-        fix = place_on_plane(projection->camera, *pose, projection->plane_height, {d->u, d->v},
-                             projection->pixel_sigma);
-        fix ? ++sum.placed : ++sum.not_placed;
+      // Where the target is, with its covariance: nothing (a gap row, empty
+      // pe,pn and R) without a detection, a pose or a place on the ray.
+      std::optional<Eigen::Vector3d> p;
+      Mat2 R = Mat2::Zero();
+      double range = 0.0;
+      if (d && pose && by_size) {
+        if (const auto fix =
+                place_by_size(projection->camera, *pose, *projection->target_size, {d->u, d->v},
+                              d->size, projection->pixel_sigma, projection->size_sigma)) {
+          p = fix->p;
+          R = fix->R();
+          range = fix->range;
+          target_up = fix->p.z();
+        }
+      } else if (d && pose) {
+        if (const auto fix = place_on_plane(projection->camera, *pose, projection->plane_height,
+                                            {d->u, d->v}, projection->pixel_sigma)) {
+          p = Eigen::Vector3d(fix->p.x(), fix->p.y(), projection->plane_height);
+          R = fix->R;
+          range = fix->range;
+        }
       }
-      meas.fixed(t, 6);  // a gap row when there is no fix: empty pe,pn and R
-      meas.fixed(fix ? fix->p.x() : kNaN, 4);
-      meas.fixed(fix ? fix->p.y() : kNaN, 4);
-      meas.exact(fix ? fix->R(0, 0) : kNaN);
-      meas.exact(fix ? fix->R(0, 1) : kNaN);
-      meas.exact(fix ? fix->R(1, 1) : kNaN);
+      if (d && pose) p ? ++sum.placed : ++sum.not_placed;
+      if (p) sum.ranges.push_back(range);
+      meas.fixed(t, 6);
+      meas.fixed(p ? p->x() : kNaN, 4);
+      meas.fixed(p ? p->y() : kNaN, 4);
+      if (by_size) meas.fixed(p ? p->z() : kNaN, 4);
+      meas.exact(p ? R(0, 0) : kNaN);
+      meas.exact(p ? R(0, 1) : kNaN);
+      meas.exact(p ? R(1, 1) : kNaN);
       meas.end_row();
     }
+    if (sinks.frame)
+      sinks.frame({frame, d ? &*d : nullptr,
+                   sum.container_fps > 0 ? sum.container_fps
+                   : timing.fps > 0      ? timing.fps
+                                         : 25.0,
+                   t, pose ? &*pose : nullptr, target_up ? &*target_up : nullptr});
     ++sum.frames;
     if (det.size() > kChunk) {
       sinks.detections(det.str());

@@ -33,35 +33,48 @@ struct FrameTiming {
 /// line for a malformed, non-finite or non-increasing time.
 std::vector<double> read_frame_times(const std::filesystem::path& path);
 
-/// A camera placing the target on the plane up = plane_height: fixed at
-/// `pose`, or, with `pose_log`, moving with the own UAV (`pose_log`
-/// interpolated to each frame's time, then `mount`).
-struct PlaneProjection {
+/// A camera placing the target along the ray through its detection: on the
+/// plane up = plane_height, or, with a target_size, at the range its
+/// apparent size gives. The camera is fixed at `pose` or, with `pose_log`,
+/// moves with the own UAV (`pose_log` interpolated to each frame's time,
+/// then `mount`).
+struct Projection {
   CameraModel camera;
   CameraPose pose;
   std::optional<PoseLog> pose_log;
   CameraMount mount;
-  double plane_height = 0.0;  ///< [m]
-  double pixel_sigma = 0.5;   ///< detection noise per axis [px]
+  double plane_height = 0.0;          ///< [m]
+  std::optional<double> target_size;  ///< [m]: place by size, not on the plane
+  double pixel_sigma = 0.5;           ///< detection noise of the centre, per axis [px]
+  double size_sigma = 0.5;            ///< detection noise of the apparent size [px]
+  bool by_size() const { return target_size.has_value(); }
+};
+
+/// One frame and what ingest made of it.
+struct FrameView {
+  const cv::Mat& image;
+  const Detection* detection;  ///< nullptr in a gap
+  double fps;                  ///< the container's frame rate, else --fps, else 25
+  double t;                    ///< the frame's time [s]
+  const CameraPose* pose;  ///< with a projection, the camera then (nullptr outside the pose log)
+  /// With a projection, the target's height [m]: the plane's, or by size
+  /// the last one measured (nullptr before the first).
+  const double* target_up;
 };
 
 struct IngestSinks {
   std::function<void(std::string_view)> detections;    ///< detections.csv, in chunks
   std::function<void(std::string_view)> measurements;  ///< measurements.csv (with a projection)
   std::function<void(std::size_t done, std::size_t total)> progress;  ///< total 0 when unknown
-  /// Each frame with its detection (nullptr in a gap), the video's frame
-  /// rate (the container's, else --fps, else 25), the frame's time and,
-  /// with a projection, the camera's pose then (nullptr outside the pose
-  /// log), e.g. for an overlay video.
-  std::function<void(const cv::Mat& frame, const Detection* detection, double fps, double t,
-                     const CameraPose* pose)>
-      frame;
+  /// Each frame as it was read, for an overlay video.
+  std::function<void(const FrameView& view)> frame;
 };
 
 struct IngestSummary {
   std::size_t frames = 0, detections = 0, gaps = 0;
   std::size_t full_searches = 0;
-  std::size_t placed = 0, not_placed = 0;  ///< detections whose ray met / missed the plane
+  std::size_t placed = 0, not_placed = 0;  ///< detections placed / not (ray missed the plane)
+  std::vector<double> ranges;              ///< camera to each placed target [m]
   std::size_t container_frames = 0;        ///< the count the container states (0: unknown)
   double t_first = 0.0, t_last = 0.0;
   double container_fps = 0.0;
@@ -75,9 +88,10 @@ struct IngestSummary {
 /// count its container states, changes size, or whose container times do
 /// not increase; when the projection's calibration size is not the frame
 /// size; and when the projection's pose log does not cover every frame's
-/// time.
+/// time. With a projection it writes the measurement log: t,pe,pn then,
+/// placed by size, pu, then r_ee,r_en,r_nn.
 IngestSummary ingest(const std::filesystem::path& video, Detector& detector,
-                     const FrameTiming& timing, const PlaneProjection* projection,
+                     const FrameTiming& timing, const Projection* projection,
                      const IngestSinks& sinks);
 
 /// Frames per second of decoding alone (the reference for ingest speed).

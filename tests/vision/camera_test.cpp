@@ -127,3 +127,34 @@ TEST(Calibration, ReadsWhatItWritesAndNamesAMissingField) {
   EXPECT_THROW(tsp::vision::read_calibration(dir.path / "junk.yaml"), tsp::InputError);
   EXPECT_THROW(tsp::vision::read_calibration(dir.path / "absent.yaml"), tsp::InputError);
 }
+
+TEST(CameraModel, SizeFixOnTheAxisIsTheClosedForm) {
+  // A pinhole camera looking east; a 1 m sphere 60 m ahead on the axis has
+  // angular radius asin(1/120) and images as a disc 2 f tan of that across.
+  const CameraModel cam = camera({0, 0, 0, 0, 0});
+  const CameraPose pose{{0, 0, 10}, 0, 0, 0};
+  const double f = 600, D = 1.0, range = 60.0;
+  const double a = std::asin(0.5 * D / range), s = 2 * f * std::tan(a);
+  const double sigma_px = 0.5, sigma_size = 0.3;
+  const auto fix =
+      tsp::vision::place_by_size(cam, pose, D, {319.5, 239.5}, s, sigma_px, sigma_size);
+  ASSERT_TRUE(fix);
+  EXPECT_NEAR(fix->p.x(), range, 1e-6);
+  EXPECT_NEAR(fix->p.y(), 0.0, 1e-9);
+  EXPECT_NEAR(fix->p.z(), 10.0, 1e-9);
+  EXPECT_NEAR(fix->range, range, 1e-6);
+  // Along the axis only the size moves the point: d range / d s from
+  // range = D / (2 sin(atan(s / 2f))). Across it the centre: range / f per
+  // pixel, to the south for a pixel to the right.
+  const double da_ds = 1.0 / (2 * f) / (1 + std::pow(s / (2 * f), 2));
+  const double dr_ds = -D * std::cos(a) / (2 * std::sin(a) * std::sin(a)) * da_ds;
+  EXPECT_NEAR(std::sqrt(fix->P(0, 0)), std::fabs(dr_ds) * sigma_size, 1e-4 * std::fabs(dr_ds));
+  EXPECT_NEAR(std::sqrt(fix->P(1, 1)), range / f * sigma_px, 1e-4 * range / f);
+  EXPECT_NEAR(std::sqrt(fix->P(2, 2)), range / f * sigma_px, 1e-4 * range / f);
+  EXPECT_NEAR(fix->P(0, 1), 0.0, 1e-9);
+  EXPECT_TRUE(fix->R().isApprox(fix->P.topLeftCorner<2, 2>()));
+  // Twice the size, half the range; no size, no fix.
+  EXPECT_NEAR(tsp::vision::place_by_size(cam, pose, D, {319.5, 239.5}, 2 * s, 0.5, 0.5)->range,
+              range / 2, 0.01);
+  EXPECT_FALSE(tsp::vision::place_by_size(cam, pose, D, {319.5, 239.5}, 0.0, 0.5, 0.5));
+}

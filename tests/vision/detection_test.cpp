@@ -39,7 +39,50 @@ cv::Mat spot(cv::Size size, double u, double v, double sigma, double peak, doubl
   return f;
 }
 
+// A grey frame with a flat disc, each pixel shaded by the share of it the
+// disc covers (16 x 16 sub-pixel samples): its area is known.
+cv::Mat flat_disc(cv::Size size, double u, double v, double radius, double level,
+                  double background) {
+  cv::Mat f(size, CV_8UC1);
+  constexpr int n = 16;
+  for (int y = 0; y < size.height; ++y)
+    for (int x = 0; x < size.width; ++x) {
+      int in = 0;
+      for (int j = 0; j < n; ++j)
+        for (int i = 0; i < n; ++i) {
+          const double dx = x - 0.5 + (i + 0.5) / n - u, dy = y - 0.5 + (j + 0.5) / n - v;
+          in += dx * dx + dy * dy <= radius * radius;
+        }
+      const double a = double(in) / (n * n);
+      f.at<uchar>(y, x) = cv::saturate_cast<uchar>(a * level + (1 - a) * background);
+    }
+  return f;
+}
+
 }  // namespace
+
+TEST(BlobDetector, MeasuresAFlatDiscsDiameterToAFewHundredthsOfAPixel) {
+  // The thresholded area alone is off by up to half a pixel in diameter;
+  // counting the edge pixels by their coverage gets the disc's area back.
+  for (const double radius : {2.6, 4.0, 5.35, 9.1}) {
+    for (const double level : {160.0, 250.0}) {
+      BlobDetector blob({}, {});
+      const std::optional<Detection> d =
+          blob.detect(flat_disc({160, 120}, 70.3, 60.7, radius, level, 40));
+      ASSERT_TRUE(d) << radius;
+      EXPECT_NEAR(d->size, 2 * radius, 0.04) << "radius " << radius << " level " << level;
+      EXPECT_NEAR(d->u, 70.3, 0.05);
+      EXPECT_NEAR(d->v, 60.7, 0.05);
+    }
+  }
+  // A dark disc on a bright sky the same way.
+  tsp::vision::BlobSettings dark;
+  dark.polarity = tsp::vision::Polarity::dark;
+  BlobDetector blob({}, dark);
+  const std::optional<Detection> d = blob.detect(flat_disc({160, 120}, 80, 50.5, 4.2, 30, 200));
+  ASSERT_TRUE(d);
+  EXPECT_NEAR(d->size, 8.4, 0.04);
+}
 
 TEST(BlobDetector, FindsAGaussianSpotToATenthOfAPixel) {
   BlobDetector blob({}, {});

@@ -244,6 +244,11 @@ TEST_F(Ingest, BadInputsFailWithOneLineAndWriteNothing) {
       {"sim.avi -o out" + moving + "short.csv --camera-pose " + kPose, "give one", 2},
       {"sim.avi -o out" + moving + "short.csv --mount 1,2", "mount: expected 3", 2},
       {"sim.avi -o out --mask 1,2,3", "mask: expected 4", 2},
+      {"sim.avi -o out --calib sim.yaml --target-size 1" + proj, "give one (the target on a plane",
+       2},
+      {"sim.avi -o out --calib sim.yaml --camera-pose " + kPose + " --target-size -1",
+       "target-size: must be positive", 2},
+      {"sim.avi -o out --calib sim.yaml --mount 0,0,5" + proj, "a fixed --camera-pose gives", 2},
       {"sim.avi -o out --detector nope", "--detector", 2},
       {"sim.avi -o out --max-area 0", "max-area", 2},
       {"sim.avi -o sim.avi", "sim.avi", 1},
@@ -319,6 +324,21 @@ TEST_F(Ingest, ConfigTomlRepeatsTheRun) {
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_EQ(slurp(dir_ / "c" / "detections.csv"), slurp(dir_ / "d" / "detections.csv"));
   EXPECT_FALSE(fs::exists(dir_ / "d" / "measurements.csv"));
+  // A fixed camera's config has no mount (one would be refused); a pose
+  // log's keeps it, and a run by size replays with it.
+  EXPECT_EQ(slurp(dir_ / "a" / "config.toml").find("mount"), std::string::npos);
+  simulate("--camera-motion orbit");
+  const std::string sized =
+      " --calib sim.yaml --pose sim.pose.csv --target-size 1 --size-sigma 0.2";
+  r = run(kIngest + " sim.avi -o e -q --mount 0.5,0,0" + sized);
+  ASSERT_EQ(r.code, 0) << r.err;
+  r = run(kIngest + " sim.avi -o f -q --config e/config.toml");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string config = slurp(dir_ / "e" / "config.toml");
+  EXPECT_NE(config.find("mount=\"0.5,0,0\""), std::string::npos) << config;
+  EXPECT_NE(config.find("target-size=1"), std::string::npos) << config;
+  EXPECT_EQ(config, slurp(dir_ / "f" / "config.toml"));
+  EXPECT_EQ(slurp(dir_ / "e" / "measurements.csv"), slurp(dir_ / "f" / "measurements.csv"));
 }
 
 TEST_F(Ingest, TimestampFileGivesEachFrameItsTime) {
@@ -556,4 +576,72 @@ TEST_F(Ingest, MovingCameraRoundTripRecoversPixelCentresAndPositions) {
   EXPECT_EQ(bad.code, 2) << bad.err;
   EXPECT_FALSE(fs::exists(dir_ / "x.avi"));
   EXPECT_FALSE(fs::exists(dir_ / "x.pose.csv"));
+}
+
+// A by-size measurements.csv row (t,pe,pn,pu,r_ee,r_en,r_nn): the squared
+// Mahalanobis distance of its horizontal error from (pe, pn).
+double size_fix_nees(const std::vector<std::string>& meas, double pe, double pn) {
+  Eigen::Matrix2d R;
+  R << std::stod(meas[4]), std::stod(meas[5]), std::stod(meas[5]), std::stod(meas[6]);
+  const Eigen::Vector2d e(std::stod(meas[1]) - pe, std::stod(meas[2]) - pn);
+  return e.dot(R.inverse() * e);
+}
+
+TEST_F(Ingest, RangeFromTheKnownSizePlacesTheTargetIn3D) {
+  // The 1 m sphere 60-80 m away is 8-10 px across, from a fixed camera and
+  // from one orbiting (moving and turning). No plane: the range comes from
+  // the size alone, and the height with it. A size 0.05 px off moves the
+  // target about 0.4 m along the ray; the horizontal errors must stay inside
+  // the covariance that --size-sigma 0.05 gives (99.9% chi-square bound,
+  // 13.8, on every row) and the height within 0.15 m.
+  for (const std::string motion : {"still", "orbit"}) {
+    SCOPED_TRACE(motion);
+    simulate("--camera-motion " + motion);
+    const std::string camera =
+        motion == "still" ? " --camera-pose " + kPose : std::string(" --pose sim.pose.csv");
+    const Result r = run(kIngest + " sim.avi -o " + motion + " -q --calib sim.yaml" + camera +
+                         " --target-size 1.0 --size-sigma 0.05");
+    ASSERT_EQ(r.code, 0) << r.err;
+    const auto truth = rows(dir_ / "sim.csv");
+    const auto meas = rows(dir_ / motion / "measurements.csv");
+    ASSERT_EQ(meas.size(), truth.size());
+    ASSERT_EQ(slurp(dir_ / motion / "measurements.csv").rfind("t,pe,pn,pu,r_ee,r_en,r_nn\n", 0),
+              0u);
+    double worst_nees = 0, sum_nees = 0, worst_up = 0, worst_m = 0;
+    for (std::size_t k = 0; k < truth.size(); ++k) {
+      ASSERT_EQ(meas[k].size(), 7u);
+      ASSERT_FALSE(meas[k][1].empty()) << "frame " << k << " not placed";
+      const double pe = std::stod(truth[k][3]), pn = std::stod(truth[k][4]);
+      const double nees = size_fix_nees(meas[k], pe, pn);
+      EXPECT_LT(nees, 13.8) << "frame " << k;
+      worst_nees = std::max(worst_nees, nees);
+      sum_nees += nees;
+      worst_m =
+          std::max(worst_m, std::hypot(std::stod(meas[k][1]) - pe, std::stod(meas[k][2]) - pn));
+      const double up = std::fabs(std::stod(meas[k][3]) - 10.0);
+      EXPECT_LT(up, 0.15) << "frame " << k;
+      worst_up = std::max(worst_up, up);
+    }
+    std::printf(
+        "range by size (%s camera): worst horizontal error %.3f m, NEES mean %.2f worst %.2f, "
+        "worst height error %.3f m\n",
+        motion.c_str(), worst_m, sum_nees / truth.size(), worst_nees, worst_up);
+    const json s = json::parse(slurp(dir_ / motion / "summary.json"));
+    EXPECT_EQ(s["placement"]["by"], "size");
+    EXPECT_EQ(s["placed"], 200);
+    EXPECT_GT(s["range"]["median"].get<double>(), 50.0);
+    EXPECT_LT(s["range"]["median"].get<double>(), 90.0);
+    // tsp-filter reads it (pu is an optional column of the contract).
+    const Result f = run(kFilter + " " + motion + "/measurements.csv -o " + motion + "-track -q");
+    EXPECT_EQ(f.code, 0) << f.err;
+  }
+  // The track has no height; the overlay draws it at the target's measured
+  // one, where the detection is.
+  const std::string proj = " --calib sim.yaml --pose sim.pose.csv --target-size 1";
+  ASSERT_EQ(run(kIngest + " sim.avi -o plain -q --overlay" + proj).code, 0);
+  const Result o = run(kIngest + " sim.avi -o drawn -q --overlay --track orbit-track" + proj);
+  ASSERT_EQ(o.code, 0) << o.err;
+  EXPECT_GE(frames_marked_near_the_detection(dir_ / "plain", dir_ / "drawn"), 195);
+  const json s = json::parse(slurp(dir_ / "drawn" / "summary.json"));
+  EXPECT_EQ(s["overlay_track"], fs::absolute(dir_ / "orbit-track").lexically_normal().string());
 }
