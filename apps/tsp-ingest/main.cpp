@@ -109,13 +109,17 @@ nlohmann::json summary_json(const std::string& video, const std::string& detecto
   if (projected) {
     j["placed"] = s.placed;
     j["not_placed"] = s.not_placed;
+    const tsp::vision::PlacementNoise& noise = projection->noise;
     if (projection->by_size())
-      j["placement"] = {{"by", "size"},
-                        {"target_size", *projection->target_size},
-                        {"size_sigma", projection->size_sigma}};
+      j["placement"] = {
+          {"by", "size"}, {"target_size", *projection->target_size}, {"size_sigma", noise.size}};
     else
-      j["placement"] = {{"by", "plane"}, {"plane_height", projection->plane_height}};
-    j["placement"]["pixel_sigma"] = projection->pixel_sigma;
+      j["placement"] = {{"by", "plane"},
+                        {"plane_height", projection->plane_height},
+                        {"height_sigma", noise.height}};
+    j["placement"]["pixel_sigma"] = noise.pixel;
+    j["placement"]["attitude_sigma_deg"] = noise.attitude_deg;
+    j["placement"]["position_sigma"] = noise.position;
     if (!s.ranges.empty())
       j["range"] = {{"min", *std::min_element(s.ranges.begin(), s.ranges.end())},
                     {"median", median(s.ranges)},
@@ -176,8 +180,8 @@ int main(int argc, char** argv) {
   std::string track_dir;
   double track_tail = 3.0;
   std::string calib, camera_pose, pose_file, mount = "0,0,0", mount_offset = "0,0,0";
-  double plane_height = std::nan(""), target_size = std::nan(""), pixel_sigma = 0.5,
-         size_sigma = 0.5;
+  double plane_height = std::nan(""), target_size = std::nan("");
+  tsp::vision::PlacementNoise noise;
 
   app.option_defaults()->always_capture_default();
   app.add_option("VIDEO", video, "the video to read")->required()->configurable(false);
@@ -284,11 +288,20 @@ int main(int argc, char** argv) {
       ->capture_default_str()
       ->default_str("")
       ->group(g_proj);
-  app.add_option("--pixel-sigma", pixel_sigma, "detection noise of the centre, per axis [px]")
-      ->group(g_proj);
-  app.add_option("--size-sigma", size_sigma,
+  const std::string g_noise = "Measurement covariance (one sigma each, independent)";
+  app.add_option("--pixel-sigma", noise.pixel, "detection noise of the centre, per axis [px]")
+      ->group(g_noise);
+  app.add_option("--size-sigma", noise.size,
                  "with --target-size: detection noise of the apparent size [px]")
-      ->group(g_proj);
+      ->group(g_noise);
+  app.add_option("--attitude-sigma", noise.attitude_deg,
+                 "the camera's attitude, about each axis [deg] (IMU and mount error)")
+      ->group(g_noise);
+  app.add_option("--position-sigma", noise.position, "the camera's position, per axis [m]")
+      ->group(g_noise);
+  app.add_option("--height-sigma", noise.height,
+                 "with --plane-height: how far the target's height may be off it [m]")
+      ->group(g_noise);
   app.add_flag("--overlay", overlay,
                "also write overlay.avi: every frame with its detection marked (MJPG)")
       ->group("Output");
@@ -352,8 +365,13 @@ int main(int argc, char** argv) {
           "track: needs the projection (--calib, --camera-pose or --pose, --plane-height or "
           "--target-size)");
     if (!(track_tail > 0)) throw tsp::ConfigError("track-tail: must be positive");
-    if (!(pixel_sigma > 0)) throw tsp::ConfigError("pixel-sigma: must be positive");
-    if (!(size_sigma > 0)) throw tsp::ConfigError("size-sigma: must be positive");
+    if (!(noise.pixel > 0)) throw tsp::ConfigError("pixel-sigma: must be positive");
+    if (!(noise.size > 0)) throw tsp::ConfigError("size-sigma: must be positive");
+    for (const auto& [name, sigma] : {std::pair{"attitude-sigma", noise.attitude_deg},
+                                      {"position-sigma", noise.position},
+                                      {"height-sigma", noise.height}})
+      if (!(sigma >= 0 && std::isfinite(sigma)))
+        throw tsp::ConfigError(std::string(name) + ": must be 0 or positive");
     if (!std::isnan(target_size) && !(target_size > 0 && std::isfinite(target_size)))
       throw tsp::ConfigError("target-size: must be positive");
     std::optional<Projection> projection;
@@ -385,8 +403,7 @@ int main(int argc, char** argv) {
         projection->plane_height = plane_height;
       else
         projection->target_size = target_size;
-      projection->pixel_sigma = pixel_sigma;
-      projection->size_sigma = size_sigma;
+      projection->noise = noise;
     }
 
     // Refuse a bad output folder before the work; stage every file so all

@@ -138,36 +138,6 @@ std::optional<Eigen::Vector3d> hit(const CameraModel& cam, const CameraPose& pos
   return Eigen::Vector3d(pose.position + s * d);
 }
 
-}  // namespace
-
-std::optional<PlaneFix> place_on_plane(const CameraModel& cam, const CameraPose& pose,
-                                       double height, const Eigen::Vector2d& uv,
-                                       double pixel_sigma) {
-  const std::optional<Eigen::Vector3d> p = hit(cam, pose, height, uv);
-  if (!p) return std::nullopt;
-  // Central differences over half a pixel: the chain is smooth at that
-  // scale, and undistortPoints is iterative, so an analytic form would not
-  // be exact either.
-  constexpr double h = 0.5;
-  Mat2 J;
-  for (int k = 0; k < 2; ++k) {
-    Eigen::Vector2d step = Eigen::Vector2d::Zero();
-    step[k] = h;
-    const auto a = hit(cam, pose, height, uv + step);
-    const auto b = hit(cam, pose, height, uv - step);
-    if (!a || !b) return std::nullopt;  // at the horizon: no useful covariance
-    J.col(k) = (*a - *b).head<2>() / (2 * h);
-  }
-  PlaneFix fix;
-  fix.p = p->head<2>();
-  fix.R = pixel_sigma * pixel_sigma * J * J.transpose();
-  fix.R(0, 1) = fix.R(1, 0) = 0.5 * (fix.R(0, 1) + fix.R(1, 0));
-  fix.range = (*p - pose.position).norm();
-  return fix;
-}
-
-namespace {
-
 // The target's centre from its apparent size: the range at which its
 // angular radius is what `size_px` spans at `uv`.
 std::optional<Eigen::Vector3d> sized(const CameraModel& cam, const CameraPose& pose,
@@ -194,34 +164,94 @@ std::optional<Eigen::Vector3d> sized(const CameraModel& cam, const CameraPose& p
   return Eigen::Vector3d(pose.position + range * (pose.R_w_c() * x.homogeneous()).normalized());
 }
 
+// What a placement takes in that is uncertain, as offsets from the
+// measured values: the centre, the size, a turn of the camera about the
+// world's axes, a shift of it, and the plane's height.
+enum Input { kU, kV, kSize, kTiltE, kTiltN, kTiltU, kShiftE, kShiftN, kShiftU, kHeight, kInputs };
+using Offsets = Eigen::Matrix<double, kInputs, 1>;
+
+CameraPose moved(const CameraPose& pose, const Offsets& x) {
+  CameraPose p = pose;
+  const Eigen::Vector3d tilt(x[kTiltE], x[kTiltN], x[kTiltU]);
+  if (!tilt.isZero())
+    p.rotation = Eigen::Matrix3d(Eigen::AngleAxisd(tilt.norm(), tilt.normalized()) * pose.R_w_c());
+  p.position += Eigen::Vector3d(x[kShiftE], x[kShiftN], x[kShiftU]);
+  return p;
+}
+
+// The covariance of `place(offsets)` at zero, J diag(sigma^2) J^T, with J by
+// central differences over `step` for each input whose sigma is not zero.
+// Nothing when a step leaves where the placement is defined (the horizon).
+template <class Place>
+std::optional<Eigen::Matrix3d> propagate(const Place& place, const Offsets& sigma,
+                                         const Offsets& step) {
+  Eigen::Matrix3d P = Eigen::Matrix3d::Zero();
+  for (int k = 0; k < kInputs; ++k) {
+    if (sigma[k] == 0.0) continue;
+    const Offsets dx = Offsets::Unit(k) * step[k];
+    const std::optional<Eigen::Vector3d> a = place(dx), b = place(-dx);
+    if (!a || !b) return std::nullopt;
+    const Eigen::Vector3d column = (*a - *b) / (2 * step[k]);
+    P += sigma[k] * sigma[k] * column * column.transpose();
+  }
+  return P;
+}
+
+Offsets sigmas(const PlacementNoise& noise, bool by_size) {
+  Offsets s = Offsets::Zero();
+  s[kU] = s[kV] = noise.pixel;
+  s[kSize] = by_size ? noise.size : 0.0;
+  s[kTiltE] = s[kTiltN] = s[kTiltU] = noise.attitude_deg * M_PI / 180.0;
+  s[kShiftE] = s[kShiftN] = s[kShiftU] = noise.position;
+  s[kHeight] = by_size ? 0.0 : noise.height;
+  return s;
+}
+
+// Steps: half a pixel for the centre (the chain is smooth at that scale,
+// and undistortPoints is iterative, so an analytic form would not be exact
+// either); a thousandth of the size, where the range goes as 1 / size and a
+// wider step would overstate the slope by (step / size)^2; the pose and
+// the plane in small turns and shifts, where the chain is nearly linear.
+Offsets steps(double size_px) {
+  Offsets h;
+  h << 0.5, 0.5, 1e-3 * size_px, 1e-5, 1e-5, 1e-5, 1e-3, 1e-3, 1e-3, 1e-3;
+  return h;
+}
+
 }  // namespace
+
+std::optional<PlaneFix> place_on_plane(const CameraModel& cam, const CameraPose& pose,
+                                       double height, const Eigen::Vector2d& uv,
+                                       const PlacementNoise& noise) {
+  const std::optional<Eigen::Vector3d> p = hit(cam, pose, height, uv);
+  if (!p) return std::nullopt;
+  const auto place = [&](const Offsets& x) {
+    return hit(cam, moved(pose, x), height + x[kHeight], uv + Eigen::Vector2d(x[kU], x[kV]));
+  };
+  const std::optional<Eigen::Matrix3d> P = propagate(place, sigmas(noise, false), steps(0));
+  if (!P) return std::nullopt;  // at the horizon: no useful covariance
+  PlaneFix fix;
+  fix.p = p->head<2>();
+  fix.R = P->topLeftCorner<2, 2>();
+  fix.R(0, 1) = fix.R(1, 0) = 0.5 * (fix.R(0, 1) + fix.R(1, 0));
+  fix.range = (*p - pose.position).norm();
+  return fix;
+}
 
 std::optional<SizeFix> place_by_size(const CameraModel& cam, const CameraPose& pose,
                                      double target_size, const Eigen::Vector2d& uv, double size_px,
-                                     double pixel_sigma, double size_sigma) {
+                                     const PlacementNoise& noise) {
   const std::optional<Eigen::Vector3d> p = sized(cam, pose, target_size, uv, size_px);
   if (!p) return std::nullopt;
-  // Columns: d p / d(u, v, size), by central differences: over half a
-  // pixel for the centre (undistortion is iterative, as in place_on_plane),
-  // over a thousandth of the size for the size, where the range goes as
-  // 1 / size and a wider step would overstate the slope by (step / size)^2.
-  Eigen::Matrix3d J;
-  for (int k = 0; k < 3; ++k) {
-    const double h = k < 2 ? 0.5 : 1e-3 * size_px;
-    Eigen::Vector2d step = Eigen::Vector2d::Zero();
-    if (k < 2) step[k] = h;
-    const double ds = k == 2 ? h : 0.0;
-    const auto a = sized(cam, pose, target_size, uv + step, size_px + ds);
-    const auto b = sized(cam, pose, target_size, uv - step, size_px - ds);
-    if (!a || !b) return std::nullopt;
-    J.col(k) = (*a - *b) / (2 * h);
-  }
-  const Eigen::Vector3d noise(pixel_sigma * pixel_sigma, pixel_sigma * pixel_sigma,
-                              size_sigma * size_sigma);
+  const auto place = [&](const Offsets& x) {
+    return sized(cam, moved(pose, x), target_size, uv + Eigen::Vector2d(x[kU], x[kV]),
+                 size_px + x[kSize]);
+  };
+  const std::optional<Eigen::Matrix3d> P = propagate(place, sigmas(noise, true), steps(size_px));
+  if (!P) return std::nullopt;
   SizeFix fix;
   fix.p = *p;
-  fix.P = J * noise.asDiagonal() * J.transpose();
-  fix.P = 0.5 * (fix.P + fix.P.transpose()).eval();
+  fix.P = 0.5 * (*P + P->transpose());
   fix.range = (*p - pose.position).norm();
   return fix;
 }

@@ -6,7 +6,7 @@
 //
 //   const CameraModel cam = read_calibration("calib.yaml");   // K, distortion, size
 //   CameraPose pose{{0, 0, 1.5}, 90, 10, 0};                  // ENU m; yaw, pitch, roll deg
-//   if (auto fix = place_on_plane(cam, pose, 30.0, {u, v}, 0.5))
+//   if (auto fix = place_on_plane(cam, pose, 30.0, {u, v}, {.pixel = 0.5}))
 //     log(fix->p, fix->R);                                     // pe,pn and their covariance
 //
 // World: east-north-up metres. Camera body: forward, left, up; yaw turns
@@ -67,21 +67,31 @@ std::optional<Eigen::Vector2d> project(const CameraModel& cam, const CameraPose&
 /// The unit ray through pixel `uv` in the world frame (distortion removed).
 Eigen::Vector3d ray(const CameraModel& cam, const CameraPose& pose, const Eigen::Vector2d& uv);
 
+/// One-sigma uncertainties of what places the target, each independent;
+/// a placement's covariance is J diag(sigma^2) J^T with J the Jacobian of
+/// the whole chain (undistortion, rotation, intersection or range) by
+/// central differences.
+struct PlacementNoise {
+  double pixel = 0.5;         ///< the detected centre, per axis [px]
+  double size = 0.5;          ///< the apparent size (placing by size) [px]
+  double attitude_deg = 0.0;  ///< the camera's attitude, about each world axis [deg]
+  double position = 0.0;      ///< the camera's position, per axis [m]
+  double height = 0.0;        ///< the plane's height (placing on a plane) [m]
+};
+
 /// A position on the plane and its covariance.
 struct PlaneFix {
   Vec2 p = Vec2::Zero();  ///< [pe, pn] [m]
-  Mat2 R = Mat2::Zero();  ///< covariance [m^2]: J (sigma^2 I) J^T, J = d(pe,pn)/d(u,v)
+  Mat2 R = Mat2::Zero();  ///< covariance [m^2]
   double range = 0.0;     ///< camera to the point [m]
 };
 
 /// Where the ray through `uv` meets the plane up = `height`, with the
-/// covariance from an isotropic pixel noise `pixel_sigma` [px] through the
-/// Jacobian of the whole chain (undistortion, rotation, intersection), by
-/// central differences. Nothing when the ray does not reach the plane
+/// covariance from `noise`. Nothing when the ray does not reach the plane
 /// (parallel, or the plane behind the camera).
 std::optional<PlaneFix> place_on_plane(const CameraModel& cam, const CameraPose& pose,
                                        double height, const Eigen::Vector2d& uv,
-                                       double pixel_sigma);
+                                       const PlacementNoise& noise);
 
 /// A position from the target's known size, with its covariance.
 struct SizeFix {
@@ -97,12 +107,10 @@ struct SizeFix {
 /// its angular radius a = atan(size_px / (2 f)), f the focal length the
 /// undistorted image has at `uv` (1 / sqrt of the solid angle of a pixel
 /// there), is asin(target_size / 2 / range). Exact on the optical axis of a
-/// pinhole camera, first order in a elsewhere. The covariance comes from an
-/// isotropic centre noise `pixel_sigma` and a size noise `size_sigma` [px]
-/// through the Jacobian of the chain, by central differences. Nothing for a
-/// size that is not positive.
+/// pinhole camera, first order in a elsewhere. The covariance comes from
+/// `noise`. Nothing for a size that is not positive.
 std::optional<SizeFix> place_by_size(const CameraModel& cam, const CameraPose& pose,
                                      double target_size, const Eigen::Vector2d& uv, double size_px,
-                                     double pixel_sigma, double size_sigma);
+                                     const PlacementNoise& noise);
 
 }  // namespace tsp::vision

@@ -139,9 +139,8 @@ IngestSummary ingest(const std::filesystem::path& video, Detector& detector,
       Mat2 R = Mat2::Zero();
       double range = 0.0;
       if (d && pose && by_size) {
-        if (const auto fix =
-                place_by_size(projection->camera, *pose, *projection->target_size, {d->u, d->v},
-                              d->size, projection->pixel_sigma, projection->size_sigma)) {
+        if (const auto fix = place_by_size(projection->camera, *pose, *projection->target_size,
+                                           {d->u, d->v}, d->size, projection->noise)) {
           p = fix->p;
           R = fix->R();
           range = fix->range;
@@ -149,7 +148,7 @@ IngestSummary ingest(const std::filesystem::path& video, Detector& detector,
         }
       } else if (d && pose) {
         if (const auto fix = place_on_plane(projection->camera, *pose, projection->plane_height,
-                                            {d->u, d->v}, projection->pixel_sigma)) {
+                                            {d->u, d->v}, projection->noise)) {
           p = Eigen::Vector3d(fix->p.x(), fix->p.y(), projection->plane_height);
           R = fix->R;
           range = fix->range;

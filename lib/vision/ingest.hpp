@@ -45,8 +45,7 @@ struct Projection {
   CameraMount mount;
   double plane_height = 0.0;          ///< [m]
   std::optional<double> target_size;  ///< [m]: place by size, not on the plane
-  double pixel_sigma = 0.5;           ///< detection noise of the centre, per axis [px]
-  double size_sigma = 0.5;            ///< detection noise of the apparent size [px]
+  PlacementNoise noise;               ///< what the covariance of each position comes from
   bool by_size() const { return target_size.has_value(); }
 };
 

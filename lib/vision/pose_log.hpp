@@ -4,7 +4,7 @@
 //
 //   const PoseLog log = read_pose_log("own.csv");
 //   if (auto body = interpolate(log, t))                        // nothing outside the log
-//     place_on_plane(cam, camera_pose(*body, mount), h, uv, sigma);
+//     place_on_plane(cam, camera_pose(*body, mount), h, uv, noise);
 //
 // The log: CSV with a header; t [s]; position pe,pn,pu (or x,y,z) [m]
 // east-north-up; attitude body to world either as qw,qx,qy,qz or as

@@ -57,7 +57,7 @@ TEST(CameraModel, PlaneFixInvertsTheProjection) {
        {Eigen::Vector3d(0, 0, 10), Eigen::Vector3d(-18, 7, 10), Eigen::Vector3d(20, -9, 10)}) {
     const auto uv = tsp::vision::project(cam, pose, p);
     ASSERT_TRUE(uv);
-    const auto fix = tsp::vision::place_on_plane(cam, pose, 10.0, *uv, 0.5);
+    const auto fix = tsp::vision::place_on_plane(cam, pose, 10.0, *uv, {0.5});
     ASSERT_TRUE(fix);
     EXPECT_NEAR(fix->p.x(), p.x(), 1e-6);
     EXPECT_NEAR(fix->p.y(), p.y(), 1e-6);
@@ -71,14 +71,14 @@ TEST(CameraModel, CovarianceIsTheJacobianSandwich) {
   const CameraModel cam = camera({0, 0, 0, 0, 0});
   CameraPose pose{{0, -60, 0}, 90, 9.5, 0};
   const Eigen::Vector2d uv(400, 200);
-  const auto fix = tsp::vision::place_on_plane(cam, pose, 10.0, uv, 0.5);
+  const auto fix = tsp::vision::place_on_plane(cam, pose, 10.0, uv, {0.5});
   ASSERT_TRUE(fix);
   Eigen::Matrix2d J;
   for (int k = 0; k < 2; ++k) {
     Eigen::Vector2d d = Eigen::Vector2d::Zero();
     d[k] = 1e-3;
-    const auto a = tsp::vision::place_on_plane(cam, pose, 10.0, uv + d, 0.5);
-    const auto b = tsp::vision::place_on_plane(cam, pose, 10.0, uv - d, 0.5);
+    const auto a = tsp::vision::place_on_plane(cam, pose, 10.0, uv + d, {0.5});
+    const auto b = tsp::vision::place_on_plane(cam, pose, 10.0, uv - d, {0.5});
     J.col(k) = (a->p - b->p) / 2e-3;
   }
   const Eigen::Matrix2d R = 0.25 * J * J.transpose();
@@ -92,8 +92,8 @@ TEST(CameraModel, NoFixWhenTheRayMissesThePlane) {
   CameraPose pose{{0, 0, 0}, 90, 0, 0};
   // Below the horizon (v > cy) a level camera looks down: a plane above is
   // never met.
-  EXPECT_FALSE(tsp::vision::place_on_plane(cam, pose, 10.0, {320, 400}, 0.5));
-  EXPECT_TRUE(tsp::vision::place_on_plane(cam, pose, 10.0, {320, 100}, 0.5));
+  EXPECT_FALSE(tsp::vision::place_on_plane(cam, pose, 10.0, {320, 400}, {0.5}));
+  EXPECT_TRUE(tsp::vision::place_on_plane(cam, pose, 10.0, {320, 100}, {0.5}));
 }
 
 TEST(Calibration, ReadsWhatItWritesAndNamesAMissingField) {
@@ -137,7 +137,7 @@ TEST(CameraModel, SizeFixOnTheAxisIsTheClosedForm) {
   const double a = std::asin(0.5 * D / range), s = 2 * f * std::tan(a);
   const double sigma_px = 0.5, sigma_size = 0.3;
   const auto fix =
-      tsp::vision::place_by_size(cam, pose, D, {319.5, 239.5}, s, sigma_px, sigma_size);
+      tsp::vision::place_by_size(cam, pose, D, {319.5, 239.5}, s, {sigma_px, sigma_size});
   ASSERT_TRUE(fix);
   EXPECT_NEAR(fix->p.x(), range, 1e-6);
   EXPECT_NEAR(fix->p.y(), 0.0, 1e-9);
@@ -154,7 +154,48 @@ TEST(CameraModel, SizeFixOnTheAxisIsTheClosedForm) {
   EXPECT_NEAR(fix->P(0, 1), 0.0, 1e-9);
   EXPECT_TRUE(fix->R().isApprox(fix->P.topLeftCorner<2, 2>()));
   // Twice the size, half the range; no size, no fix.
-  EXPECT_NEAR(tsp::vision::place_by_size(cam, pose, D, {319.5, 239.5}, 2 * s, 0.5, 0.5)->range,
-              range / 2, 0.01);
-  EXPECT_FALSE(tsp::vision::place_by_size(cam, pose, D, {319.5, 239.5}, 0.0, 0.5, 0.5));
+  EXPECT_NEAR(tsp::vision::place_by_size(cam, pose, D, {319.5, 239.5}, 2 * s, {})->range, range / 2,
+              0.01);
+  EXPECT_FALSE(tsp::vision::place_by_size(cam, pose, D, {319.5, 239.5}, 0.0, {}));
+}
+
+TEST(CameraModel, CovarianceCarriesTheCameraPoseAndPlaneHeightUncertainty) {
+  // A pinhole camera on the ground looking straight up at a plane 50 m up:
+  // pixel u goes south, v east, both H / f metres per pixel. Tilting the
+  // camera by d about east or north moves the point H tan(d) across; about
+  // up, not at all. Shifting the camera across moves the point with it; up,
+  // not at all. The plane's height does not move a point straight above, and
+  // moves one 0.2 off the axis by 0.2 times its change.
+  const CameraModel cam = camera({0, 0, 0, 0, 0});
+  const CameraPose up{{0, 0, 0}, 0, 90, 0};
+  const double H = 50, f = 600, deg = M_PI / 180;
+  tsp::vision::PlacementNoise noise{
+      .pixel = 0.5, .attitude_deg = 0.2, .position = 0.3, .height = 2.0};
+  const auto centre = tsp::vision::place_on_plane(cam, up, H, {319.5, 239.5}, noise);
+  ASSERT_TRUE(centre);
+  EXPECT_NEAR(centre->p.norm(), 0.0, 1e-9);
+  const double across = std::pow(H * 0.5 / f, 2) + std::pow(H * 0.2 * deg, 2) + 0.3 * 0.3;
+  EXPECT_NEAR(centre->R(0, 0), across, 1e-6 * across);
+  EXPECT_NEAR(centre->R(1, 1), across, 1e-6 * across);
+  EXPECT_NEAR(centre->R(0, 1), 0.0, 1e-9);
+
+  const auto off =
+      tsp::vision::place_on_plane(cam, up, H, {319.5 + 120, 239.5}, {.pixel = 0.5, .height = 2.0});
+  ASSERT_TRUE(off);
+  EXPECT_NEAR(off->p.y(), -0.2 * H, 1e-9);  // 120 px right of the centre: south
+  const double pixel = std::pow(H * 0.5 / f, 2);
+  EXPECT_NEAR(off->R(0, 0), pixel, 1e-6 * pixel);
+  EXPECT_NEAR(off->R(1, 1), pixel + std::pow(0.2 * 2.0, 2), 1e-6);
+
+  // By size, looking east at a 1 m target 60 m ahead: a turn about up moves
+  // it 60 d north; a shift moves it with the camera; the range stays.
+  const CameraPose east{{0, 0, 10}, 0, 0, 0};
+  const double s = 2 * f * std::tan(std::asin(0.5 / 60));
+  const auto sized = tsp::vision::place_by_size(
+      cam, east, 1.0, {319.5, 239.5}, s,
+      {.pixel = 1e-9, .size = 1e-9, .attitude_deg = 0.2, .position = 0.3});
+  ASSERT_TRUE(sized);
+  EXPECT_NEAR(sized->P(0, 0), 0.09, 1e-6);
+  EXPECT_NEAR(sized->P(1, 1), 0.09 + std::pow(60 * 0.2 * deg, 2), 1e-6);
+  EXPECT_NEAR(sized->P(2, 2), 0.09 + std::pow(60 * 0.2 * deg, 2), 1e-6);
 }

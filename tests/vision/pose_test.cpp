@@ -222,8 +222,8 @@ TEST(PoseLog, MovingCameraRecoversTheTargetAndBothAttitudeFormsAgree) {
       for (const PoseLog* log : {&euler, &quat}) {
         const auto body = tsp::vision::interpolate(*log, t);
         ASSERT_TRUE(body);
-        const auto fix =
-            tsp::vision::place_on_plane(cam, tsp::vision::camera_pose(*body, mount), 10.0, uv, 0.5);
+        const auto fix = tsp::vision::place_on_plane(cam, tsp::vision::camera_pose(*body, mount),
+                                                     10.0, uv, {0.5});
         ASSERT_TRUE(fix);
         EXPECT_NEAR(fix->p.x(), targets[i].x(), 1e-6) << log->name << " t " << t;
         EXPECT_NEAR(fix->p.y(), targets[i].y(), 1e-6) << log->name << " t " << t;
