@@ -440,11 +440,18 @@ TEST(TrackOverlay, DrawsTheTrackAndPredictedPathWhereTheCameraSeesThem) {
                {1.0, Eigen::Vector2d(-5, 2)},
                {1.5, Eigen::Vector2d(5, 4)}};
   // Made at 1.0 (the last row before 1.2) and at 1.5 (after it: not drawn).
-  run.predictions = {{1.0, 1.0, {25, -3}}, {1.5, 1.0, {-20, 8}}};
-  const auto own = [](const Eigen::Vector2d& p) {
-    return own_pixel({0, -60, 0}, 90, 9.5, {p.x(), p.y(), 10}, 500, 320, 240, -0.25, 0.05, 0.005,
+  // The first lands near the image's corner, where k2 and p1 move it by
+  // pixels (checked below), so a projection that drops either is caught.
+  const std::optional<PlaneFix> seen = place_on_plane(cam, pose, 10, {610, 25}, {});
+  ASSERT_TRUE(seen);  // the top right: the plane is above the camera
+  const Eigen::Vector2d corner = seen->p;
+  run.predictions = {{1.0, 1.0, corner}, {1.5, 1.0, {-20, 8}}};
+  const auto own = [](const Eigen::Vector2d& p, double k2 = 0.05, double p1 = 0.005) {
+    return own_pixel({0, -60, 0}, 90, 9.5, {p.x(), p.y(), 10}, 500, 320, 240, -0.25, k2, p1,
                      -0.004);
   };
+  EXPECT_GT((own(corner) - own(corner, 0.0)).norm(), 2.0);
+  EXPECT_GT((own(corner) - own(corner, 0.05, 0.0)).norm(), 1.0);
 
   cv::Mat frame(cam.size, CV_8UC3, cv::Scalar(0, 0, 0)), ch[3];
   draw_track(frame, cam, pose, 10, run, 1.2);
@@ -452,7 +459,7 @@ TEST(TrackOverlay, DrawsTheTrackAndPredictedPathWhereTheCameraSeesThem) {
   // The dot (magenta: blue and red, no green) is centred on the predicted point.
   cv::Mat dot = ch[0].clone();
   dot.setTo(0, ch[1] > 0);
-  const Eigen::Vector2d uv = own({25, -3});
+  const Eigen::Vector2d uv = own(corner);
   EXPECT_LT((centroid(dot) - uv).norm(), 0.5)
       << centroid(dot).transpose() << " vs " << uv.transpose();
   EXPECT_GT(uv.x(), 0);  // in the image
