@@ -111,8 +111,10 @@ nlohmann::json summary_json(const std::string& video, const std::string& detecto
     j["not_placed"] = s.not_placed;
     const tsp::vision::PlacementNoise& noise = projection->noise;
     if (projection->by_size())
-      j["placement"] = {
-          {"by", "size"}, {"target_size", *projection->target_size}, {"size_sigma", noise.size}};
+      j["placement"] = {{"by", "size"},
+                        {"target_size", *projection->target_size},
+                        {"size_sigma", noise.size},
+                        {"clipped", s.clipped}};
     else
       j["placement"] = {{"by", "plane"},
                         {"plane_height", projection->plane_height},
@@ -483,8 +485,10 @@ int main(int argc, char** argv) {
                   video.c_str(), s.frames, s.width, s.height, s.t_last - s.t_first, s.detections,
                   s.gaps);
       if (projection && projection->by_size())
-        std::printf("  placed by the apparent size of a %g m target: %zu, median range %.1f m\n",
-                    target_size, s.placed, median(s.ranges));
+        std::printf(
+            "  placed by the apparent size of a %g m target: %zu, median range %.1f m (%zu at "
+            "the frame's edge or a mask not placed)\n",
+            target_size, s.placed, median(s.ranges), s.clipped);
       else if (projection)
         std::printf("  placed on the plane up = %g m: %zu (%zu rays missed it)\n", plane_height,
                     s.placed, s.not_placed);

@@ -230,7 +230,14 @@ std::optional<Detection> Detector::search(const cv::Mat& frame, const cv::Mat& g
     best_blob = &blob;
     best_background = mean;
   }
-  if (best) best->size = coverage_diameter(gray, *best_blob, roi.tl(), best_background, best->size);
+  if (best) {
+    best->size = coverage_diameter(gray, *best_blob, roi.tl(), best_background, best->size);
+    const cv::Rect around(best->box.x - 1, best->box.y - 1, best->box.width + 2,
+                          best->box.height + 2);
+    best->clipped = (around & cv::Rect(0, 0, gray.cols, gray.rows)) != around;
+    for (const cv::Rect& m : s.masks)
+      best->clipped = best->clipped || (around & m).area() > 0;
+  }
   return best;
 }
 

@@ -34,6 +34,9 @@ struct Detection {
   double score = 0.0;  ///< contrast over the local background's noise (peak - mean) / std
   int area = 0;        ///< pixels in the blob
   cv::Rect box;        ///< bounding box of the blob's pixels
+  /// The blob reaches the frame's edge or a mask: part of the target may be
+  /// hidden, so its size (and the centre, a little) may be short.
+  bool clipped = false;
 };
 
 /// What every detector shares: where to look, what counts as a target.

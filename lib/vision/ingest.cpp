@@ -138,7 +138,9 @@ IngestSummary ingest(const std::filesystem::path& video, Detector& detector,
       std::optional<Eigen::Vector3d> p;
       Mat2 R = Mat2::Zero();
       double range = 0.0;
-      if (d && pose && by_size) {
+      if (d && pose && by_size && d->clipped) {
+        ++sum.clipped;  // a size cut short would place it too far: not placed
+      } else if (d && pose && by_size) {
         if (const auto fix = place_by_size(projection->camera, *pose, *projection->target_size,
                                            {d->u, d->v}, d->size, projection->noise)) {
           p = fix->p;

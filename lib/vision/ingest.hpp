@@ -72,9 +72,10 @@ struct IngestSinks {
 struct IngestSummary {
   std::size_t frames = 0, detections = 0, gaps = 0;
   std::size_t full_searches = 0;
-  std::size_t placed = 0, not_placed = 0;  ///< detections placed / not (ray missed the plane)
+  std::size_t placed = 0, not_placed = 0;  ///< detections placed / not (missed the plane, clipped)
   std::vector<double> ranges;              ///< camera to each placed target [m]
-  std::size_t container_frames = 0;        ///< the count the container states (0: unknown)
+  std::size_t clipped = 0;  ///< by size: detections at the frame's edge or a mask, not placed
+  std::size_t container_frames = 0;  ///< the count the container states (0: unknown)
   double t_first = 0.0, t_last = 0.0;
   double container_fps = 0.0;
   int width = 0, height = 0;

@@ -652,3 +652,35 @@ TEST_F(Ingest, RangeFromTheKnownSizePlacesTheTargetIn3D) {
   const json s = json::parse(slurp(dir_ / "drawn" / "summary.json"));
   EXPECT_EQ(s["overlay_track"], fs::absolute(dir_ / "orbit-track").lexically_normal().string());
 }
+
+TEST_F(Ingest, RangeBySizeLeavesATargetCutByTheFrameEdgeUnplaced) {
+  // A long lens: the sphere (25-30 px across) leaves the view and comes
+  // back. Half a sphere at the edge would look half as wide and twice as far
+  // away; such rows are gaps in the measurement log, and the rest are placed.
+  simulate("--focal 1500");
+  const Result r = run(kIngest + " sim.avi -o out -q --calib sim.yaml --camera-pose " + kPose +
+                       " --target-size 1 --size-sigma 0.1");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto truth = rows(dir_ / "sim.csv");
+  const auto det = rows(dir_ / "out" / "detections.csv");
+  const auto meas = rows(dir_ / "out" / "measurements.csv");
+  ASSERT_EQ(meas.size(), truth.size());
+  std::size_t detected = 0, placed = 0;
+  double worst = 0;
+  for (std::size_t k = 0; k < truth.size(); ++k) {
+    detected += !det[k][2].empty();
+    if (meas[k][1].empty()) continue;
+    ++placed;
+    worst = std::max(worst, std::hypot(std::stod(meas[k][1]) - std::stod(truth[k][3]),
+                                       std::stod(meas[k][2]) - std::stod(truth[k][4])));
+  }
+  const json s = json::parse(slurp(dir_ / "out" / "summary.json"));
+  const std::size_t clipped = s["placement"]["clipped"].get<std::size_t>();
+  EXPECT_GT(clipped, 0u);
+  EXPECT_EQ(placed + clipped, detected);
+  EXPECT_EQ(s["placed"], placed);
+  EXPECT_GT(placed, 20u);
+  EXPECT_LT(worst, 0.5) << "a clipped target placed too far";
+  std::printf("by size, long lens: %zu detected, %zu at the edge not placed, worst error %.3f m\n",
+              detected, clipped, worst);
+}
