@@ -6,7 +6,9 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <functional>
 #include <random>
+#include <thread>
 
 #include "core/error.hpp"
 
@@ -16,9 +18,18 @@ namespace tsp {
 
 namespace {
 
-std::string temp_suffix() {
-  static std::mt19937_64 rng{std::random_device{}()};
-  return ".tmp-" + std::to_string(::getpid()) + "-" + std::to_string(rng() % 1000000000ULL);
+// "-PID-N", N random: unique among processes and among the threads of one.
+std::string unique_suffix() {
+  // One engine per thread (an engine is not safe to share); the thread id in
+  // the seed keeps threads apart even if random_device repeats itself.
+  thread_local std::mt19937_64 rng{std::random_device{}() ^
+                                   std::hash<std::thread::id>{}(std::this_thread::get_id())};
+  return "-" + std::to_string(::getpid()) + "-" + std::to_string(rng() % 1000000000ULL);
+}
+
+// A hidden name beside `final`: ".NAME" + tag + unique_suffix() + ext.
+fs::path hidden_beside(const fs::path& final, const std::string& tag, const std::string& ext = "") {
+  return final.parent_path() / ("." + final.filename().string() + tag + unique_suffix() + ext);
 }
 
 // Writes and flushes `content` to `path`; false with errno-derived reason.
@@ -77,6 +88,10 @@ OutputSet::OutputSet(fs::path dir, std::vector<fs::path> inputs)
   }
 }
 
+OutputSet OutputSet::in_existing_folders(std::vector<fs::path> inputs) {
+  return OutputSet(AnyFolder{}, std::move(inputs));
+}
+
 OutputSet::~OutputSet() {
   if (!committed_) discard();
 }
@@ -99,15 +114,34 @@ OutputSet::Staged& OutputSet::open(const std::string& name) {
       if (!s.file) throw OutputError(s.final.string() + ": written twice");
       return s;
     }
-  Staged s{name, dir_ / (name + temp_suffix()), dir_ / name, nullptr};
+  return add(name, /*reserved=*/false);
+}
+
+OutputSet::Staged& OutputSet::add(const std::string& name, bool reserved) {
+  Staged s;
+  s.name = name;
+  s.final = path_of(name);
+  s.reserved = reserved;
+  for (const Staged& other : staged_)
+    if (other.name == name || same_file(other.final, s.final))
+      throw OutputError(s.final.string() + ": written twice (also as " + other.final.string() +
+                        ")");
   for (const auto& in : inputs_)
     if (same_file(in, s.final))
       throw OutputError(s.final.string() + ": output would replace the input " + in.string() +
                         "; choose another output folder");
-  s.file = std::fopen(s.temp.c_str(), "wb");
-  if (!s.file) throw OutputError(s.final.string() + ": cannot write: " + std::strerror(errno));
+  // A reserved file's writer picks the format from the extension: keep it last.
+  s.temp = hidden_beside(s.final, ".tmp", reserved ? s.final.extension().string() : "");
+  if (!reserved) {
+    s.file = std::fopen(s.temp.c_str(), "wb");
+    if (!s.file) throw OutputError(s.final.string() + ": cannot write: " + std::strerror(errno));
+  }
   staged_.push_back(std::move(s));
   return staged_.back();
+}
+
+fs::path OutputSet::reserve(const std::string& name) {
+  return add(name, /*reserved=*/true).temp;
 }
 
 void OutputSet::close(Staged& s) {
@@ -134,13 +168,59 @@ void OutputSet::stage(const std::string& name, std::string_view content) {
 void OutputSet::commit() {
   for (Staged& s : staged_)
     close(s);
-  for (const auto& s : staged_) {
+  for (const Staged& s : staged_) {
     std::error_code ec;
-    fs::rename(s.temp, s.final, ec);
-    if (ec) throw OutputError(s.final.string() + ": cannot move into place: " + ec.message());
+    if (s.reserved && !fs::is_regular_file(s.temp, ec))
+      throw OutputError(s.final.string() + ": was never written (its writer made no file)");
   }
+  install_all();
+  std::error_code ec;
+  for (const Staged& s : staged_)
+    if (!s.backup.empty()) fs::remove(s.backup, ec);
   staged_.clear();
   committed_ = true;
+}
+
+// Every file to be replaced moves aside first, then the new ones move in, so
+// that a rename failing at any step can put the old set back whole.
+void OutputSet::install_all() {
+  const auto fail = [this](const Staged& s, const std::string& step, const std::error_code& ec) {
+    const std::string left = undo();
+    throw OutputError(s.final.string() + ": " + step + ": " + ec.message() + left);
+  };
+  for (Staged& s : staged_) {
+    std::error_code ec;
+    const fs::file_status old = fs::symlink_status(s.final, ec);
+    // A folder is not an old output: it stays, and the rename onto it fails.
+    if (!fs::exists(old) || fs::is_directory(old)) continue;
+    const fs::path backup = hidden_beside(s.final, ".old");
+    fs::rename(s.final, backup, ec);
+    if (ec) fail(s, "cannot move the old file aside", ec);
+    s.backup = backup;
+  }
+  for (Staged& s : staged_) {
+    std::error_code ec;
+    fs::rename(s.temp, s.final, ec);
+    if (ec) fail(s, "cannot move into place", ec);
+    s.installed = true;
+  }
+}
+
+// Removes the files already moved into place and puts the old ones back.
+// Returns what could not be put back (then the old file keeps its backup
+// name, so that it is not lost), for the error message.
+std::string OutputSet::undo() {
+  std::string left;
+  for (auto s = staged_.rbegin(); s != staged_.rend(); ++s) {
+    std::error_code ec;
+    if (s->installed) fs::remove(s->final, ec);
+    s->installed = false;
+    if (s->backup.empty()) continue;
+    fs::rename(s->backup, s->final, ec);
+    if (ec) left += "; the old file is left at " + s->backup.string();
+    s->backup.clear();
+  }
+  return left;
 }
 
 void write_file_atomically(const fs::path& path, std::string_view content,
@@ -155,7 +235,7 @@ void write_file_atomically(const fs::path& path, std::string_view content,
     throw OutputError(path.string() + ": folder " + parent.string() + " does not exist");
   if (fs::is_directory(path, ec))
     throw OutputError(path.string() + ": is a folder; expected a file path");
-  const fs::path temp = path.string() + temp_suffix();
+  const fs::path temp = hidden_beside(path, ".tmp");
   std::string why;
   if (!write_all(temp, content, why)) {
     fs::remove(temp, ec);

@@ -1,7 +1,8 @@
 #pragma once
 // Outputs are written whole or not at all: each file goes to a temporary in
 // its destination folder and is renamed into place only when every file of
-// the set has been written. Inputs are never written to.
+// the set has been written; a rename that fails puts the old files back.
+// Inputs are never written to.
 
 #include <cstdio>
 #include <filesystem>
@@ -20,12 +21,25 @@ namespace tsp {
 ///
 /// If commit() is never reached (an exception, an early return) the
 /// destructor removes the temporaries, and the folder too if it created it.
+///
+/// A file that another library writes itself (cv::VideoWriter) is reserved:
+///
+///   cv::VideoWriter video(out.reserve("overlay.avi").string(), ...);
+///   ...
+///   video.release();                         // before commit
+///   out.commit();
+///
+/// Temporaries and the backups of replaced files are hidden (".name...") and
+/// live beside their final file, so that each rename stays in one file system.
 class OutputSet {
  public:
   /// `dir` is created if missing. Throws OutputError when it cannot be
   /// created or written, or is an existing file.
   /// `inputs` are files that no output may replace.
   OutputSet(std::filesystem::path dir, std::vector<std::filesystem::path> inputs = {});
+  /// A set whose names are paths of their own (a/x.csv, /tmp/y.avi), for a
+  /// tool whose outputs need not share a folder. Their folders must exist.
+  static OutputSet in_existing_folders(std::vector<std::filesystem::path> inputs = {});
   ~OutputSet();
   OutputSet(const OutputSet&) = delete;
   OutputSet& operator=(const OutputSet&) = delete;
@@ -37,17 +51,32 @@ class OutputSet {
   /// Appends `chunk` to the temporary of `name` (opened at the first chunk),
   /// for outputs too large to hold in memory whole; throws OutputError.
   void append(const std::string& name, std::string_view chunk);
-  /// Renames every staged file into place; throws OutputError.
+  /// A temporary path for output `name` that the caller writes itself. It
+  /// ends with `name`'s extension (writers pick the format from it). Throws
+  /// OutputError for a name that would replace an input or is already taken.
+  std::filesystem::path reserve(const std::string& name);
+  /// Renames every staged and reserved file into place, all or none: files
+  /// they replace are moved aside first and put back if any rename fails.
+  /// Throws OutputError naming the file, also for a reserved file that was
+  /// never written.
   void commit();
 
  private:
   struct Staged {
     std::string name;
     std::filesystem::path temp, final;
-    std::FILE* file = nullptr;  ///< open while chunks may still come
+    std::FILE* file = nullptr;     ///< open while chunks may still come
+    bool reserved = false;         ///< written by the caller, not through this set
+    std::filesystem::path backup;  ///< the replaced file, during commit()
+    bool installed = false;        ///< renamed into place, during commit()
   };
+  struct AnyFolder {};
+  OutputSet(AnyFolder, std::vector<std::filesystem::path> inputs) : inputs_(std::move(inputs)) {}
   Staged& open(const std::string& name);
+  Staged& add(const std::string& name, bool reserved);
   static void close(Staged& s);
+  void install_all();
+  std::string undo();
   void discard() noexcept;
   std::filesystem::path dir_;
   std::vector<std::filesystem::path> inputs_;

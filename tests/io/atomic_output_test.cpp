@@ -9,8 +9,10 @@
 #include <filesystem>
 #include <fstream>
 #include <random>
+#include <set>
 #include <stdexcept>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "core/error.hpp"
@@ -248,6 +250,165 @@ TEST_F(AtomicOutput, AppendedChunksAppearWholeOnlyAtCommit) {
   }
   EXPECT_EQ(get(dir / "track.csv"), "t,pe\n1,2\n3,4\n");
   EXPECT_EQ(names_in(dir), (Names{"summary.json", "track.csv"}));
+}
+
+// A file written by another library (a video writer) goes to a reserved
+// temporary with the output's extension, and lands with the staged ones.
+TEST_F(AtomicOutput, ReservedFileAppearsAtCommitAndGoesWithoutIt) {
+  const fs::path dir = root_ / "run";
+  {
+    OutputSet out(dir);
+    const fs::path temp = out.reserve("overlay.avi");
+    EXPECT_EQ(temp.parent_path(), dir);
+    EXPECT_EQ(temp.extension(), ".avi");  // writers pick the container from it
+    EXPECT_THAT(temp.filename().string(), StartsWith(".overlay.avi."));
+    EXPECT_FALSE(fs::exists(temp));  // the writer makes it
+    put(temp, "frames");
+    out.stage("track.csv", "t,pe\n");
+    EXPECT_FALSE(fs::exists(dir / "overlay.avi"));
+    out.commit();
+  }
+  EXPECT_EQ(get(dir / "overlay.avi"), "frames");
+  EXPECT_EQ(names_in(dir), (Names{"overlay.avi", "track.csv"}));
+  {
+    OutputSet out(dir);
+    put(out.reserve("overlay.avi"), "frames of a run that failed");
+    // No commit.
+  }
+  EXPECT_EQ(get(dir / "overlay.avi"), "frames");
+  EXPECT_EQ(names_in(dir), (Names{"overlay.avi", "track.csv"}));
+}
+
+TEST_F(AtomicOutput, ReservingAnInputOrANameTwiceIsRefused) {
+  const fs::path input = root_ / "clip.avi";
+  put(input, "video");
+  OutputSet out(root_, {input});
+  try {
+    out.reserve("clip.avi");
+    ADD_FAILURE() << "no OutputError";
+  } catch (const OutputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("would replace the input"));
+  }
+  out.reserve("overlay.avi");
+  EXPECT_THROW(out.reserve("overlay.avi"), OutputError);
+  EXPECT_THROW(out.stage("overlay.avi", "x"), OutputError);
+  EXPECT_THROW(out.stage("./overlay.avi", "x"), OutputError);  // the same file spelled otherwise
+  EXPECT_EQ(get(input), "video");
+}
+
+TEST_F(AtomicOutput, ReservedFileNeverWrittenFailsTheCommitAndLeavesNothing) {
+  put(root_ / "track.csv", "old");
+  {
+    OutputSet out(root_);
+    out.stage("track.csv", "new");
+    out.reserve("overlay.avi");
+    try {
+      out.commit();
+      ADD_FAILURE() << "no OutputError";
+    } catch (const OutputError& e) {
+      EXPECT_THAT(e.what(), StartsWith((root_ / "overlay.avi").string() + ": was never written"));
+    }
+  }
+  EXPECT_EQ(get(root_ / "track.csv"), "old");
+  EXPECT_EQ(names_in(root_), (Names{"track.csv"}));
+}
+
+// A rename failing part way through the commit (here onto a folder in the
+// way) puts back every file the earlier renames replaced.
+TEST_F(AtomicOutput, ARenameFailingPartWayPutsTheOldFilesBack) {
+  put(root_ / "a.csv", "old a");
+  put(root_ / "c.csv", "old c");
+  fs::create_directories(root_ / "b.csv");
+  put(root_ / "b.csv" / "keep.txt", "in the way");
+  {
+    OutputSet out(root_);
+    out.stage("a.csv", "new a");
+    put(out.reserve("a.avi"), "new video");
+    out.stage("b.csv", "new b");
+    out.stage("c.csv", "new c");
+    try {
+      out.commit();
+      ADD_FAILURE() << "no OutputError";
+    } catch (const OutputError& e) {
+      EXPECT_THAT(e.what(), StartsWith((root_ / "b.csv").string() + ": cannot move into place: "));
+    }
+    EXPECT_EQ(get(root_ / "a.csv"), "old a");  // a.csv was renamed in before b.csv failed
+    EXPECT_FALSE(fs::exists(root_ / "a.avi"));
+  }
+  EXPECT_EQ(get(root_ / "a.csv"), "old a");
+  EXPECT_EQ(get(root_ / "c.csv"), "old c");
+  EXPECT_EQ(get(root_ / "b.csv" / "keep.txt"), "in the way");
+  EXPECT_EQ(names_in(root_ / "b.csv"), (Names{"keep.txt"}));
+  // No new file, temporary or backup left.
+  EXPECT_EQ(names_in(root_), (Names{"a.csv", "b.csv", "c.csv"}));
+}
+
+TEST_F(AtomicOutput, ACommitThatReplacesFilesLeavesNoBackups) {
+  put(root_ / "a.csv", "old a");
+  fs::create_symlink(root_ / "missing", root_ / "dangling.csv");
+  {
+    OutputSet out(root_);
+    out.stage("a.csv", "new a");
+    out.stage("dangling.csv", "new link target");
+    out.commit();
+  }
+  EXPECT_EQ(get(root_ / "a.csv"), "new a");
+  EXPECT_FALSE(fs::is_symlink(root_ / "dangling.csv"));  // the link is replaced, as by a rename
+  EXPECT_EQ(get(root_ / "dangling.csv"), "new link target");
+  EXPECT_EQ(names_in(root_), (Names{"a.csv", "dangling.csv"}));
+}
+
+// Outputs in different folders, named by their own paths, are one set.
+TEST_F(AtomicOutput, OutputsInSeveralFoldersAppearTogetherOrNotAtAll) {
+  fs::create_directories(root_ / "logs");
+  fs::create_directories(root_ / "videos");
+  put(root_ / "logs" / "x.csv", "old log");
+  {
+    OutputSet out = OutputSet::in_existing_folders();
+    out.stage((root_ / "logs" / "x.csv").string(), "new log");
+    put(out.reserve((root_ / "videos" / "y.avi").string()), "video");
+    EXPECT_EQ(out.path_of((root_ / "videos" / "y.avi").string()), root_ / "videos" / "y.avi");
+    out.commit();
+  }
+  EXPECT_EQ(get(root_ / "logs" / "x.csv"), "new log");
+  EXPECT_EQ(get(root_ / "videos" / "y.avi"), "video");
+  EXPECT_EQ(names_in(root_ / "videos"), (Names{"y.avi"}));
+
+  fs::create_directories(root_ / "logs" / "z.csv");  // in the way
+  {
+    OutputSet out = OutputSet::in_existing_folders();
+    put(out.reserve((root_ / "videos" / "y.avi").string()), "second video");
+    out.stage((root_ / "logs" / "x.csv").string(), "second log");
+    out.stage((root_ / "logs" / "z.csv").string(), "fails");
+    EXPECT_THROW(out.commit(), OutputError);
+    // A folder that does not exist is not made.
+    EXPECT_THROW(out.stage((root_ / "missing" / "w.csv").string(), "x"), OutputError);
+  }
+  EXPECT_EQ(get(root_ / "logs" / "x.csv"), "new log");
+  EXPECT_EQ(get(root_ / "videos" / "y.avi"), "video");
+  EXPECT_EQ(names_in(root_ / "videos"), (Names{"y.avi"}));
+  EXPECT_EQ(names_in(root_ / "logs"), (Names{"x.csv", "z.csv"}));
+  EXPECT_EQ(names_in(root_), (Names{"logs", "videos"}));
+}
+
+// Sets made at once on several threads get temporaries of their own.
+TEST_F(AtomicOutput, TemporaryNamesDifferAcrossThreads) {
+  constexpr int kThreads = 4, kEach = 50;
+  std::vector<std::vector<std::string>> temps(kThreads);
+  std::vector<std::thread> threads;
+  for (int i = 0; i < kThreads; ++i)
+    threads.emplace_back([&, i] {
+      for (int k = 0; k < kEach; ++k) {
+        OutputSet out(root_);
+        temps[i].push_back(out.reserve("overlay.avi").string());
+      }
+    });
+  for (auto& t : threads)
+    t.join();
+  std::set<std::string> distinct;
+  for (const auto& v : temps)
+    distinct.insert(v.begin(), v.end());
+  EXPECT_EQ(distinct.size(), std::size_t(kThreads * kEach));
 }
 
 TEST_F(AtomicOutput, StagingAFileTwiceIsRefused) {
