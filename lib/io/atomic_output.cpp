@@ -24,12 +24,17 @@ std::string unique_suffix() {
   // the seed keeps threads apart even if random_device repeats itself.
   thread_local std::mt19937_64 rng{std::random_device{}() ^
                                    std::hash<std::thread::id>{}(std::this_thread::get_id())};
-  return "-" + std::to_string(::getpid()) + "-" + std::to_string(rng() % 1000000000ULL);
+  // Appends, not `"literal" + std::string`: g++ 12 warns falsely (-Wrestrict) on those.
+  std::string s = "-";
+  s.append(std::to_string(::getpid())).append("-").append(std::to_string(rng() % 1000000000ULL));
+  return s;
 }
 
 // A hidden name beside `final`: ".NAME" + tag + unique_suffix() + ext.
 fs::path hidden_beside(const fs::path& final, const std::string& tag, const std::string& ext = "") {
-  return final.parent_path() / ("." + final.filename().string() + tag + unique_suffix() + ext);
+  std::string name = ".";
+  name.append(final.filename().string()).append(tag).append(unique_suffix()).append(ext);
+  return final.parent_path() / name;
 }
 
 // Writes and flushes `content` to `path`; false with errno-derived reason.
@@ -55,7 +60,10 @@ bool write_all(const fs::path& path, std::string_view content, std::string& why)
 bool same_file(const fs::path& a, const fs::path& b) {
   std::error_code ec;
   if (fs::exists(a, ec) && fs::exists(b, ec)) return fs::equivalent(a, b, ec);
-  return fs::weakly_canonical(a, ec) == fs::weakly_canonical(b, ec);
+  // Absolute first: weakly_canonical resolves only the part that exists, so
+  // a missing "x.csv" and "./x.csv" would differ.
+  return fs::weakly_canonical(fs::absolute(a, ec), ec) ==
+         fs::weakly_canonical(fs::absolute(b, ec), ec);
 }
 
 OutputSet::OutputSet(fs::path dir, std::vector<fs::path> inputs)
@@ -141,6 +149,12 @@ OutputSet::Staged& OutputSet::add(const std::string& name, bool reserved) {
 }
 
 fs::path OutputSet::reserve(const std::string& name) {
+  // Nothing is opened here, so a missing folder would show only as the
+  // writer's failure, naming the temporary.
+  const fs::path folder = path_of(name).parent_path();
+  std::error_code ec;
+  if (!folder.empty() && !fs::is_directory(folder, ec))
+    throw OutputError(path_of(name).string() + ": folder " + folder.string() + " does not exist");
   return add(name, /*reserved=*/true).temp;
 }
 
