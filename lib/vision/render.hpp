@@ -64,16 +64,26 @@ FilteredRun read_filtered_run(const std::filesystem::path& dir);
 void draw_track(cv::Mat& frame, const CameraModel& cam, const CameraPose& pose, double plane_height,
                 const FilteredRun& run, double t, double tail = 3.0);
 
-/// A video file written frame by frame: lossless FFV1 in .avi or .mkv when
-/// FFmpeg has it (or when not `lossless`), MJPG at full quality otherwise.
-/// Throws OutputError.
+/// How a VideoSink encodes, through OpenCV's FFmpeg backend.
+enum class VideoCodec {
+  ffv1,   ///< lossless (.avi, .mkv): round trips see the detector's error alone
+  mjpg,   ///< Motion JPEG at full quality: every frame a key frame
+  mpeg4,  ///< MPEG-4 part 2 ('mp4v'): lossy, as cameras and transcoders give
+};
+
+/// A video file written frame by frame. Throws OutputError naming the file
+/// when it cannot be written in that codec.
 class VideoSink {
  public:
-  VideoSink(const std::filesystem::path& path, double fps, cv::Size size, bool lossless = true);
+  VideoSink(const std::filesystem::path& path, double fps, cv::Size size,
+            VideoCodec codec = VideoCodec::ffv1);
+  /// `lossless`: FFV1, or MJPG when this FFmpeg has no FFV1; else MJPG.
+  VideoSink(const std::filesystem::path& path, double fps, cv::Size size, bool lossless);
   void write(const cv::Mat& frame);
   void close() { writer_.release(); }
 
  private:
+  bool open(VideoCodec codec, double fps, cv::Size size);
   cv::VideoWriter writer_;
   std::filesystem::path path_;
 };
