@@ -7,6 +7,7 @@
 #include <exception>
 #include <filesystem>
 #include <iostream>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -80,11 +81,19 @@ std::vector<double> numbers(const std::string& option, const std::string& text, 
   return v;
 }
 
+// --codec: the names, as --help lists them.
+const std::map<std::string, tsp::vision::VideoCodec> kCodecs = {
+    {"ffv1", tsp::vision::VideoCodec::ffv1},
+    {"mjpg", tsp::vision::VideoCodec::mjpg},
+    {"mpeg4", tsp::vision::VideoCodec::mpeg4},
+};
+
 // The video of the scenario's true path at up = height, frame k at k/rate,
 // seen by a fixed or moving camera; written beside its calibration (YAML)
 // and, for a moving camera, its pose log (CSV).
 struct VideoOptions {
   std::string path, calib, size = "640x480", distortion = "-0.05,0.01,0,0,0";
+  std::string codec = "ffv1";
   std::string pose = "0,-60,0,90,9.5,0";
   double focal = 600.0, height = 10.0, radius = 0.5;
   std::string motion = "still";                    ///< still, line or orbit
@@ -113,8 +122,9 @@ tsp::vision::BodyPose camera_body(const VideoOptions& o, const std::vector<doubl
   return b;
 }
 
-void write_video(const tsp::sim::Scenario& s, const VideoOptions& o,
-                 const std::vector<std::filesystem::path>& inputs) {
+// Renders the video into `out` with its calibration and pose log; they
+// appear at out.commit().
+void write_video(const tsp::sim::Scenario& s, const VideoOptions& o, tsp::OutputSet& out) {
   namespace fs = std::filesystem;
   tsp::vision::SphereScene scene;
   const std::size_t x = o.size.find('x');
@@ -144,45 +154,40 @@ void write_video(const tsp::sim::Scenario& s, const VideoOptions& o,
   const fs::path calib =
       o.calib.empty() ? fs::path(video).replace_extension(".yaml") : fs::path(o.calib);
   const fs::path pose_log = fs::path(video).replace_extension(".pose.csv");
-  for (const fs::path& in : inputs)
-    if (tsp::same_file(in, video) || tsp::same_file(in, calib) ||
-        (moving && tsp::same_file(in, pose_log)))
-      throw tsp::OutputError(video.string() + ": would replace an input");
-  // The writer picks the format from the extension: the temporary keeps it.
-  const fs::path temp =
-      video.parent_path() / ("." + video.stem().string() + ".partial" + video.extension().string());
-  try {
-    tsp::vision::VideoSink sink(temp, s.rate, scene.camera.size);
-    cv::Mat frame;
-    const std::size_t n = tsp::sim::sample_count(s);
-    std::string log = "t,pe,pn,pu,qw,qx,qy,qz\n";
-    // One row past the last frame, so that the log covers the video whatever
-    // the rounding of the container's last time.
-    for (std::size_t k = 0; k <= n; ++k) {
-      const double t = double(k) / s.rate;
-      if (moving) {
-        const tsp::vision::BodyPose b = camera_body(o, p, t);
-        char row[256];
-        std::snprintf(row, sizeof row, "%.6f,%.9f,%.9f,%.9f,%.12f,%.12f,%.12f,%.12f\n", t,
-                      b.position.x(), b.position.y(), b.position.z(), b.attitude.w(),
-                      b.attitude.x(), b.attitude.y(), b.attitude.z());
-        log += row;
-        scene.pose = tsp::vision::camera_pose(b, {});
-      }
-      if (k == n) break;
-      const tsp::Vec2 q = tsp::sim::path_position(s, s.speed * double(k) / s.rate);
-      tsp::vision::render_sphere(scene, {q.x(), q.y(), o.height}, frame);
-      sink.write(frame);
+  const fs::path temp = out.reserve(video.string());
+  tsp::vision::VideoSink sink = [&] {
+    try {
+      return tsp::vision::VideoSink(temp, s.rate, scene.camera.size, kCodecs.at(o.codec));
+    } catch (const tsp::OutputError&) {  // it names the temporary
+      throw tsp::OutputError(video.string() + ": cannot write a video in " + o.codec +
+                             " with this extension (FFmpeg)");
     }
-    sink.close();
-    tsp::write_file_atomically(calib, tsp::vision::calibration_yaml(scene.camera), inputs);
-    if (moving) tsp::write_file_atomically(pose_log, log, inputs);
-    fs::rename(temp, video);
-  } catch (...) {
-    std::error_code ec;
-    fs::remove(temp, ec);
-    throw;
+  }();
+  // Every name is claimed before the first frame, so that a clash (with an
+  // input, with another output) does not wait for the whole render.
+  out.stage(calib.string(), tsp::vision::calibration_yaml(scene.camera));
+  if (moving) out.append(pose_log.string(), "t,pe,pn,pu,qw,qx,qy,qz\n");
+  cv::Mat frame;
+  const std::size_t n = tsp::sim::sample_count(s);
+  // One row past the last frame, so that the log covers the video whatever
+  // the rounding of the container's last time.
+  for (std::size_t k = 0; k <= n; ++k) {
+    const double t = double(k) / s.rate;
+    if (moving) {
+      const tsp::vision::BodyPose b = camera_body(o, p, t);
+      char row[256];
+      std::snprintf(row, sizeof row, "%.6f,%.9f,%.9f,%.9f,%.12f,%.12f,%.12f,%.12f\n", t,
+                    b.position.x(), b.position.y(), b.position.z(), b.attitude.w(), b.attitude.x(),
+                    b.attitude.y(), b.attitude.z());
+      out.append(pose_log.string(), row);
+      scene.pose = tsp::vision::camera_pose(b, {});
+    }
+    if (k == n) break;
+    const tsp::Vec2 q = tsp::sim::path_position(s, s.speed * double(k) / s.rate);
+    tsp::vision::render_sphere(scene, {q.x(), q.y(), o.height}, frame);
+    sink.write(frame);
   }
+  sink.close();
 }
 
 std::string seconds(double d) {
@@ -279,6 +284,11 @@ int main(int argc, char** argv) {
     app.add_option("--calib-out", vo.calib, "The calibration YAML; default: the video's name .yaml")
         ->group(video);
     app.add_option("--video-size", vo.size, "WxH [px]")->group(video);
+    app.add_option("--codec", vo.codec,
+                   "ffv1 (lossless), mjpg (Motion JPEG, full quality) or mpeg4 (MPEG-4 part 2, "
+                   "lossy, as cameras and transcoders give)")
+        ->check(CLI::IsMember(kCodecs))
+        ->group(video);
     app.add_option("--focal", vo.focal, "Focal length [px]; principal point at the centre")
         ->group(video);
     app.add_option("--distortion", vo.distortion, "k1,k2,p1,p2,k3 (OpenCV's model)")->group(video);
@@ -325,8 +335,14 @@ int main(int argc, char** argv) {
     std::vector<std::filesystem::path> inputs;
     if (const CLI::Option* config = app.get_config_ptr(); config && config->count() > 0)
       inputs.emplace_back(config->as<std::string>());
-    if (!vo.path.empty()) write_video(s, vo, inputs);
-    tsp::write_file_atomically(out, csv, inputs);
+    // -o, --video and --calib-out may name different folders, so the set
+    // names each output by its own path rather than by one folder; a failure
+    // at any of them, the CSV's commit included, leaves none behind. The CSV
+    // is staged first so that a clash with an input stops before rendering.
+    tsp::OutputSet files = tsp::OutputSet::in_existing_folders(inputs);
+    files.stage(out, csv);
+    if (!vo.path.empty()) write_video(s, vo, files);
+    files.commit();
 
     if (!quiet) {
       const tsp::sim::Summary sum = tsp::sim::summarize(samples);

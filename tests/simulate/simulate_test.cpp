@@ -721,6 +721,8 @@ TEST_F(Tool, BadUsageExitsNonZeroWithOneLineAndNoFile) {
       {"", 2},  // no -o
       {"--config missing.toml -o out.csv", 2},
       {"-o no-such-folder/out.csv", 1},
+      {"--video out.avi --codec h264 -o out.csv", 2},
+      {"--video out.avi --calib-out ./out.csv -o out.csv", 1},  // two outputs, one file
   };
   for (const Case& c : cases) {
     std::string err;
@@ -763,12 +765,78 @@ TEST_F(Tool, ConfigFileSetsOptionsAndIsNeverReplaced) {
   EXPECT_FALSE(fs::exists(dir_ / "out2.csv"));
 }
 
+// The names of the files in `dir`, sorted.
+std::vector<std::string> names_in(const fs::path& dir) {
+  std::vector<std::string> names;
+  for (const auto& e : fs::directory_iterator(dir))
+    names.push_back(e.path().filename().string());
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+// The CSV, the video, its calibration and pose log are one set, even in
+// three folders: the CSV failing at the very end (a folder in its way, which
+// only its rename finds) leaves the files of the previous run as they were.
+TEST_F(Tool, ACsvThatCannotBeWrittenLeavesNoVideoCalibrationOrPoseLog) {
+  for (const char* sub : {"logs", "videos", "calib"})
+    fs::create_directories(dir_ / sub);
+  const std::string video =
+      "--rate 10 --video-size 160x120 --camera-motion line --video videos/v.avi "
+      "--calib-out calib/v.yaml";
+  std::string err;
+  ASSERT_EQ(run("--duration 2 -q -o logs/x.csv " + video, dir_, &err), 0) << err;
+  const std::string avi = slurp(dir_ / "videos/v.avi"), yaml = slurp(dir_ / "calib/v.yaml"),
+                    pose = slurp(dir_ / "videos/v.pose.csv");
+  ASSERT_FALSE(avi.empty());
+  ASSERT_FALSE(pose.empty());
+
+  fs::create_directories(dir_ / "logs/y.csv/in-the-way");
+  EXPECT_EQ(run("--duration 3 -q -o logs/y.csv " + video + " --focal 500", dir_, &err), 1);
+  EXPECT_EQ(err.rfind("tsp-simulate: error: logs/y.csv: cannot move into place: ", 0), 0u) << err;
+  EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << err;
+  EXPECT_TRUE(avi == slurp(dir_ / "videos/v.avi"));
+  EXPECT_EQ(slurp(dir_ / "calib/v.yaml"), yaml);
+  EXPECT_EQ(slurp(dir_ / "videos/v.pose.csv"), pose);
+  // No new file and no temporary anywhere.
+  EXPECT_EQ(names_in(dir_ / "videos"), (std::vector<std::string>{"v.avi", "v.pose.csv"}));
+  EXPECT_EQ(names_in(dir_ / "calib"), std::vector<std::string>{"v.yaml"});
+  EXPECT_EQ(names_in(dir_ / "logs"), (std::vector<std::string>{"x.csv", "y.csv"}));
+  EXPECT_EQ(names_in(dir_ / "logs/y.csv"), std::vector<std::string>{"in-the-way"});
+
+  // Without an earlier run, nothing appears at all.
+  EXPECT_EQ(run("--duration 1 -q -o logs/y.csv --rate 10 --video-size 160x120 --camera-motion "
+                "orbit --video videos/w.avi",
+                dir_, &err),
+            1);
+  EXPECT_EQ(names_in(dir_ / "videos"), (std::vector<std::string>{"v.avi", "v.pose.csv"}));
+}
+
+// --codec picks the encoder, which the container records as its FOURCC.
+TEST_F(Tool, CodecChoosesTheVideoEncoding) {
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"", "FFV1"}, {"--codec ffv1", "FFV1"}, {"--codec mjpg", "MJPG"}, {"--codec mpeg4", "mp4v"}};
+  for (const auto& [option, fourcc] : cases) {
+    std::string err;
+    ASSERT_EQ(run("--duration 1 --rate 10 --video-size 160x120 -q -o x.csv --video v.avi " + option,
+                  dir_, &err),
+              0)
+        << option << ": " << err;
+    const std::string avi = slurp(dir_ / "v.avi");
+    // The AVI stream header (strh) and format (strf) sit in the first kilobytes.
+    EXPECT_NE(avi.substr(0, 4096).find(fourcc), std::string::npos) << option;
+    for (const char* other : {"FFV1", "MJPG", "mp4v"}) {
+      if (other == fourcc) continue;
+      EXPECT_EQ(avi.substr(0, 4096).find(other), std::string::npos) << option << ": " << other;
+    }
+  }
+}
+
 TEST_F(Tool, HelpNamesTheGroupsAndAnExample) {
   const std::string out = (dir_ / "help.txt").string();
   ASSERT_EQ(std::system(("'" + kTool + "' --help > '" + out + "'").c_str()), 0);
   const std::string help = slurp(out);
-  for (const char* word : {"Path:", "Sampling:", "Corruption:", "Output:", "Example:", "[m/s]",
-                           "--burst-length", "--config"})
+  for (const char* word : {"Path:", "Sampling:", "Corruption:", "Output:", "Video (",
+                           "Example:", "[m/s]", "--burst-length", "--config", "--codec"})
     EXPECT_NE(help.find(word), std::string::npos) << word;
 }
 
