@@ -434,17 +434,10 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "\r%s: %zu frames", kName, done);
       }
     };
-    // The overlay is written by OpenCV to a temporary of its own, renamed
-    // after the other files are committed; removed if anything fails first.
-    const std::filesystem::path overlay_final = out.path_of("overlay.avi");
-    const std::filesystem::path overlay_temp = out.path_of(".overlay.partial.avi");
-    struct RemoveOnFailure {
-      std::filesystem::path path;
-      ~RemoveOnFailure() {
-        std::error_code ec;
-        if (!path.empty()) std::filesystem::remove(path, ec);
-      }
-    } overlay_guard{overlay ? overlay_temp : std::filesystem::path()};
+    // OpenCV writes the overlay itself, to a temporary the set renames into
+    // place with the other files (or removes).
+    const std::filesystem::path overlay_temp =
+        overlay ? out.reserve("overlay.avi") : std::filesystem::path();
     std::unique_ptr<VideoSink> overlay_sink;
     cv::Mat marked;
     if (overlay)
@@ -475,10 +468,6 @@ int main(int argc, char** argv) {
     out.stage("config.toml", config_text(app, video, !pose_file.empty()));
     if (overlay_sink) overlay_sink->close();
     out.commit();
-    if (overlay) {
-      std::filesystem::rename(overlay_temp, overlay_final);
-      overlay_guard.path.clear();
-    }
 
     if (!quiet) {
       std::printf("%s: %s: %zu frames (%dx%d) over %.2f s, %zu detections, %zu gaps\n", kName,

@@ -288,7 +288,8 @@ TEST_F(Ingest, OverlayVideoHasEveryFrame) {
   for (cv::Mat f; overlay.read(f); ++frames)
     EXPECT_EQ(f.size(), cv::Size(640, 480));
   EXPECT_EQ(frames, 200);
-  EXPECT_FALSE(fs::exists(dir_ / "out" / ".overlay.partial.avi"));
+  for (const auto& entry : fs::directory_iterator(dir_ / "out"))  // no temporaries left
+    EXPECT_NE(entry.path().filename().string()[0], '.') << entry.path();
   // A failure after the overlay began (times run out at frame 3) leaves nothing.
   std::ofstream(dir_ / "short.txt") << "1\n2\n3\n";
   const Result bad = run(kIngest + " sim.avi -o out2 -q --overlay --timestamps short.txt");
