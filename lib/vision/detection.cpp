@@ -13,6 +13,7 @@ namespace tsp::vision {
 namespace {
 
 using detail::Blob;
+using detail::Plane;
 
 cv::Mat disc(int radius) {
   return cv::getStructuringElement(cv::MORPH_ELLIPSE, {2 * radius + 1, 2 * radius + 1});
@@ -22,14 +23,14 @@ void require(bool ok, const std::string& what) {
   if (!ok) throw ConfigError(what);
 }
 
-// Mean and std of `gray` on the ring between `inner` and `outer` (both
+// Mean and std of `plane` on the ring between `inner` and `outer` (both
 // clipped to the image): the target's immediate surroundings.
-void ring_stats(const cv::Mat& gray, const cv::Rect& inner, const cv::Rect& outer, double& mean,
+void ring_stats(const Plane& plane, const cv::Rect& inner, const cv::Rect& outer, double& mean,
                 double& std) {
   double sum = 0.0, sum2 = 0.0;
   std::size_t n = 0;
   for (int y = outer.y; y < outer.y + outer.height; ++y) {
-    const uchar* row = gray.ptr<uchar>(y);
+    const uchar* row = plane.image.ptr<uchar>(y - plane.origin.y) - plane.origin.x;
     for (int x = outer.x; x < outer.x + outer.width; ++x) {
       if (inner.contains({x, y})) continue;
       sum += row[x];
@@ -206,7 +207,9 @@ std::optional<Detection> Detector::search(const cv::Mat& frame, const cv::Mat& g
     if (predicted && cv::norm(centre - *predicted) > max_jump) continue;
 
     // Score: contrast over the surroundings' noise; low on textured
-    // backgrounds (trees), which is the uniform-background gate.
+    // backgrounds (trees), which is the uniform-background gate. In grey,
+    // and for a colour target also in each colour channel (one as bright as
+    // the sky stands out in colour only), the best of them.
     const cv::Rect box = blob.box + roi.tl();
     const int margin = std::max(3, std::max(bw, bh));
     const cv::Rect whole(0, 0, gray.cols, gray.rows);
@@ -214,12 +217,23 @@ std::optional<Detection> Detector::search(const cv::Mat& frame, const cv::Mat& g
     const cv::Rect outer =
         cv::Rect(box.x - margin, box.y - margin, box.width + 2 * margin, box.height + 2 * margin) &
         whole;
-    double mean = 0.0, std = 0.0;
-    ring_stats(gray, inner, outer, mean, std);
-    double contrast = 0.0;
-    for (std::size_t k = 0; k < blob.count; ++k)
-      contrast = std::max(contrast, std::fabs(gray.at<uchar>(px[k] + roi.tl()) - mean));
-    const double score = contrast / std::max(std, s.noise_floor);
+    std::size_t planes = 1;
+    planes_[0] = {gray, {0, 0}};
+    if (measures_colour() && frame.channels() == 3) {
+      cv::split(frame(outer), channels_);
+      for (int c = 0; c < 3; ++c)
+        planes_[planes++] = {channels_[c], outer.tl()};
+    }
+    double score = -1.0, mean = 0.0;
+    std::size_t plane = 0;
+    for (std::size_t k = 0; k < planes; ++k) {
+      double m = 0.0, sd = 0.0, contrast = 0.0;
+      ring_stats(planes_[k], inner, outer, m, sd);
+      for (std::size_t q = 0; q < blob.count; ++q)
+        contrast = std::max(contrast, std::fabs(planes_[k].at(px[q] + roi.tl()) - m));
+      const double sk = contrast / std::max(sd, s.noise_floor);
+      if (sk > score) score = sk, mean = m, plane = k;
+    }
     if (score < s.min_score) continue;
     // Near a prediction the nearest candidate wins (a flock of birds may
     // stand out more than the drone); on a whole-frame search the strongest.
@@ -229,9 +243,11 @@ std::optional<Detection> Detector::search(const cv::Mat& frame, const cv::Mat& g
     best = Detection{centre.x, centre.y, std::sqrt(4.0 * area / M_PI), score, area, box};
     best_blob = &blob;
     best_background = mean;
+    // The next candidate's split reuses the channels' buffers.
+    best_plane_ = plane == 0 ? planes_[0] : Plane{planes_[plane].image.clone(), outer.tl()};
   }
   if (best) {
-    best->size = coverage_diameter(gray, *best_blob, roi.tl(), best_background, best->size);
+    best->size = coverage_diameter(best_plane_, *best_blob, roi.tl(), best_background, best->size);
     const cv::Rect around(best->box.x - 1, best->box.y - 1, best->box.width + 2,
                           best->box.height + 2);
     best->clipped = (around & cv::Rect(0, 0, gray.cols, gray.rows)) != around;
@@ -241,7 +257,7 @@ std::optional<Detection> Detector::search(const cv::Mat& frame, const cv::Mat& g
   return best;
 }
 
-double Detector::coverage_diameter(const cv::Mat& gray, const Blob& blob, cv::Point offset,
+double Detector::coverage_diameter(const Plane& plane, const Blob& blob, cv::Point offset,
                                    double background, double fallback) {
   // The blob's pixels on a map one pixel larger all round, then the rim
   // (the 8-neighbours it touches, where the edge pixels below the threshold
@@ -254,18 +270,18 @@ double Detector::coverage_diameter(const cv::Mat& gray, const Blob& blob, cv::Po
   const cv::Point origin = box.tl() - cv::Point(2, 2) - offset;
   for (std::size_t k = 0; k < blob.count; ++k)
     in.at<uchar>(px[k] - origin) = 1;
-  const cv::Rect whole(0, 0, gray.cols, gray.rows);
+  const cv::Rect seen(plane.origin, plane.image.size());
   double interior = 0.0;
   int n_interior = 0;
   for (int y = 1; y + 1 < in.rows; ++y)
     for (int x = 1; x + 1 < in.cols; ++x)
       if (in.at<uchar>(y, x) && in.at<uchar>(y - 1, x) && in.at<uchar>(y + 1, x) &&
           in.at<uchar>(y, x - 1) && in.at<uchar>(y, x + 1)) {
-        interior += gray.at<uchar>(cv::Point(x, y) + box.tl() - cv::Point(2, 2));
+        interior += plane.at(cv::Point(x, y) + box.tl() - cv::Point(2, 2));
         ++n_interior;
       }
-  // Too small to have an inside, or too faint in grey (a colour target as
-  // bright as the sky): the thresholded area is all there is.
+  // Too small to have an inside, or too faint: the thresholded area is all
+  // there is.
   if (n_interior == 0) return fallback;
   const double contrast = interior / n_interior - background;
   if (std::fabs(contrast) < 8.0) return fallback;
@@ -277,10 +293,10 @@ double Detector::coverage_diameter(const cv::Mat& gray, const Blob& blob, cv::Po
         for (int dx = -1; dx <= 1 && !near; ++dx)
           near = in.at<uchar>(y + dy, x + dx) != 0;
       const cv::Point p = cv::Point(x, y) + box.tl() - cv::Point(2, 2);
-      if (!near || !whole.contains(p)) continue;
+      if (!near || !seen.contains(p)) continue;
       // A pixel's share of the target, from where its grey lies between the
       // sky's and the inside's: exact for a flat target on a flat sky.
-      covered += std::clamp((gray.at<uchar>(p) - background) / contrast, 0.0, 1.0);
+      covered += std::clamp((plane.at(p) - background) / contrast, 0.0, 1.0);
     }
   return std::sqrt(4.0 * covered / M_PI);
 }

@@ -31,9 +31,11 @@ struct Detection {
   /// between the surroundings' and the inside's), so it is sub-pixel on a
   /// flat target; the thresholded area for one too small or too faint in grey.
   double size = 0.0;
-  double score = 0.0;  ///< contrast over the local background's noise (peak - mean) / std
-  int area = 0;        ///< pixels in the blob
-  cv::Rect box;        ///< bounding box of the blob's pixels
+  /// Contrast over the local background's noise, (peak - mean) / std, in
+  /// grey or, for the colour detector, the channel where it is highest.
+  double score = 0.0;
+  int area = 0;  ///< pixels in the blob
+  cv::Rect box;  ///< bounding box of the blob's pixels
   /// The blob reaches the frame's edge or a mask: part of the target may be
   /// hidden, so its size (and the centre, a little) may be short.
   bool clipped = false;
@@ -67,6 +69,12 @@ struct Blob {
   cv::Rect box;                      ///< in the search region
   std::size_t first = 0, count = 0;  ///< its pixels in the detector's shared list
 };
+/// One 8-bit channel of (part of) the frame, addressed in frame pixels.
+struct Plane {
+  cv::Mat image;
+  cv::Point origin;  ///< the frame pixel of image(0, 0)
+  uchar at(cv::Point p) const { return image.at<uchar>(p - origin); }
+};
 }  // namespace detail
 
 /// Checks a settings struct; throws ConfigError naming the setting.
@@ -95,16 +103,22 @@ class Detector {
                        cv::Mat& binary, cv::Mat& weight) = 0;
   /// Whether the detector must see every frame whole (a learnt background).
   virtual bool needs_full_frame() const { return false; }
+  /// Whether the target is told by its colour: then it is scored (and its
+  /// size measured) in the colour channel where it stands out most, not
+  /// only in grey.
+  virtual bool measures_colour() const { return false; }
   /// How far beyond the search region `respond` reads `gray` [px].
   void set_pad(int pad) { pad_ = pad; }
 
  private:
   std::optional<Detection> search(const cv::Mat& frame, const cv::Mat& gray, const cv::Rect& roi,
                                   const cv::Point2d* predicted);
-  double coverage_diameter(const cv::Mat& gray, const detail::Blob& blob, cv::Point offset,
+  double coverage_diameter(const detail::Plane& plane, const detail::Blob& blob, cv::Point offset,
                            double background, double fallback);
   DetectorSettings settings_;
   cv::Mat gray_, binary_, weight_, coverage_map_;
+  cv::Mat channels_[3];
+  detail::Plane planes_[4], best_plane_;  ///< grey and B, G, R about a candidate
   std::vector<cv::Point> pixels_;
   std::vector<detail::Blob> blobs_;
   cv::Mat close_kernel_, open_kernel_;
@@ -151,6 +165,7 @@ class ColorDetector final : public Detector {
  private:
   void respond(const cv::Mat& frame, const cv::Mat& gray, const cv::Rect& roi, cv::Mat& binary,
                cv::Mat& weight) override;
+  bool measures_colour() const override { return true; }
   ColorSettings color_;
   cv::Mat hsv_, lo_, hi_;
 };

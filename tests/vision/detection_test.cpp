@@ -147,6 +147,30 @@ TEST(BlobDetector, FollowsAMovingSpotInItsWindowAndFindsItAgainWhenLost) {
   EXPECT_EQ(blob.full_searches(), 2u);
 }
 
+TEST(ColorDetector, FindsATargetAsBrightAsTheSkyByItsColour) {
+  // An orange disc (BGR 0,90,255: grey 129) on a grey sky (128): in grey it
+  // does not stand out at all, in the red channel by 127 levels.
+  const cv::Mat mask = flat_disc({160, 120}, 90.4, 50.2, 5.0, 255, 0);
+  cv::Mat frame(mask.size(), CV_8UC3);
+  for (int y = 0; y < frame.rows; ++y)
+    for (int x = 0; x < frame.cols; ++x) {
+      const double a = mask.at<uchar>(y, x) / 255.0;
+      frame.at<cv::Vec3b>(y, x) = cv::Vec3b(cv::saturate_cast<uchar>(128 * (1 - a)),
+                                            cv::saturate_cast<uchar>(90 * a + 128 * (1 - a)),
+                                            cv::saturate_cast<uchar>(255 * a + 128 * (1 - a)));
+    }
+  cv::Mat grey;
+  cv::cvtColor(frame, grey, cv::COLOR_BGR2GRAY);
+  EXPECT_LE(std::abs(grey.at<uchar>(50, 90) - grey.at<uchar>(5, 5)), 2);
+  tsp::vision::ColorDetector color({}, {{5, 150, 150}, {20, 255, 255}});
+  const std::optional<Detection> d = color.detect(frame);
+  ASSERT_TRUE(d) << "scored in grey only, it falls below the default min-score";
+  EXPECT_GT(d->score, 30.0);
+  EXPECT_NEAR(d->u, 90.4, 0.1);
+  EXPECT_NEAR(d->v, 50.2, 0.1);
+  EXPECT_NEAR(d->size, 10.0, 0.05);  // its size from the channel it shows in
+}
+
 TEST(DetectorSettings, BadValuesAreConfigErrors) {
   DetectorSettings s;
   s.max_area = 1;
