@@ -109,17 +109,19 @@ nlohmann::json summary_json(const std::string& video, const std::string& detecto
   if (projected) {
     j["placed"] = s.placed;
     j["not_placed"] = s.not_placed;
-    const tsp::vision::PlacementNoise& noise = projection->noise;
+    const tsp::vision::PlacementNoise& noise = s.noise_used;
     if (projection->by_size())
       j["placement"] = {{"by", "size"},
                         {"target_size", *projection->target_size},
                         {"size_sigma", noise.size},
+                        {"size_sigma_from_data", projection->auto_size},
                         {"clipped", s.clipped}};
     else
       j["placement"] = {{"by", "plane"},
                         {"plane_height", projection->plane_height},
                         {"height_sigma", noise.height}};
     j["placement"]["pixel_sigma"] = noise.pixel;
+    j["placement"]["pixel_sigma_from_data"] = projection->auto_pixel;
     j["placement"]["attitude_sigma_deg"] = noise.attitude_deg;
     j["placement"]["position_sigma"] = noise.position;
     if (!s.ranges.empty())
@@ -138,6 +140,8 @@ nlohmann::json summary_json(const std::string& video, const std::string& detecto
     }
     j["outputs"].push_back("measurements.csv");
   }
+  // NaN (too few consecutive detections) is written as null.
+  j["detection_noise"] = {{"u_px", s.noise_u}, {"v_px", s.noise_v}, {"size_px", s.noise_size}};
   j["elapsed_seconds"] = s.seconds;
   j["ingest_fps"] = s.seconds > 0 ? double(s.frames) / s.seconds : 0.0;
   if (decode_fps > 0) {
@@ -291,10 +295,14 @@ int main(int argc, char** argv) {
       ->default_str("")
       ->group(g_proj);
   const std::string g_noise = "Measurement covariance (one sigma each, independent)";
-  app.add_option("--pixel-sigma", noise.pixel, "detection noise of the centre, per axis [px]")
+  std::string pixel_sigma = "0.5", size_sigma = "0.5";
+  app.add_option("--pixel-sigma", pixel_sigma,
+                 "detection noise of the centre, per axis [px]; auto: estimated from the "
+                 "detections (their fourth differences)")
       ->group(g_noise);
-  app.add_option("--size-sigma", noise.size,
-                 "with --target-size: detection noise of the apparent size [px]")
+  app.add_option("--size-sigma", size_sigma,
+                 "with --target-size: detection noise of the apparent size [px]; auto: as for "
+                 "the centre")
       ->group(g_noise);
   app.add_option("--attitude-sigma", noise.attitude_deg,
                  "the camera's attitude, about each axis [deg] (IMU and mount error)")
@@ -367,8 +375,11 @@ int main(int argc, char** argv) {
           "track: needs the projection (--calib, --camera-pose or --pose, --plane-height or "
           "--target-size)");
     if (!(track_tail > 0)) throw tsp::ConfigError("track-tail: must be positive");
-    if (!(noise.pixel > 0)) throw tsp::ConfigError("pixel-sigma: must be positive");
-    if (!(noise.size > 0)) throw tsp::ConfigError("size-sigma: must be positive");
+    const bool auto_pixel = pixel_sigma == "auto", auto_size = size_sigma == "auto";
+    if (!auto_pixel) noise.pixel = numbers("pixel-sigma", pixel_sigma, 1)[0];
+    if (!auto_size) noise.size = numbers("size-sigma", size_sigma, 1)[0];
+    if (!(noise.pixel > 0)) throw tsp::ConfigError("pixel-sigma: must be positive or auto");
+    if (!(noise.size > 0)) throw tsp::ConfigError("size-sigma: must be positive or auto");
     for (const auto& [name, sigma] : {std::pair{"attitude-sigma", noise.attitude_deg},
                                       {"position-sigma", noise.position},
                                       {"height-sigma", noise.height}})
@@ -406,6 +417,8 @@ int main(int argc, char** argv) {
       else
         projection->target_size = target_size;
       projection->noise = noise;
+      projection->auto_pixel = auto_pixel;
+      projection->auto_size = auto_size && !std::isnan(target_size);
     }
 
     // Refuse a bad output folder before the work; stage every file so all
@@ -473,6 +486,14 @@ int main(int argc, char** argv) {
       std::printf("%s: %s: %zu frames (%dx%d) over %.2f s, %zu detections, %zu gaps\n", kName,
                   video.c_str(), s.frames, s.width, s.height, s.t_last - s.t_first, s.detections,
                   s.gaps);
+      if (std::isfinite(s.noise_u) && std::isfinite(s.noise_v)) {
+        std::printf("  detection noise, from the data: centre %.3f, %.3f px; size %.3f px",
+                    s.noise_u, s.noise_v, s.noise_size);
+        if (projection)
+          std::printf(" (the covariance used %.3g and %.3g: --pixel-sigma, --size-sigma)",
+                      s.noise_used.pixel, s.noise_used.size);
+        std::printf("\n");
+      }
       if (projection && projection->by_size())
         std::printf(
             "  placed by the apparent size of a %g m target: %zu, median range %.1f m (%zu at "

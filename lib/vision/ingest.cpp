@@ -1,5 +1,6 @@
 #include "vision/ingest.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -15,6 +16,11 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr std::size_t kChunk = 1 << 16;
+constexpr const char* kTooFewToEstimate =
+    "too few runs of 5 consecutive detections (10 needed) to estimate the ";
+// An estimated noise is kept above this [px]: a noiseless (rendered, still)
+// video would otherwise give a zero covariance, which no filter can use.
+constexpr double kLeastNoise = 0.01;
 
 cv::VideoCapture open_video(const std::filesystem::path& video) {
   const std::string name = video.string();
@@ -74,6 +80,15 @@ IngestSummary ingest(const std::filesystem::path& video, Detector& detector,
   std::optional<double> target_up;
   if (projection && !by_size) target_up = projection->plane_height;
 
+  std::vector<double> us, vs, sizes;  // per frame, NaN in a gap: for the noise estimates
+  // With a projection, each frame's detection and camera, placed once the
+  // detection noise is known (it may be estimated from the whole video).
+  struct Sighting {
+    double t;
+    std::optional<Detection> d;
+    std::optional<CameraPose> pose;
+  };
+  std::vector<Sighting> sightings;
   const auto start = std::chrono::steady_clock::now();
   cv::Mat frame;
   double last_t = -1e300;
@@ -115,6 +130,9 @@ IngestSummary ingest(const std::filesystem::path& video, Detector& detector,
     sum.t_last = t;
 
     const std::optional<Detection> d = detector.detect(frame);
+    us.push_back(d ? d->u : kNaN);
+    vs.push_back(d ? d->v : kNaN);
+    sizes.push_back(d ? d->size : kNaN);
     det.integer(std::int64_t(k));
     det.fixed(t, 6);
     det.fixed(d ? d->u : kNaN, 3);
@@ -133,39 +151,13 @@ IngestSummary ingest(const std::filesystem::path& video, Detector& detector,
       }
     }
     if (projection) {
-      // Where the target is, with its covariance: nothing (a gap row, empty
-      // pe,pn and R) without a detection, a pose or a place on the ray.
-      std::optional<Eigen::Vector3d> p;
-      Mat2 R = Mat2::Zero();
-      double range = 0.0;
-      if (d && pose && by_size && d->clipped) {
-        ++sum.clipped;  // a size cut short would place it too far: not placed
-      } else if (d && pose && by_size) {
+      sightings.push_back({t, d, pose});
+      // The overlay draws the track at the target's last measured height:
+      // its place alone, without a covariance (no sigma, no Jacobian).
+      if (by_size && sinks.frame && d && pose && !d->clipped)
         if (const auto fix = place_by_size(projection->camera, *pose, *projection->target_size,
-                                           {d->u, d->v}, d->size, projection->noise)) {
-          p = fix->p;
-          R = fix->R();
-          range = fix->range;
+                                           {d->u, d->v}, d->size, {.pixel = 0, .size = 0}))
           target_up = fix->p.z();
-        }
-      } else if (d && pose) {
-        if (const auto fix = place_on_plane(projection->camera, *pose, projection->plane_height,
-                                            {d->u, d->v}, projection->noise)) {
-          p = Eigen::Vector3d(fix->p.x(), fix->p.y(), projection->plane_height);
-          R = fix->R;
-          range = fix->range;
-        }
-      }
-      if (d && pose) p ? ++sum.placed : ++sum.not_placed;
-      if (p) sum.ranges.push_back(range);
-      meas.fixed(t, 6);
-      meas.fixed(p ? p->x() : kNaN, 4);
-      meas.fixed(p ? p->y() : kNaN, 4);
-      if (by_size) meas.fixed(p ? p->z() : kNaN, 4);
-      meas.exact(p ? R(0, 0) : kNaN);
-      meas.exact(p ? R(0, 1) : kNaN);
-      meas.exact(p ? R(1, 1) : kNaN);
-      meas.end_row();
     }
     if (sinks.frame)
       sinks.frame({frame, d ? &*d : nullptr,
@@ -177,10 +169,6 @@ IngestSummary ingest(const std::filesystem::path& video, Detector& detector,
     if (det.size() > kChunk) {
       sinks.detections(det.str());
       det.clear();
-    }
-    if (projection && meas.size() > kChunk) {
-      sinks.measurements(meas.str());
-      meas.clear();
     }
     if (sinks.progress && (k % 16 == 0)) sinks.progress(k, sum.container_frames);
   }
@@ -200,9 +188,68 @@ IngestSummary ingest(const std::filesystem::path& video, Detector& detector,
                          std::to_string(sum.frames) + " frames");
   if (uncovered) throw not_covered(*pose_log, sum.t_first, sum.t_last);
   if (det.size()) sinks.detections(det.str());
-  if (projection && meas.size()) sinks.measurements(meas.str());
   if (sinks.progress) sinks.progress(sum.frames, sum.frames);
   sum.full_searches = detector.full_searches();
+  sum.noise_u = difference_noise(us);
+  sum.noise_v = difference_noise(vs);
+  sum.noise_size = difference_noise(sizes);
+  if (!projection) return sum;
+
+  // The covariance's detection noise: as given, or estimated from the data.
+  PlacementNoise noise = projection->noise;
+  if (projection->auto_pixel) {
+    if (!std::isfinite(sum.noise_u) || !std::isfinite(sum.noise_v))
+      throw InputError(name, 0, 0,
+                       kTooFewToEstimate + std::string("centre noise (pixel-sigma auto)"));
+    noise.pixel = std::max(
+        kLeastNoise, std::sqrt(0.5 * (sum.noise_u * sum.noise_u + sum.noise_v * sum.noise_v)));
+  }
+  if (projection->auto_size) {
+    if (!std::isfinite(sum.noise_size))
+      throw InputError(name, 0, 0, kTooFewToEstimate + std::string("size noise (size-sigma auto)"));
+    noise.size = std::max(kLeastNoise, sum.noise_size);
+  }
+  sum.noise_used = noise;
+  for (const Sighting& s : sightings) {
+    // Where the target is, with its covariance: nothing (a gap row, empty
+    // pe,pn and R) without a detection, a pose or a place on the ray.
+    const std::optional<Detection>& d = s.d;
+    std::optional<Eigen::Vector3d> p;
+    Mat2 R = Mat2::Zero();
+    double range = 0.0;
+    if (d && s.pose && by_size && d->clipped) {
+      ++sum.clipped;  // a size cut short would place it too far: not placed
+    } else if (d && s.pose && by_size) {
+      if (const auto fix = place_by_size(projection->camera, *s.pose, *projection->target_size,
+                                         {d->u, d->v}, d->size, noise)) {
+        p = fix->p;
+        R = fix->R();
+        range = fix->range;
+      }
+    } else if (d && s.pose) {
+      if (const auto fix = place_on_plane(projection->camera, *s.pose, projection->plane_height,
+                                          {d->u, d->v}, noise)) {
+        p = Eigen::Vector3d(fix->p.x(), fix->p.y(), projection->plane_height);
+        R = fix->R;
+        range = fix->range;
+      }
+    }
+    if (d && s.pose) p ? ++sum.placed : ++sum.not_placed;
+    if (p) sum.ranges.push_back(range);
+    meas.fixed(s.t, 6);
+    meas.fixed(p ? p->x() : kNaN, 4);
+    meas.fixed(p ? p->y() : kNaN, 4);
+    if (by_size) meas.fixed(p ? p->z() : kNaN, 4);
+    meas.exact(p ? R(0, 0) : kNaN);
+    meas.exact(p ? R(0, 1) : kNaN);
+    meas.exact(p ? R(1, 1) : kNaN);
+    meas.end_row();
+    if (meas.size() > kChunk) {
+      sinks.measurements(meas.str());
+      meas.clear();
+    }
+  }
+  if (meas.size()) sinks.measurements(meas.str());
   return sum;
 }
 
@@ -235,6 +282,18 @@ std::vector<double> read_frame_times(const std::filesystem::path& path) {
   }
   if (times.empty()) throw InputError(name, 0, 0, "no times");
   return times;
+}
+
+double difference_noise(const std::vector<double>& x) {
+  std::vector<double> d4;
+  for (std::size_t k = 0; k + 4 < x.size(); ++k) {
+    const double d = x[k] - 4 * x[k + 1] + 6 * x[k + 2] - 4 * x[k + 3] + x[k + 4];
+    if (std::isfinite(d)) d4.push_back(std::fabs(d));
+  }
+  if (d4.size() < 10) return kNaN;
+  auto mid = d4.begin() + std::ptrdiff_t(d4.size() / 2);
+  std::nth_element(d4.begin(), mid, d4.end());
+  return 1.482602218505602 * *mid / std::sqrt(70.0);
 }
 
 double decode_fps(const std::filesystem::path& video, std::size_t* frames) {

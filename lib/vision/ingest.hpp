@@ -46,6 +46,9 @@ struct Projection {
   double plane_height = 0.0;          ///< [m]
   std::optional<double> target_size;  ///< [m]: place by size, not on the plane
   PlacementNoise noise;               ///< what the covariance of each position comes from
+  /// Take the centre's and the size's noise from the data (IngestSummary's
+  /// estimates) instead of noise.pixel and noise.size.
+  bool auto_pixel = false, auto_size = false;
   bool by_size() const { return target_size.has_value(); }
 };
 
@@ -75,6 +78,10 @@ struct IngestSummary {
   std::size_t placed = 0, not_placed = 0;  ///< detections placed / not (missed the plane, clipped)
   std::vector<double> ranges;              ///< camera to each placed target [m]
   std::size_t clipped = 0;  ///< by size: detections at the frame's edge or a mask, not placed
+  /// The detections' own noise, estimated from the data (difference_noise
+  /// of the u, v and size series); NaN with too few consecutive detections.
+  double noise_u = 0.0, noise_v = 0.0, noise_size = 0.0;
+  PlacementNoise noise_used;         ///< with a projection: what the covariance used
   std::size_t container_frames = 0;  ///< the count the container states (0: unknown)
   double t_first = 0.0, t_last = 0.0;
   double container_fps = 0.0;
@@ -93,6 +100,13 @@ struct IngestSummary {
 IngestSummary ingest(const std::filesystem::path& video, Detector& detector,
                      const FrameTiming& timing, const Projection* projection,
                      const IngestSinks& sinks);
+
+/// The standard deviation of the white noise on a smooth series `x` (NaN
+/// marks a gap), from its fourth differences over five consecutive values:
+/// they cancel any cubic, so slow motion drops out, and of noise sigma they
+/// have variance 70 sigma^2. Robust: 1.4826 median |d4| / sqrt(70), so a
+/// few jumps (a wrong detection) do not count. NaN with fewer than 10.
+double difference_noise(const std::vector<double>& x);
 
 /// Frames per second of decoding alone (the reference for ingest speed).
 double decode_fps(const std::filesystem::path& video, std::size_t* frames = nullptr);

@@ -11,11 +11,13 @@
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 #include <optional>
+#include <random>
 #include <sstream>
 #include <vector>
 
 #include "core/error.hpp"
 #include "vision/detection.hpp"
+#include "vision/ingest.hpp"
 
 namespace fs = std::filesystem;
 using tsp::vision::BlobDetector;
@@ -169,6 +171,32 @@ TEST(ColorDetector, FindsATargetAsBrightAsTheSkyByItsColour) {
   EXPECT_NEAR(d->u, 90.4, 0.1);
   EXPECT_NEAR(d->v, 50.2, 0.1);
   EXPECT_NEAR(d->size, 10.0, 0.05);  // its size from the channel it shows in
+}
+
+TEST(DifferenceNoise, RecoversTheNoiseOfASmoothSeriesDespiteGapsAndJumps) {
+  // A cubic in time (a target accelerating across the image) plus white
+  // noise of 0.3 px, with gaps and 1% wrong detections 40 px away.
+  std::mt19937 rng(7);
+  std::normal_distribution<double> noise(0.0, 0.3);
+  std::vector<double> x, jumpy;
+  for (int k = 0; k < 4000; ++k) {
+    const double t = k / 25.0;
+    const double u = 300 + 20 * t - 3 * t * t + 0.05 * t * t * t + noise(rng);
+    x.push_back(k % 37 == 0 ? std::nan("") : u);
+    jumpy.push_back(k % 100 == 50 ? x.back() + 40 : x.back());
+  }
+  EXPECT_NEAR(tsp::vision::difference_noise(x), 0.3, 0.3 * 0.05);
+  // Each jump spoils the five differences it is in; the median moves a little.
+  EXPECT_NEAR(tsp::vision::difference_noise(jumpy), 0.3, 0.3 * 0.1);
+  // Noiseless motion gives nothing (to rounding); too few runs give NaN.
+  std::vector<double> smooth;
+  for (int k = 0; k < 100; ++k)
+    smooth.push_back(1.5 * k * k * 1e-2 + 2.0 * k);
+  EXPECT_LT(tsp::vision::difference_noise(smooth), 1e-9);
+  std::vector<double> gappy(x.begin(), x.begin() + 40);
+  for (std::size_t k = 4; k < gappy.size(); k += 5)
+    gappy[k] = std::nan("");
+  EXPECT_TRUE(std::isnan(tsp::vision::difference_noise(gappy)));
 }
 
 TEST(DetectorSettings, BadValuesAreConfigErrors) {

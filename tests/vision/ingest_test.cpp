@@ -244,6 +244,10 @@ TEST_F(Ingest, BadInputsFailWithOneLineAndWriteNothing) {
       {"sim.avi -o out" + moving + "short.csv --camera-pose " + kPose, "give one", 2},
       {"sim.avi -o out" + moving + "short.csv --mount 1,2", "mount: expected 3", 2},
       {"sim.avi -o out --mask 1,2,3", "mask: expected 4", 2},
+      {"sim.avi -o out --mask 0,0,640,480 --pixel-sigma auto --calib sim.yaml" + proj,
+       "sim.avi: too few runs of 5 consecutive detections", 1},
+      {"sim.avi -o out --pixel-sigma abc --calib sim.yaml" + proj, "pixel-sigma: 'abc'", 2},
+      {"sim.avi -o out --size-sigma 0 --calib sim.yaml" + proj, "size-sigma: must be positive", 2},
       {"sim.avi -o out --calib sim.yaml --target-size 1" + proj, "give one (the target on a plane",
        2},
       {"sim.avi -o out --calib sim.yaml --camera-pose " + kPose + " --target-size -1",
@@ -642,6 +646,27 @@ TEST_F(Ingest, RangeFromTheKnownSizePlacesTheTargetIn3D) {
     // tsp-filter reads it (pu is an optional column of the contract).
     const Result f = run(kFilter + " " + motion + "/measurements.csv -o " + motion + "-track -q");
     EXPECT_EQ(f.code, 0) << f.err;
+
+    // With the detection noise taken from the data the covariance is about
+    // right, not just large enough: the NEES mean is near 2 (its 2 dof).
+    const Result a = run(kIngest + " sim.avi -o " + motion + "-auto -q --calib sim.yaml" + camera +
+                         " --target-size 1.0 --pixel-sigma auto --size-sigma auto");
+    ASSERT_EQ(a.code, 0) << a.err;
+    const auto fitted = rows(dir_ / (motion + "-auto") / "measurements.csv");
+    double auto_nees = 0;
+    for (std::size_t k = 0; k < truth.size(); ++k)
+      auto_nees += size_fix_nees(fitted[k], std::stod(truth[k][3]), std::stod(truth[k][4]));
+    auto_nees /= double(truth.size());
+    EXPECT_GT(auto_nees, 1.0);
+    EXPECT_LT(auto_nees, 4.0);
+    const json sa = json::parse(slurp(dir_ / (motion + "-auto") / "summary.json"));
+    const double size_sigma = sa["placement"]["size_sigma"].get<double>();
+    EXPECT_TRUE(sa["placement"]["size_sigma_from_data"].get<bool>());
+    // The estimate, kept above 0.01 px (a noiseless video would give 0).
+    EXPECT_NEAR(size_sigma, std::max(0.01, sa["detection_noise"]["size_px"].get<double>()), 1e-12);
+    EXPECT_LT(size_sigma, 0.05);
+    std::printf("  auto: pixel sigma %.3f px, size sigma %.4f px, NEES mean %.2f\n",
+                sa["placement"]["pixel_sigma"].get<double>(), size_sigma, auto_nees);
   }
   // The track has no height; the overlay draws it at the target's measured
   // one, where the detection is.
