@@ -280,11 +280,13 @@ double Detector::coverage_diameter(const Plane& plane, const Blob& blob, cv::Poi
         interior += plane.at(cv::Point(x, y) + box.tl() - cv::Point(2, 2));
         ++n_interior;
       }
-  // Too small to have an inside, or too faint: the thresholded area is all
-  // there is.
+  // Too small to have an inside, or too faint for the rim's grey levels to
+  // say much (8-bit steps of more than 1/8 of the contrast): the
+  // thresholded area is all there is.
+  constexpr double kLeastContrast = 8.0;  // [grey levels]
   if (n_interior == 0) return fallback;
   const double contrast = interior / n_interior - background;
-  if (std::fabs(contrast) < 8.0) return fallback;
+  if (std::fabs(contrast) < kLeastContrast) return fallback;
   double covered = 0.0;
   for (int y = 1; y + 1 < in.rows; ++y)
     for (int x = 1; x + 1 < in.cols; ++x) {
