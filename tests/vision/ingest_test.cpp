@@ -32,6 +32,7 @@ namespace {
 const std::string kIngest = std::string(TSP_BINARY_DIR) + "/apps/tsp-ingest/tsp-ingest";
 const std::string kSimulate = std::string(TSP_BINARY_DIR) + "/apps/tsp-simulate/tsp-simulate";
 const std::string kFilter = std::string(TSP_BINARY_DIR) + "/apps/tsp-filter/tsp-filter";
+const std::string kReport = std::string(TSP_BINARY_DIR) + "/apps/tsp-report/tsp-report";
 const fs::path kClip = fs::path(TSP_REAL_DATA_DIR) / "antiuav-ir" / "clip4.avi";
 const std::string kPose = "0,-60,0,90,9.5,0";  // tsp-simulate's default camera
 
@@ -646,6 +647,11 @@ TEST_F(Ingest, RangeFromTheKnownSizePlacesTheTargetIn3D) {
     // tsp-filter reads it (pu is an optional column of the contract).
     const Result f = run(kFilter + " " + motion + "/measurements.csv -o " + motion + "-track -q");
     EXPECT_EQ(f.code, 0) << f.err;
+    // And tsp-report scores the track against the rendered flight's truth.
+    const Result rep = run(kReport + " " + motion + "-track --truth sim.csv --no-plots -q -o " +
+                           motion + "-report");
+    EXPECT_EQ(rep.code, 0) << rep.err;
+    EXPECT_TRUE(fs::exists(dir_ / (motion + "-report") / "summary.csv"));
 
     // With the detection noise taken from the data the covariance is about
     // right, not just large enough: the NEES mean is near 2 (its 2 dof).
