@@ -124,7 +124,7 @@ struct Flow {
 };
 
 template <typename T>
-Flow<T> flow(const Vec2T<T>& x, const MotionInput<T>& u, const T& dt) {
+inline Flow<T> flow(const Vec2T<T>& x, const MotionInput<T>& u, const T& dt) {
   using std::cos;
   using std::sin;
   using std::sqrt;
@@ -139,20 +139,25 @@ Flow<T> flow(const Vec2T<T>& x, const MotionInput<T>& u, const T& dt) {
       f.Phi.setIdentity();
       break;
     case MotionKind::Circle: {
-      const Vec2T<T> r = x - u.centre;
-      const T rho2 = r.squaredNorm();
+      // In scalars, as propagate() is: the same sums, without the trips
+      // through memory that Eigen's packets took here.
+      const T rx = x.x() - u.centre.x(), ry = x.y() - u.centre.y();
+      const T rho2 = rx * rx + ry * ry;
       const T rho = sqrt(rho2);
       const T sv_dt = T(u.direction) * u.speed * dt;
       const T theta = sv_dt / rho;
       T s, c;
       sin_cos(theta, s, c);
-      const Vec2T<T> rr(c * r.x() - s * r.y(), s * r.x() + c * r.y());
-      f.x = u.centre + rr;
+      const T ex = c * rx - s * ry, ey = s * rx + c * ry;  // R(theta) r
+      f.x(0) = u.centre.x() + ex;
+      f.x(1) = u.centre.y() + ey;
       // Phi = R(theta) - (sv_dt / rho^3) J R(theta) r r^T, using R J = J R.
       const T k = sv_dt / (rho2 * rho);
-      Mat2T<T> Rot;
-      Rot << c, -s, s, c;
-      f.Phi = Rot - k * perp(rr) * r.transpose();
+      const T jx = k * -ey, jy = k * ex;  // k J R(theta) r
+      f.Phi(0, 0) = c - jx * rx;
+      f.Phi(0, 1) = -s - jx * ry;
+      f.Phi(1, 0) = s - jy * rx;
+      f.Phi(1, 1) = c - jy * ry;
       break;
     }
   }
