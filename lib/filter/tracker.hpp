@@ -190,6 +190,16 @@ const TrackPoint<T>& Tracker<T>::step(const Measurement& m) {
       ++stats_.still;
       break;
   }
+  // Fitted from the measurement alone, and kept unless a gate can reject
+  // it, the next input need not wait for the EKF: computed first, its chain
+  // (atan2, sincos) runs beside the EKF's instead of after it. A restart
+  // below resets the fit anyway.
+  const bool fit_first = m.has_position && rs_.settings.fit_source == FitSource::Measurements &&
+                         !(rs_.settings.gate > 0);
+  if (fit_first) {
+    fit_.push(m.t, Vec2T<T>(m.z.cast<T>()));
+    point_.model = fit_.input();
+  }
   propagate(point_.belief, u, T(m.t - t_prev), noise_.Q);
   if (std::isfinite(m.speed)) speed_ = m.speed;
 
@@ -223,9 +233,11 @@ const TrackPoint<T>& Tracker<T>::step(const Measurement& m) {
   point_.status = TrackStatus::Updated;
   ++stats_.updated;
   t_fix_ = m.t;
-  fit_.push(m.t, rs_.settings.fit_source == FitSource::Measurements ? Vec2T<T>(m.z.cast<T>())
-                                                                    : point_.belief.x);
-  point_.model = fit_.input();
+  if (!fit_first) {
+    fit_.push(m.t, rs_.settings.fit_source == FitSource::Measurements ? Vec2T<T>(m.z.cast<T>())
+                                                                      : point_.belief.x);
+    point_.model = fit_.input();
+  }
   return point_;
 }
 
