@@ -32,20 +32,21 @@ namespace tsp {
 template <typename V>
 class Ring {
  public:
-  explicit Ring(std::size_t capacity) : v_(capacity) {}
+  explicit Ring(std::size_t capacity) : v_(capacity), n_(capacity) {}
   void push(const V& x) {
     v_[head_] = x;
-    head_ = head_ + 1 == v_.size() ? 0 : head_ + 1;
+    head_ = head_ + 1 == n_ ? 0 : head_ + 1;
   }
   /// The k-th newest element (0: the newest), k < capacity.
   const V& ago(std::size_t k) const {
-    std::size_t i = head_ + v_.size() - 1 - k;
-    if (i >= v_.size()) i -= v_.size();
+    std::size_t i = head_ + n_ - 1 - k;
+    if (i >= n_) i -= n_;
     return v_[i];
   }
 
  private:
   std::vector<V> v_;
+  std::size_t n_;  // v_.size(), kept: from the pointers it costs a multiply per access
   std::size_t head_ = 0;
 };
 
