@@ -279,8 +279,9 @@ MotionInput<T> CircleFit<T>::input() const {
   T sin_half_phi, cos_half_phi;
   sin_cos(half_phi, sin_half_phi, cos_half_phi);
   u.speed = chord_speed * half_phi / sin_half_phi;
-  u.radius = u.speed / abs(omega);
-  u.centre = p + (u.speed / omega) * perp(u.heading);
+  const T signed_radius = u.speed / omega;  // |Va/w| = Va/|w|: one division for both
+  u.radius = abs(signed_radius);
+  u.centre = p + signed_radius * perp(u.heading);
   u.kind = MotionKind::Circle;
   return u;
 }
