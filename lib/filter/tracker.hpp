@@ -135,7 +135,7 @@ void Tracker<T>::restart(const Measurement& m, const Mat2T<T>& R, ResetCause cau
   t_fix_ = m.t;
   gated_since_ = -1;
   fit_.push(m.t, point_.belief.x);
-  point_.model = fit_.input();
+  fit_.input(point_.model);
   switch (cause) {
     case ResetCause::FirstFix:
       ++stats_.resets_first;
@@ -198,7 +198,7 @@ const TrackPoint<T>& Tracker<T>::step(const Measurement& m) {
                          !(rs_.settings.gate > 0);
   if (fit_first) {
     fit_.push(m.t, Vec2T<T>(m.z.cast<T>()));
-    point_.model = fit_.input();
+    fit_.input(point_.model);
   }
   propagate(point_.belief, u, T(m.t - t_prev), noise_.Q);
   if (std::isfinite(m.speed)) speed_ = m.speed;
@@ -236,7 +236,7 @@ const TrackPoint<T>& Tracker<T>::step(const Measurement& m) {
   if (!fit_first) {
     fit_.push(m.t, rs_.settings.fit_source == FitSource::Measurements ? Vec2T<T>(m.z.cast<T>())
                                                                       : point_.belief.x);
-    point_.model = fit_.input();
+    fit_.input(point_.model);
   }
   return point_;
 }

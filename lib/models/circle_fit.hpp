@@ -78,7 +78,13 @@ class CircleFit {
   /// The fitted input at the latest sample: Still with fewer than b+1
   /// samples, Straight until min_pairs pairs or while |turn rate| is below
   /// min_turn_rate, Circle otherwise.
-  MotionInput<T> input() const;
+  MotionInput<T> input() const {
+    MotionInput<T> u;
+    input(u);
+    return u;
+  }
+  /// The same, written over `u` (no copy of the result through memory).
+  void input(MotionInput<T>& u) const;
   /// The rotation between differences one baseline apart [rad]; 0 without pairs.
   T delta() const;
 
@@ -227,12 +233,12 @@ T CircleFit<T>::delta() const {
 }
 
 template <typename T>
-MotionInput<T> CircleFit<T>::input() const {
+void CircleFit<T>::input(MotionInput<T>& u) const {
   using std::abs;
   using std::atan2;
   using std::sqrt;
-  MotionInput<T> u;
-  if (diffs_in_window_ == 0) return u;  // Still
+  u = MotionInput<T>{};
+  if (diffs_in_window_ == 0) return;  // Still
   const Vec2T<T>& p = pos_.ago(0).p;
   const double t = pos_.ago(0).t;
 
@@ -250,7 +256,7 @@ MotionInput<T> CircleFit<T>::input() const {
   }
   const T dir_norm = sqrt(dir.squaredNorm());
   const T chord_speed = sums_.length / T(sums_.dt);
-  if (!(dir_norm > T(0))) return u;  // not moving: Still
+  if (!(dir_norm > T(0))) return;  // not moving: Still
   dir /= dir_norm;
   u.speed = chord_speed;
   u.heading = dir;
@@ -258,7 +264,7 @@ MotionInput<T> CircleFit<T>::input() const {
 
   const std::size_t min_pairs =
       settings_.min_pairs > 0 ? static_cast<std::size_t>(settings_.min_pairs) : w_;
-  if (pairs_in_window_ < std::min(min_pairs, w_) || !(sums_.weight > T(0))) return u;
+  if (pairs_in_window_ < std::min(min_pairs, w_) || !(sums_.weight > T(0))) return;
 
   // eq. 6 in closed form; rate from the weighted mean time between the
   // differences of a pair (item 6: time, not sample counts).
@@ -269,7 +275,7 @@ MotionInput<T> CircleFit<T>::input() const {
   u.direction = delta < T(0) ? -1 : 1;
   u.heading = rotation(omega * T(t - dir_t)) * dir;
   // Straight at or below the threshold (also when it is 0 and omega is 0).
-  if (!(abs(omega) > T(settings_.min_turn_rate))) return u;
+  if (!(abs(omega) > T(settings_.min_turn_rate))) return;
 
   // A difference is a chord of angle phi = omega * dt; the arc is longer by
   // (phi/2) / sin(phi/2). The centre lies a radius Va/|omega| to the side
@@ -283,7 +289,6 @@ MotionInput<T> CircleFit<T>::input() const {
   u.radius = abs(signed_radius);
   u.centre = p + signed_radius * perp(u.heading);
   u.kind = MotionKind::Circle;
-  return u;
 }
 
 }  // namespace tsp
