@@ -184,6 +184,36 @@ TEST(Tracker, GateRejectsAnOutlierAndRestartsAfterTooManyInARow) {
   EXPECT_GT((t2.last().belief.x - log.truth[200]).norm(), 1.0);
 }
 
+// Without a gate the step fits the next input before the EKF update; with
+// one it waits for the gate's verdict. A gate that rejects nothing takes the
+// second order, and the run must be the same to the bit, restarts included.
+TEST(Tracker, FittingBeforeTheUpdateChangesNothing) {
+  sim::Scenario sc = noisy_eight();
+  sc.dropout = 0.05;
+  sc.jitter = 0.005;
+  sc.burst_rate = 0.02;
+  sc.burst_length = 4.0;  // > max-gap: lost, then restarted
+  const PositionLog log = simulated_log(sc);
+  FilterSettings first, after;
+  after.gate = 1e300;
+  Tracker<double> a(resolve(first, log), NoiseModel<double>::from(first));
+  Tracker<double> b(resolve(after, log), NoiseModel<double>::from(after));
+  for (std::size_t i = 0; i < log.rows.size(); ++i) {
+    const TrackPoint<double>& p = a.step(log.rows[i]);
+    const TrackPoint<double>& q = b.step(log.rows[i]);
+    ASSERT_EQ(p.status, q.status) << i;
+    if (p.status == TrackStatus::Lost) continue;
+    ASSERT_EQ(p.belief.x, q.belief.x) << i;
+    ASSERT_EQ(p.belief.P, q.belief.P) << i;
+    ASSERT_EQ(p.model.kind, q.model.kind) << i;
+    ASSERT_EQ(p.model.centre, q.model.centre) << i;
+    ASSERT_EQ(p.model.heading, q.model.heading) << i;
+    ASSERT_EQ(p.model.speed, q.model.speed) << i;
+  }
+  EXPECT_GT(a.stats().resets_gap, 0u);
+  EXPECT_EQ(b.stats().gated, 0u);
+}
+
 TEST(Tracker, CovarianceStaysSymmetricPositiveDefinite) {
   sim::Scenario sc = noisy_eight();
   sc.outliers = 0.02;
