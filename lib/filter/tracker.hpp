@@ -135,7 +135,7 @@ void Tracker<T>::restart(const Measurement& m, const Mat2T<T>& R, ResetCause cau
   t_fix_ = m.t;
   gated_since_ = -1;
   fit_.push(m.t, point_.belief.x);
-  point_.model = fit_.input();
+  fit_.input(point_.model);
   switch (cause) {
     case ResetCause::FirstFix:
       ++stats_.resets_first;
@@ -190,6 +190,16 @@ const TrackPoint<T>& Tracker<T>::step(const Measurement& m) {
       ++stats_.still;
       break;
   }
+  // Fitted from the measurement alone, and kept unless a gate can reject
+  // it, the next input need not wait for the EKF: computed first, its chain
+  // (atan2, sincos) runs beside the EKF's instead of after it. A restart
+  // below resets the fit anyway.
+  const bool fit_first = m.has_position && rs_.settings.fit_source == FitSource::Measurements &&
+                         !(rs_.settings.gate > 0);
+  if (fit_first) {
+    fit_.push(m.t, Vec2T<T>(m.z.cast<T>()));
+    fit_.input(point_.model);
+  }
   propagate(point_.belief, u, T(m.t - t_prev), noise_.Q);
   if (std::isfinite(m.speed)) speed_ = m.speed;
 
@@ -223,9 +233,11 @@ const TrackPoint<T>& Tracker<T>::step(const Measurement& m) {
   point_.status = TrackStatus::Updated;
   ++stats_.updated;
   t_fix_ = m.t;
-  fit_.push(m.t, rs_.settings.fit_source == FitSource::Measurements ? Vec2T<T>(m.z.cast<T>())
-                                                                    : point_.belief.x);
-  point_.model = fit_.input();
+  if (!fit_first) {
+    fit_.push(m.t, rs_.settings.fit_source == FitSource::Measurements ? Vec2T<T>(m.z.cast<T>())
+                                                                      : point_.belief.x);
+    fit_.input(point_.model);
+  }
   return point_;
 }
 
