@@ -14,12 +14,15 @@
 
 #include "core/error.hpp"
 #include "io/atomic_output.hpp"
+#include "number_list.hpp"
 #include "vision/camera.hpp"
 #include "vision/detection.hpp"
 #include "vision/ingest.hpp"
 #include "vision/render.hpp"
 
 namespace {
+
+using tsp::cli::number_list;
 
 constexpr const char* kName = "tsp-ingest";
 
@@ -50,30 +53,6 @@ const char* kDescription =
     "frame's time (position linear, attitude slerp) and must cover the video.\n"
     "\n"
     "Example: tsp-ingest clip4.avi -o out/clip4 --mask 0,0,640,90\n";
-
-// "a,b,c" -> n numbers; ConfigError naming the option otherwise.
-std::vector<double> numbers(const std::string& option, const std::string& text, std::size_t n) {
-  std::vector<double> v;
-  std::stringstream ss(text);
-  for (std::string cell; std::getline(ss, cell, ',');) {
-    std::size_t used = 0;
-    double x = 0;
-    try {
-      x = std::stod(cell, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    while (used < cell.size() && cell[used] == ' ')
-      ++used;
-    if (used == 0 || used != cell.size() || !std::isfinite(x))
-      throw tsp::ConfigError(option + ": '" + cell + "' is not a number");
-    v.push_back(x);
-  }
-  if (v.size() != n)
-    throw tsp::ConfigError(option + ": expected " + std::to_string(n) +
-                           " comma-separated numbers, got '" + text + "'");
-  return v;
-}
 
 // The median of `v` (sorted in place); 0 when empty.
 double median(std::vector<double> v) {
@@ -338,7 +317,7 @@ int main(int argc, char** argv) {
   try {
     using namespace tsp::vision;
     for (const std::string& m : masks) {
-      const std::vector<double> r = numbers("mask", m, 4);
+      const std::vector<double> r = number_list("mask", m, 4);
       ds.masks.emplace_back(int(r[0]), int(r[1]), int(r[2]), int(r[3]));
     }
     blob.polarity = polarity == "dark" ? Polarity::dark : Polarity::bright;
@@ -346,8 +325,8 @@ int main(int argc, char** argv) {
     if (detector_name == "blob") {
       detector = std::make_unique<BlobDetector>(ds, blob);
     } else if (detector_name == "color") {
-      const std::vector<double> a = numbers("hsv-min", hsv_min, 3);
-      const std::vector<double> b = numbers("hsv-max", hsv_max, 3);
+      const std::vector<double> a = number_list("hsv-min", hsv_min, 3);
+      const std::vector<double> b = number_list("hsv-max", hsv_max, 3);
       detector = std::make_unique<ColorDetector>(
           ds, ColorSettings{{a[0], a[1], a[2]}, {b[0], b[1], b[2]}});
     } else {
@@ -377,8 +356,8 @@ int main(int argc, char** argv) {
           "--target-size)");
     if (!(track_tail > 0)) throw tsp::ConfigError("track-tail: must be positive");
     const bool auto_pixel = pixel_sigma == "auto", auto_size = size_sigma == "auto";
-    if (!auto_pixel) noise.pixel = numbers("pixel-sigma", pixel_sigma, 1)[0];
-    if (!auto_size) noise.size = numbers("size-sigma", size_sigma, 1)[0];
+    if (!auto_pixel) noise.pixel = number_list("pixel-sigma", pixel_sigma, 1)[0];
+    if (!auto_size) noise.size = number_list("size-sigma", size_sigma, 1)[0];
     if (!(noise.pixel > 0)) throw tsp::ConfigError("pixel-sigma: must be positive or auto");
     if (!(noise.size > 0)) throw tsp::ConfigError("size-sigma: must be positive or auto");
     for (const auto& [name, sigma] : {std::pair{"attitude-sigma", noise.attitude_deg},
@@ -393,8 +372,8 @@ int main(int argc, char** argv) {
     if (auto* c = app.get_config_ptr(); c && c->count() > 0)
       inputs.emplace_back(c->as<std::string>());
     if (!timestamps.empty()) inputs.emplace_back(timestamps);
-    const std::vector<double> m = numbers("mount", mount, 3);
-    const std::vector<double> mo = numbers("mount-offset", mount_offset, 3);
+    const std::vector<double> m = number_list("mount", mount, 3);
+    const std::vector<double> mo = number_list("mount-offset", mount_offset, 3);
     const bool mounted = m != std::vector<double>(3, 0.0) || mo != std::vector<double>(3, 0.0);
     if (mounted && pose_file.empty())
       throw tsp::ConfigError(
@@ -404,7 +383,7 @@ int main(int argc, char** argv) {
       inputs.emplace_back(calib);
       projection.emplace();
       if (!camera_pose.empty()) {
-        const std::vector<double> p = numbers("camera-pose", camera_pose, 6);
+        const std::vector<double> p = number_list("camera-pose", camera_pose, 6);
         projection->pose.position = {p[0], p[1], p[2]};
         projection->pose.yaw_deg = p[3];
         projection->pose.pitch_deg = p[4];

@@ -13,12 +13,15 @@
 
 #include "core/error.hpp"
 #include "io/atomic_output.hpp"
+#include "number_list.hpp"
 #include "simulate/scenario.hpp"
 #include "vision/camera.hpp"
 #include "vision/pose_log.hpp"
 #include "vision/render.hpp"
 
 namespace {
+
+using tsp::cli::number_list;
 
 constexpr const char* kName = "tsp-simulate";
 
@@ -54,31 +57,6 @@ std::string one_line(std::string text) {
 int fail(const std::string& message, int code) {
   std::cerr << kName << ": error: " << one_line(message) << '\n';
   return code;
-}
-
-// "a,b,c" -> exactly n numbers, or a ConfigError naming the option.
-std::vector<double> numbers(const std::string& option, const std::string& text, std::size_t n) {
-  std::vector<double> v;
-  std::size_t pos = 0;
-  while (pos <= text.size()) {
-    const std::size_t end = std::min(text.find(',', pos), text.size());
-    const std::string cell = text.substr(pos, end - pos);
-    std::size_t used = 0;
-    double x = 0;
-    try {
-      x = std::stod(cell, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used == 0 || used != cell.size() || !std::isfinite(x))
-      throw tsp::ConfigError(option + ": '" + cell + "' is not a number");
-    v.push_back(x);
-    pos = end + 1;
-  }
-  if (v.size() != n)
-    throw tsp::ConfigError(option + ": expected " + std::to_string(n) +
-                           " comma-separated numbers, got '" + text + "'");
-  return v;
 }
 
 // --codec: the names, as --help lists them.
@@ -128,7 +106,7 @@ void write_video(const tsp::sim::Scenario& s, const VideoOptions& o, tsp::Output
   namespace fs = std::filesystem;
   tsp::vision::SphereScene scene;
   const std::size_t x = o.size.find('x');
-  const std::vector<double> wh = numbers(
+  const std::vector<double> wh = number_list(
       "video-size",
       x == std::string::npos ? o.size : o.size.substr(0, x) + "," + o.size.substr(x + 1), 2);
   if (wh[0] < 16 || wh[1] < 16 || wh[0] > 8192 || wh[1] > 8192 || wh[0] != std::floor(wh[0]) ||
@@ -138,8 +116,8 @@ void write_video(const tsp::sim::Scenario& s, const VideoOptions& o, tsp::Output
   if (!(o.radius > 0)) throw tsp::ConfigError("target-radius: must be positive");
   scene.camera.size = {int(wh[0]), int(wh[1])};
   scene.camera.K = cv::Matx33d(o.focal, 0, (wh[0] - 1) / 2, 0, o.focal, (wh[1] - 1) / 2, 0, 0, 1);
-  scene.camera.distortion = numbers("distortion", o.distortion, 5);
-  const std::vector<double> p = numbers("camera-pose", o.pose, 6);
+  scene.camera.distortion = number_list("distortion", o.distortion, 5);
+  const std::vector<double> p = number_list("camera-pose", o.pose, 6);
   scene.pose.position = {p[0], p[1], p[2]};
   scene.pose.yaw_deg = p[3];
   scene.pose.pitch_deg = p[4];

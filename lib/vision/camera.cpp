@@ -212,6 +212,15 @@ Offsets sigmas(const PlacementNoise& noise, bool by_size) {
 // either); a thousandth of the size, where the range goes as 1 / size and a
 // wider step would overstate the slope by (step / size)^2; the pose and
 // the plane in small turns and shifts, where the chain is nearly linear.
+// The placement with its covariance, kept exactly symmetric.
+Fix fix(const Eigen::Vector3d& p, const Eigen::Matrix3d& P, const CameraPose& pose) {
+  Fix f;
+  f.p = p;
+  f.P = 0.5 * (P + P.transpose());
+  f.range = (p - pose.position).norm();
+  return f;
+}
+
 Offsets steps(double size_px) {
   Offsets h;
   h << 0.5, 0.5, 1e-3 * size_px, 1e-5, 1e-5, 1e-5, 1e-3, 1e-3, 1e-3, 1e-3;
@@ -220,9 +229,8 @@ Offsets steps(double size_px) {
 
 }  // namespace
 
-std::optional<PlaneFix> place_on_plane(const CameraModel& cam, const CameraPose& pose,
-                                       double height, const Eigen::Vector2d& uv,
-                                       const PlacementNoise& noise) {
+std::optional<Fix> place_on_plane(const CameraModel& cam, const CameraPose& pose, double height,
+                                  const Eigen::Vector2d& uv, const PlacementNoise& noise) {
   const std::optional<Eigen::Vector3d> p = hit(cam, pose, height, uv);
   if (!p) return std::nullopt;
   const auto place = [&](const Offsets& x) {
@@ -230,17 +238,12 @@ std::optional<PlaneFix> place_on_plane(const CameraModel& cam, const CameraPose&
   };
   const std::optional<Eigen::Matrix3d> P = propagate(place, sigmas(noise, false), steps(0));
   if (!P) return std::nullopt;  // at the horizon: no useful covariance
-  PlaneFix fix;
-  fix.p = p->head<2>();
-  fix.R = P->topLeftCorner<2, 2>();
-  fix.R(0, 1) = fix.R(1, 0) = 0.5 * (fix.R(0, 1) + fix.R(1, 0));
-  fix.range = (*p - pose.position).norm();
-  return fix;
+  return fix(*p, *P, pose);
 }
 
-std::optional<SizeFix> place_by_size(const CameraModel& cam, const CameraPose& pose,
-                                     double target_size, const Eigen::Vector2d& uv, double size_px,
-                                     const PlacementNoise& noise) {
+std::optional<Fix> place_by_size(const CameraModel& cam, const CameraPose& pose, double target_size,
+                                 const Eigen::Vector2d& uv, double size_px,
+                                 const PlacementNoise& noise) {
   const std::optional<Eigen::Vector3d> p = sized(cam, pose, target_size, uv, size_px);
   if (!p) return std::nullopt;
   const auto place = [&](const Offsets& x) {
@@ -249,11 +252,7 @@ std::optional<SizeFix> place_by_size(const CameraModel& cam, const CameraPose& p
   };
   const std::optional<Eigen::Matrix3d> P = propagate(place, sigmas(noise, true), steps(size_px));
   if (!P) return std::nullopt;
-  SizeFix fix;
-  fix.p = *p;
-  fix.P = 0.5 * (*P + P->transpose());
-  fix.range = (*p - pose.position).norm();
-  return fix;
+  return fix(*p, *P, pose);
 }
 
 }  // namespace tsp::vision

@@ -7,7 +7,7 @@
 //   const CameraModel cam = read_calibration("calib.yaml");   // K, distortion, size
 //   CameraPose pose{{0, 0, 1.5}, 90, 10, 0};                  // ENU m; yaw, pitch, roll deg
 //   if (auto fix = place_on_plane(cam, pose, 30.0, {u, v}, {.pixel = 0.5}))
-//     log(fix->p, fix->R);                                     // pe,pn and their covariance
+//     log(fix->p, fix->R());                                   // pe,pn,pu; r_ee,r_en,r_nn
 //
 // World: east-north-up metres. Camera body: forward, left, up; yaw turns
 // the optical axis counter-clockwise from east, pitch raises it, roll turns
@@ -79,28 +79,20 @@ struct PlacementNoise {
   double height = 0.0;        ///< the plane's height (placing on a plane) [m]
 };
 
-/// A position on the plane and its covariance.
-struct PlaneFix {
-  Vec2 p = Vec2::Zero();  ///< [pe, pn] [m]
-  Mat2 R = Mat2::Zero();  ///< covariance [m^2]
-  double range = 0.0;     ///< camera to the point [m]
-};
-
-/// Where the ray through `uv` meets the plane up = `height`, with the
-/// covariance from `noise`. Nothing when the ray does not reach the plane
-/// (parallel, or the plane behind the camera).
-std::optional<PlaneFix> place_on_plane(const CameraModel& cam, const CameraPose& pose,
-                                       double height, const Eigen::Vector2d& uv,
-                                       const PlacementNoise& noise);
-
-/// A position from the target's known size, with its covariance.
-struct SizeFix {
+/// Where the target is placed, with its covariance.
+struct Fix {
   Eigen::Vector3d p = Eigen::Vector3d::Zero();  ///< the target's centre [pe, pn, pu] [m]
   Eigen::Matrix3d P = Eigen::Matrix3d::Zero();  ///< its covariance [m^2]
   double range = 0.0;                           ///< camera to the centre [m]
   /// The horizontal block, what the measurement log carries as r_ee,r_en,r_nn.
   Mat2 R() const { return P.topLeftCorner<2, 2>(); }
 };
+
+/// Where the ray through `uv` meets the plane up = `height`, with the
+/// covariance from `noise`. Nothing when the ray does not reach the plane
+/// (parallel, or the plane behind the camera).
+std::optional<Fix> place_on_plane(const CameraModel& cam, const CameraPose& pose, double height,
+                                  const Eigen::Vector2d& uv, const PlacementNoise& noise);
 
 /// Where a target of diameter `target_size` [m] is when it is seen centred
 /// at `uv` and `size_px` across: on the ray through `uv`, at the range where
@@ -109,8 +101,8 @@ struct SizeFix {
 /// there), is asin(target_size / 2 / range). Exact on the optical axis of a
 /// pinhole camera, first order in a elsewhere. The covariance comes from
 /// `noise`. Nothing for a size that is not positive.
-std::optional<SizeFix> place_by_size(const CameraModel& cam, const CameraPose& pose,
-                                     double target_size, const Eigen::Vector2d& uv, double size_px,
-                                     const PlacementNoise& noise);
+std::optional<Fix> place_by_size(const CameraModel& cam, const CameraPose& pose, double target_size,
+                                 const Eigen::Vector2d& uv, double size_px,
+                                 const PlacementNoise& noise);
 
 }  // namespace tsp::vision

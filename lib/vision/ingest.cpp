@@ -80,9 +80,9 @@ IngestSummary ingest(const std::filesystem::path& video, Detector& detector,
   std::optional<double> target_up;
   if (projection && !by_size) target_up = projection->plane_height;
 
-  std::vector<double> us, vs, sizes;  // per frame, NaN in a gap: for the noise estimates
-  // With a projection, each frame's detection and camera, placed once the
-  // detection noise is known (it may be estimated from the whole video).
+  // Each frame's detection (for the noise estimates) and, with a
+  // projection, its camera: the target is placed once the detection noise
+  // is known, which may be estimated from the whole video.
   struct Sighting {
     double t;
     std::optional<Detection> d;
@@ -130,9 +130,6 @@ IngestSummary ingest(const std::filesystem::path& video, Detector& detector,
     sum.t_last = t;
 
     const std::optional<Detection> d = detector.detect(frame);
-    us.push_back(d ? d->u : kNaN);
-    vs.push_back(d ? d->v : kNaN);
-    sizes.push_back(d ? d->size : kNaN);
     det.integer(std::int64_t(k));
     det.fixed(t, 6);
     det.fixed(d ? d->u : kNaN, 3);
@@ -150,8 +147,8 @@ IngestSummary ingest(const std::filesystem::path& video, Detector& detector,
         uncovered = uncovered || !body;
       }
     }
+    sightings.push_back({t, d, pose});
     if (projection) {
-      sightings.push_back({t, d, pose});
       // The overlay draws the track at the target's last measured height:
       // its place alone, without a covariance (no sigma, no Jacobian).
       if (by_size && sinks.frame && d && pose && !d->clipped)
@@ -190,9 +187,17 @@ IngestSummary ingest(const std::filesystem::path& video, Detector& detector,
   if (det.size()) sinks.detections(det.str());
   if (sinks.progress) sinks.progress(sum.frames, sum.frames);
   sum.full_searches = detector.full_searches();
-  sum.noise_u = difference_noise(us);
-  sum.noise_v = difference_noise(vs);
-  sum.noise_size = difference_noise(sizes);
+  // A series per frame, NaN in a gap.
+  const auto series = [&](double Detection::*of) {
+    std::vector<double> x;
+    x.reserve(sightings.size());
+    for (const Sighting& s : sightings)
+      x.push_back(s.d ? (*s.d).*of : kNaN);
+    return x;
+  };
+  sum.noise_u = difference_noise(series(&Detection::u));
+  sum.noise_v = difference_noise(series(&Detection::v));
+  sum.noise_size = difference_noise(series(&Detection::size));
   if (!projection) return sum;
 
   // The covariance's detection noise: as given, or estimated from the data.
@@ -214,35 +219,25 @@ IngestSummary ingest(const std::filesystem::path& video, Detector& detector,
     // Where the target is, with its covariance: nothing (a gap row, empty
     // pe,pn and R) without a detection, a pose or a place on the ray.
     const std::optional<Detection>& d = s.d;
-    std::optional<Eigen::Vector3d> p;
-    Mat2 R = Mat2::Zero();
-    double range = 0.0;
-    if (d && s.pose && by_size && d->clipped) {
+    std::optional<Fix> fix;
+    if (d && s.pose && by_size && d->clipped)
       ++sum.clipped;  // a size cut short would place it too far: not placed
-    } else if (d && s.pose && by_size) {
-      if (const auto fix = place_by_size(projection->camera, *s.pose, *projection->target_size,
-                                         {d->u, d->v}, d->size, noise)) {
-        p = fix->p;
-        R = fix->R();
-        range = fix->range;
-      }
-    } else if (d && s.pose) {
-      if (const auto fix = place_on_plane(projection->camera, *s.pose, projection->plane_height,
-                                          {d->u, d->v}, noise)) {
-        p = Eigen::Vector3d(fix->p.x(), fix->p.y(), projection->plane_height);
-        R = fix->R;
-        range = fix->range;
-      }
-    }
-    if (d && s.pose) p ? ++sum.placed : ++sum.not_placed;
-    if (p) sum.ranges.push_back(range);
+    else if (d && s.pose && by_size)
+      fix = place_by_size(projection->camera, *s.pose, *projection->target_size, {d->u, d->v},
+                          d->size, noise);
+    else if (d && s.pose)
+      fix = place_on_plane(projection->camera, *s.pose, projection->plane_height, {d->u, d->v},
+                           noise);
+    if (d && s.pose) fix ? ++sum.placed : ++sum.not_placed;
+    if (fix) sum.ranges.push_back(fix->range);
+    const Mat2 R = fix ? fix->R() : Mat2::Zero();
     meas.fixed(s.t, 6);
-    meas.fixed(p ? p->x() : kNaN, 4);
-    meas.fixed(p ? p->y() : kNaN, 4);
-    if (by_size) meas.fixed(p ? p->z() : kNaN, 4);
-    meas.exact(p ? R(0, 0) : kNaN);
-    meas.exact(p ? R(0, 1) : kNaN);
-    meas.exact(p ? R(1, 1) : kNaN);
+    meas.fixed(fix ? fix->p.x() : kNaN, 4);
+    meas.fixed(fix ? fix->p.y() : kNaN, 4);
+    if (by_size) meas.fixed(fix ? fix->p.z() : kNaN, 4);
+    meas.exact(fix ? R(0, 0) : kNaN);
+    meas.exact(fix ? R(0, 1) : kNaN);
+    meas.exact(fix ? R(1, 1) : kNaN);
     meas.end_row();
     if (meas.size() > kChunk) {
       sinks.measurements(meas.str());

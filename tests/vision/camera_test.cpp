@@ -79,12 +79,12 @@ TEST(CameraModel, CovarianceIsTheJacobianSandwich) {
     d[k] = 1e-3;
     const auto a = tsp::vision::place_on_plane(cam, pose, 10.0, uv + d, {0.5});
     const auto b = tsp::vision::place_on_plane(cam, pose, 10.0, uv - d, {0.5});
-    J.col(k) = (a->p - b->p) / 2e-3;
+    J.col(k) = (a->p - b->p).head<2>() / 2e-3;
   }
   const Eigen::Matrix2d R = 0.25 * J * J.transpose();
-  EXPECT_TRUE(fix->R.isApprox(R, 1e-4)) << fix->R << "\n" << R;
-  EXPECT_EQ(fix->R(0, 1), fix->R(1, 0));
-  EXPECT_GT(fix->R.determinant(), 0);
+  EXPECT_TRUE(fix->R().isApprox(R, 1e-4)) << fix->R() << "\n" << R;
+  EXPECT_EQ(fix->P(0, 1), fix->P(1, 0));
+  EXPECT_GT(fix->R().determinant(), 0);
 }
 
 TEST(CameraModel, NoFixWhenTheRayMissesThePlane) {
@@ -173,19 +173,19 @@ TEST(CameraModel, CovarianceCarriesTheCameraPoseAndPlaneHeightUncertainty) {
       .pixel = 0.5, .attitude_deg = 0.2, .position = 0.3, .height = 2.0};
   const auto centre = tsp::vision::place_on_plane(cam, up, H, {319.5, 239.5}, noise);
   ASSERT_TRUE(centre);
-  EXPECT_NEAR(centre->p.norm(), 0.0, 1e-9);
+  EXPECT_NEAR(centre->p.head<2>().norm(), 0.0, 1e-9);
   const double across = std::pow(H * 0.5 / f, 2) + std::pow(H * 0.2 * deg, 2) + 0.3 * 0.3;
-  EXPECT_NEAR(centre->R(0, 0), across, 1e-6 * across);
-  EXPECT_NEAR(centre->R(1, 1), across, 1e-6 * across);
-  EXPECT_NEAR(centre->R(0, 1), 0.0, 1e-9);
+  EXPECT_NEAR(centre->P(0, 0), across, 1e-6 * across);
+  EXPECT_NEAR(centre->P(1, 1), across, 1e-6 * across);
+  EXPECT_NEAR(centre->P(0, 1), 0.0, 1e-9);
 
   const auto off =
       tsp::vision::place_on_plane(cam, up, H, {319.5 + 120, 239.5}, {.pixel = 0.5, .height = 2.0});
   ASSERT_TRUE(off);
   EXPECT_NEAR(off->p.y(), -0.2 * H, 1e-9);  // 120 px right of the centre: south
   const double pixel = std::pow(H * 0.5 / f, 2);
-  EXPECT_NEAR(off->R(0, 0), pixel, 1e-6 * pixel);
-  EXPECT_NEAR(off->R(1, 1), pixel + std::pow(0.2 * 2.0, 2), 1e-6);
+  EXPECT_NEAR(off->P(0, 0), pixel, 1e-6 * pixel);
+  EXPECT_NEAR(off->P(1, 1), pixel + std::pow(0.2 * 2.0, 2), 1e-6);
 
   // By size, looking east at a 1 m target 60 m ahead: a turn about up moves
   // it 60 d north; a shift moves it with the camera; the range stays.

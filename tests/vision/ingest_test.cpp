@@ -448,9 +448,9 @@ TEST(TrackOverlay, DrawsTheTrackAndPredictedPathWhereTheCameraSeesThem) {
   // Made at 1.0 (the last row before 1.2) and at 1.5 (after it: not drawn).
   // The first lands near the image's corner, where k2 and p1 move it by
   // pixels (checked below), so a projection that drops either is caught.
-  const std::optional<PlaneFix> seen = place_on_plane(cam, pose, 10, {610, 25}, {});
+  const std::optional<Fix> seen = place_on_plane(cam, pose, 10, {610, 25}, {});
   ASSERT_TRUE(seen);  // the top right: the plane is above the camera
-  const Eigen::Vector2d corner = seen->p;
+  const Eigen::Vector2d corner = seen->p.head<2>();
   run.predictions = {{1.0, 1.0, corner}, {1.5, 1.0, {-20, 8}}};
   const auto own = [](const Eigen::Vector2d& p, double k2 = 0.05, double p1 = 0.005) {
     return own_pixel({0, -60, 0}, 90, 9.5, {p.x(), p.y(), 10}, 500, 320, 240, -0.25, k2, p1,

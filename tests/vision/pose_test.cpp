@@ -218,7 +218,7 @@ TEST(PoseLog, MovingCameraRecoversTheTargetAndBothAttitudeFormsAgree) {
     for (std::size_t i = 0; i < targets.size(); ++i) {
       const Eigen::Vector2d uv = pixel(cam, R_w_b * R_b_c, c_w, targets[i]);
       ASSERT_TRUE(uv.x() > 0 && uv.x() < 640 && uv.y() > 0 && uv.y() < 480) << uv.transpose();
-      std::vector<tsp::vision::PlaneFix> fixes;
+      std::vector<tsp::vision::Fix> fixes;
       for (const PoseLog* log : {&euler, &quat}) {
         const auto body = tsp::vision::interpolate(*log, t);
         ASSERT_TRUE(body);
@@ -230,13 +230,13 @@ TEST(PoseLog, MovingCameraRecoversTheTargetAndBothAttitudeFormsAgree) {
         EXPECT_NEAR(fix->range, (targets[i] - c_w).norm(), 1e-6);
         fixes.push_back(*fix);
       }
-      EXPECT_TRUE(fixes[0].p.isApprox(fixes[1].p, 1e-12));
-      EXPECT_TRUE(fixes[0].R.isApprox(fixes[1].R, 1e-6));
+      EXPECT_TRUE(fixes[0].p.head<2>().isApprox(fixes[1].p.head<2>(), 1e-12));
+      EXPECT_TRUE(fixes[0].R().isApprox(fixes[1].R(), 1e-6));
       // The camera closes on the first target: the same pixel noise covers
       // less ground.
       if (i == 0) {
-        EXPECT_LT(fixes[0].R.trace(), last_trace) << "t " << t;
-        last_trace = fixes[0].R.trace();
+        EXPECT_LT(fixes[0].R().trace(), last_trace) << "t " << t;
+        last_trace = fixes[0].R().trace();
       }
     }
   }
