@@ -4,13 +4,12 @@
 #include <array>
 #include <charconv>
 #include <cmath>
-#include <cstdlib>
 #include <limits>
 #include <string>
-#include <system_error>
 
 #include "core/error.hpp"
 #include "io/atomic_output.hpp"
+#include "io/csv_reader.hpp"
 
 namespace tsp {
 
@@ -74,37 +73,6 @@ bool iequals(std::string_view a, std::string_view b) {
   return true;
 }
 
-// Blank lines and '#' comments (optionally indented) carry no data.
-bool is_skippable(std::string_view line) {
-  std::size_t i = 0;
-  while (i < line.size() && is_blank(line[i]))
-    ++i;
-  return i == line.size() || line[i] == '#';
-}
-
-// Walks the text line by line without copying; strips the '\r' of "\r\n".
-class Lines {
- public:
-  explicit Lines(std::string_view text) : text_(text) {}
-  bool next(std::string_view& line) {
-    if (pos_ >= text_.size()) return false;
-    std::size_t end = text_.find('\n', pos_);
-    if (end == std::string_view::npos) end = text_.size();
-    line = text_.substr(pos_, end - pos_);
-    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
-    pos_ = end + 1;
-    ++number_;
-    return true;
-  }
-  std::size_t number() const { return number_; }
-  std::string_view rest() const { return pos_ < text_.size() ? text_.substr(pos_) : ""; }
-
- private:
-  std::string_view text_;
-  std::size_t pos_ = 0;
-  std::size_t number_ = 0;
-};
-
 // Messages are built by appending pieces: cheaper than operator+ chains, and
 // GCC 12 warns falsely (-Wrestrict, PR105329) on `"literal" + std::string`.
 void append(std::string& s, std::string_view piece) {
@@ -149,7 +117,7 @@ struct Header {
 class Parser {
  public:
   Parser(std::string_view text, const std::string& name, const ColumnMap& map)
-      : text_(text), name_(name), map_(map) {}
+      : csv_(text, name), name_(name), map_(map) {}
 
   PositionLog parse();
 
@@ -184,28 +152,23 @@ class Parser {
   }
 
   int role_of(std::string_view col_name, std::size_t col);
-  void read_header(std::string_view line);
+  void read_header();
   void check_header_complete(std::string_view line);
 
   // Row cells, trimmed, per field (empty when absent or blank).
   using Cells = std::array<std::string_view, kNumFields>;
-  void split_row(std::string_view line, Cells& cells) const;
+  void split_row(Cells& cells) const;
   double number(const Cells& cells, Field f) const {
-    // Hot path: one from_chars and a finiteness check; the rest is for errors.
-    std::string_view s = cells[f];
-    const char* b = s.data();
-    const char* e = b + s.size();
-    // from_chars does not take a leading '+'; users do write it.
-    if (e - b > 1 && *b == '+' && b[1] != '+' && b[1] != '-') ++b;
+    // Hot path: the one number grammar; the rest is for errors.
     double v = 0.0;
-    auto [p, ec] = std::from_chars(b, e, v);
-    if (ec == std::errc() && p == e && std::isfinite(v)) return v;
-    return number_slow(s, f, b, ec == std::errc::result_out_of_range && p == e);
+    const NumberParse r = parse_number(cells[f], v);
+    if (r == NumberParse::Ok) return v;
+    number_error(cells[f], f, r);
   }
-  double number_slow(std::string_view s, Field f, const char* b, bool out_of_range) const;
+  [[noreturn]] void number_error(std::string_view s, Field f, NumberParse r) const;
 
   [[noreturn]] void fail(std::size_t col, const std::string& message) const {
-    throw InputError(name_, line_no_, col, message);
+    csv_.fail(col, message);
   }
   std::string column_label(Field f) const {
     std::string s = quoted(header_.as_written[f]);
@@ -213,11 +176,10 @@ class Parser {
     return s;
   }
 
-  std::string_view text_;
+  CsvReader csv_;
   const std::string& name_;
   const ColumnMap& map_;
   Header header_;
-  std::size_t line_no_ = 0;
 };
 
 int Parser::role_of(std::string_view col_name, std::size_t col) {
@@ -255,13 +217,10 @@ int Parser::role_of(std::string_view col_name, std::size_t col) {
                 "--ignore-column"));
 }
 
-void Parser::read_header(std::string_view line) {
-  std::size_t start = 0;
-  for (std::size_t col = 1;; ++col) {
-    std::size_t end = line.find(',', start);
-    const bool last = end == std::string_view::npos;
-    if (last) end = line.size();
-    const std::string_view col_name = trim(line.substr(start, end - start));
+void Parser::read_header() {
+  const std::vector<std::string_view> names = csv_.read_header("a header row with t,pe,pn");
+  for (std::size_t col = 1; col <= names.size(); ++col) {
+    const std::string_view col_name = names[col - 1];
     const int f = role_of(col_name, col);
     header_.role.push_back(f);
     if (f != kSkip) {
@@ -272,10 +231,8 @@ void Parser::read_header(std::string_view line) {
       header_.col[f] = col;
       header_.as_written[f] = col_name;
     }
-    if (last) break;
-    start = end + 1;
   }
-  check_header_complete(line);
+  check_header_complete(csv_.line_text());
 }
 
 void Parser::check_header_complete(std::string_view line) {
@@ -310,69 +267,33 @@ void Parser::check_header_complete(std::string_view line) {
   }
 }
 
-void Parser::split_row(std::string_view line, Cells& cells) const {
+void Parser::split_row(Cells& cells) const {
   const std::size_t expected = header_.role.size();
-  std::size_t start = 0;
-  std::size_t count = 0;
-  const char* data = line.data();
-  const std::size_t size = line.size();
-  while (true) {
-    std::size_t end = start;
-    while (end < size && data[end] != ',')
-      ++end;
-    if (count < expected) {
-      const int f = header_.role[count];
-      if (f != kSkip) cells[f] = trim(line.substr(start, end - start));
-    }
-    ++count;
-    if (end == size) break;
-    start = end + 1;
-  }
-  if (count != expected)
-    throw InputError(name_, line_no_, 0, cat("expected ", expected, " fields, found ", count));
+  if (csv_.size() != expected)
+    fail(0, cat("expected ", expected, " fields, found ", csv_.size()));
+  for (std::size_t c = 0; c < expected; ++c)
+    if (const int f = header_.role[c]; f != kSkip) cells[f] = csv_.cell(c);
 }
 
-double Parser::number_slow(std::string_view s, Field f, const char* b, bool out_of_range) const {
+void Parser::number_error(std::string_view s, Field f, NumberParse r) const {
   const std::size_t col = header_.col[f];
-  if (out_of_range) {
-    // from_chars flags both overflow and underflow; strtod tells them apart.
-    const std::string copy(b, s.data() + s.size());
-    const double v = std::strtod(copy.c_str(), nullptr);
-    if (std::isfinite(v)) return v;
-  } else {
-    double v = 0.0;
-    auto [p, ec] = std::from_chars(b, s.data() + s.size(), v);
-    if (ec != std::errc() || p != s.data() + s.size())
-      fail(col, cat("malformed number ", quoted(s), " in column ", column_label(f),
-                    "; expected a decimal number"));
-  }
+  if (r == NumberParse::Malformed)
+    fail(col, cat("malformed number ", quoted(s), " in column ", column_label(f),
+                  "; expected a decimal number"));
   fail(col, cat(quoted(s), " in column ", column_label(f),
                 " is not a finite number; expected a decimal number"));
 }
 
 PositionLog Parser::parse() {
-  if (text_.starts_with("\xEF\xBB\xBF")) text_.remove_prefix(3);
-  Lines lines(text_);
-  std::string_view line;
-  bool have_header = false;
-  while (lines.next(line)) {
-    if (is_skippable(line)) continue;
-    have_header = true;
-    break;
-  }
-  if (!have_header) throw InputError(name_, 0, 0, "empty file; expected a header row with t,pe,pn");
-  line_no_ = lines.number();
-  const std::size_t header_line = line_no_;
-  read_header(line);
+  read_header();
+  const std::size_t header_line = csv_.line();
 
   PositionLog log;
   log.path = name_;
   log.has_speed = header_.has(kSpeed);
   log.has_noise = header_.has(kSigma) || header_.has(kRee);
   // One row per remaining line at most: reserve once, no growth copies.
-  const std::string_view rest = lines.rest();
-  const std::size_t max_rows =
-      static_cast<std::size_t>(std::count(rest.begin(), rest.end(), '\n')) + 1;
+  const std::size_t max_rows = csv_.lines_left();
   log.rows.reserve(max_rows);
   log.line.reserve(max_rows);
   if (header_.has(kTruthPe)) log.truth.reserve(max_rows);
@@ -382,11 +303,9 @@ PositionLog Parser::parse() {
   std::size_t prev_line = 0;
   double prev_t = 0.0;
 
-  while (lines.next(line)) {
-    if (is_skippable(line)) continue;
-    line_no_ = lines.number();
+  while (csv_.next()) {
     Cells cells{};
-    split_row(line, cells);
+    split_row(cells);
 
     Measurement m;
     if (cells[kT].empty())
@@ -401,7 +320,7 @@ PositionLog Parser::parse() {
     }
     prev_t = m.t;
     prev_t_text = cells[kT];
-    prev_line = line_no_;
+    prev_line = csv_.line();
 
     const bool pe_empty = cells[kPe].empty();
     const bool pn_empty = cells[kPn].empty();
@@ -448,7 +367,7 @@ PositionLog Parser::parse() {
                              cells[kTruthPn].empty() ? kNaN : number(cells, kTruthPn));
 
     log.rows.push_back(m);
-    log.line.push_back(line_no_);
+    log.line.push_back(csv_.line());
   }
   if (log.rows.empty())
     throw InputError(name_, 0, 0, cat("no data rows after the header (line ", header_line, ")"));
