@@ -7,38 +7,6 @@
 
 namespace tsp {
 
-const char* to_string(TrackStatus s) {
-  switch (s) {
-    case TrackStatus::Updated:
-      return "updated";
-    case TrackStatus::Predicted:
-      return "predicted";
-    case TrackStatus::Gated:
-      return "gated";
-    case TrackStatus::Reset:
-      return "reset";
-    case TrackStatus::Lost:
-      return "lost";
-  }
-  return "?";
-}
-
-const char* to_string(ResetCause c) {
-  switch (c) {
-    case ResetCause::None:
-      return "";
-    case ResetCause::FirstFix:
-      return "first-fix";
-    case ResetCause::Gap:
-      return "gap";
-    case ResetCause::Gated:
-      return "gated";
-    case ResetCause::Numerical:
-      return "numerical";
-  }
-  return "?";
-}
-
 namespace {
 
 double median_interval(const PositionLog& log) {

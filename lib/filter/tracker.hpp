@@ -14,24 +14,10 @@
 #include "core/measurement.hpp"
 #include "filter/ekf.hpp"
 #include "filter/settings.hpp"
+#include "filter/track_status.hpp"
 #include "models/circle_fit.hpp"
 
 namespace tsp {
-
-/// What happened at one log row.
-enum class TrackStatus : unsigned char {
-  Updated,    ///< propagated and corrected by the measurement
-  Predicted,  ///< no measurement at this row: propagated only
-  Gated,      ///< the measurement failed the NIS gate: propagated only
-  Reset,      ///< (re)started from this measurement: first fix, after a gap,
-              ///< after too long gated, or after numerical trouble
-  Lost,       ///< no fix for longer than max_gap: no estimate
-};
-
-enum class ResetCause : unsigned char { None, FirstFix, Gap, Gated, Numerical };
-
-const char* to_string(TrackStatus s);
-const char* to_string(ResetCause c);
 
 /// The noise the filter assumes; a separate type so tuning can make it Jets.
 template <typename T>

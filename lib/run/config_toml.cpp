@@ -1,0 +1,342 @@
+#include "run/config_toml.hpp"
+
+#include <charconv>
+#include <cmath>
+#include <limits>
+
+#include "core/error.hpp"
+#include "io/config_reader.hpp"
+#include "io/csv_reader.hpp"
+
+namespace tsp {
+
+namespace {
+
+using Kind = SettingKey::Kind;
+using Values = std::vector<std::string>;
+
+const char* kNoise = "Noise (what tsp-tune estimates)";
+const char* kFit = "Motion fit (eq. 4-8)";
+const char* kPredict = "Prediction (eq. 19-21)";
+const char* kRobust = "Gaps, gating and restarts";
+const char* kColumns = "Log columns";
+
+// Shortest text that reads back to the same double: config.toml must
+// repeat a run exactly.
+std::string exact(double v) {
+  char buf[32];
+  return std::string(buf, std::to_chars(buf, buf + sizeof buf, v).ptr);
+}
+
+const std::string& one(const Values& v, const char* key) {
+  if (v.size() != 1)
+    throw ConfigError(std::string(key) + ": expected one value, got " + std::to_string(v.size()));
+  return v.front();
+}
+
+double real(const Values& v, const char* key) {
+  const std::string& s = one(v, key);
+  double x = 0;
+  if (parse_number(s, x) != NumberParse::Ok)
+    throw ConfigError(std::string(key) + ": expected a number, got '" + s + "'");
+  return x;
+}
+
+int integer(const Values& v, const char* key) {
+  const std::string& s = one(v, key);
+  int n = 0;
+  const auto [p, ec] = std::from_chars(s.data(), s.data() + s.size(), n);
+  if (ec != std::errc() || p != s.data() + s.size())
+    throw ConfigError(std::string(key) + ": expected a whole number, got '" + s + "'");
+  return n;
+}
+
+bool flag(const Values& v, const char* key) {
+  const std::string& s = one(v, key);
+  if (s == "true" || s == "1") return true;
+  if (s == "false" || s == "0") return false;
+  throw ConfigError(std::string(key) + ": expected true or false, got '" + s + "'");
+}
+
+const std::string& choice(const Values& v, const char* key,
+                          std::initializer_list<const char*> allowed) {
+  const std::string& s = one(v, key);
+  std::string names;
+  for (const char* a : allowed) {
+    if (s == a) return s;
+    names += (names.empty() ? "" : ", ") + std::string(a);
+  }
+  throw ConfigError(std::string(key) + ": expected one of " + names + ", got '" + s + "'");
+}
+
+std::string fit_source_name(FitSource f) {
+  return f == FitSource::Measurements ? "measurements" : "filtered";
+}
+std::string speed_source_name(SpeedSource s) {
+  return s == SpeedSource::Auto ? "auto" : s == SpeedSource::Fit ? "fit" : "column";
+}
+std::string heading_name(HeadingFrom h) {
+  return h == HeadingFrom::Window ? "window" : "last-difference";
+}
+
+// A symmetric matrix entry: `en` sets both off-diagonal elements.
+template <Mat2 FilterSettings::*M, int I, int J>
+SettingKey matrix_entry(const char* key, const char* help) {
+  return {key,
+          kNoise,
+          help,
+          Kind::Real,
+          {},
+          [](const FilterConfig& c) -> Values { return {exact((c.settings.*M)(I, J))}; },
+          [](FilterConfig& c, const Values& v) {
+            // The key is not at hand in a captureless lambda; its value is.
+            double x = 0;
+            if (v.size() != 1 || parse_number(v.front(), x) != NumberParse::Ok)
+              throw ConfigError("expected a number, got '" + (v.empty() ? "" : v.front()) + "'");
+            (c.settings.*M)(I, J) = (c.settings.*M)(J, I) = x;
+          }};
+}
+
+template <SampleSpan FilterSettings::*S>
+SettingKey span_entry(const char* key, const char* group, const char* help) {
+  return {key,
+          group,
+          help,
+          Kind::Span,
+          {},
+          [](const FilterConfig& c) -> Values { return {(c.settings.*S).str()}; },
+          nullptr};
+}
+
+template <std::string ColumnMap::*F>
+SettingKey column_entry(const char* key, const char* help) {
+  return {key,
+          kColumns,
+          help,
+          Kind::Text,
+          {},
+          [](const FilterConfig& c) -> Values {
+            const std::string& s = c.columns.*F;
+            return s.empty() ? Values{} : Values{s};
+          },
+          [](FilterConfig& c, const Values& v) { c.columns.*F = v.empty() ? "" : v.back(); }};
+}
+
+std::vector<SettingKey> make_keys() {
+  std::vector<SettingKey> k;
+  k.push_back(matrix_entry<&FilterSettings::Q, 0, 0>("q-ee", "process noise PSD, east [m^2/s]"));
+  k.push_back(
+      matrix_entry<&FilterSettings::Q, 0, 1>("q-en", "process noise PSD, east-north [m^2/s]"));
+  k.push_back(matrix_entry<&FilterSettings::Q, 1, 1>("q-nn", "process noise PSD, north [m^2/s]"));
+  k.push_back(matrix_entry<&FilterSettings::R, 0, 0>(
+      "r-ee", "measurement variance, east [m^2], for rows without sigma/r_*"));
+  k.push_back(
+      matrix_entry<&FilterSettings::R, 0, 1>("r-en", "measurement covariance, east-north [m^2]"));
+  k.push_back(matrix_entry<&FilterSettings::R, 1, 1>("r-nn", "measurement variance, north [m^2]"));
+  k.push_back(matrix_entry<&FilterSettings::P0, 0, 0>(
+      "p0-ee", "initial covariance, east [m^2] (all p0 zero: the first fix's R)"));
+  k.push_back(
+      matrix_entry<&FilterSettings::P0, 0, 1>("p0-en", "initial covariance, east-north [m^2]"));
+  k.push_back(matrix_entry<&FilterSettings::P0, 1, 1>("p0-nn", "initial covariance, north [m^2]"));
+
+  k.push_back(span_entry<&FilterSettings::fit_window>(
+      "fit-window", kFit, "positions the rotation fit spans: samples (40) or seconds (2s)"));
+  k.back().set = [](FilterConfig& c, const Values& v) {
+    c.settings.fit_window = SampleSpan::parse(one(v, "fit-window"), "fit-window");
+  };
+  k.push_back(span_entry<&FilterSettings::baseline>(
+      "baseline", kFit,
+      "span of one position difference: samples or seconds; 1 = the paper (eq. 5)"));
+  k.back().set = [](FilterConfig& c, const Values& v) {
+    c.settings.baseline = SampleSpan::parse(one(v, "baseline"), "baseline");
+  };
+  k.push_back({"fit-source", kFit, "positions that fill the fit", Kind::Choice,
+               {"measurements", "filtered"},
+               [](const FilterConfig& c) -> Values {
+                 return {fit_source_name(c.settings.fit_source)};
+               },
+               [](FilterConfig& c, const Values& v) {
+                 c.settings.fit_source =
+                     choice(v, "fit-source", {"measurements", "filtered"}) == "filtered"
+                         ? FitSource::Filtered
+                         : FitSource::Measurements;
+               }});
+  k.push_back({"heading", kFit, "heading from the window's differences or the last one",
+               Kind::Choice, {"window", "last-difference"},
+               [](const FilterConfig& c) -> Values { return {heading_name(c.settings.heading)}; },
+               [](FilterConfig& c, const Values& v) {
+                 c.settings.heading =
+                     choice(v, "heading", {"window", "last-difference"}) == "last-difference"
+                         ? HeadingFrom::LastDifference
+                         : HeadingFrom::Window;
+               }});
+  k.push_back({"speed-source", kFit, "Va from the fit, the log's speed column, or auto",
+               Kind::Choice, {"auto", "fit", "column"},
+               [](const FilterConfig& c) -> Values {
+                 return {speed_source_name(c.settings.speed_source)};
+               },
+               [](FilterConfig& c, const Values& v) {
+                 const std::string& s = choice(v, "speed-source", {"auto", "fit", "column"});
+                 c.settings.speed_source = s == "fit"      ? SpeedSource::Fit
+                                           : s == "column" ? SpeedSource::Column
+                                                           : SpeedSource::Auto;
+               }});
+  k.push_back({"min-pairs", kFit, "pairs before the circle is used (0: a full window)",
+               Kind::Integer, {},
+               [](const FilterConfig& c) -> Values {
+                 return {std::to_string(c.settings.min_pairs)};
+               },
+               [](FilterConfig& c, const Values& v) {
+                 c.settings.min_pairs = integer(v, "min-pairs");
+               }});
+  k.push_back({"min-turn-rate", kFit, "below this |turn rate| the motion is straight [rad/s]",
+               Kind::Real, {},
+               [](const FilterConfig& c) -> Values { return {exact(c.settings.min_turn_rate)}; },
+               [](FilterConfig& c, const Values& v) {
+                 c.settings.min_turn_rate = real(v, "min-turn-rate");
+               }});
+
+  k.push_back(span_entry<&FilterSettings::observation_window>(
+      "observation-window", kPredict, "filtered states the predictor fits: samples or seconds"));
+  k.back().set = [](FilterConfig& c, const Values& v) {
+    c.settings.observation_window =
+        SampleSpan::parse(one(v, "observation-window"), "observation-window");
+  };
+  k.push_back(span_entry<&FilterSettings::predictor_baseline>(
+      "predictor-baseline", kPredict,
+      "difference span of the predictor's fit: samples or seconds"));
+  k.back().set = [](FilterConfig& c, const Values& v) {
+    c.settings.predictor_baseline =
+        SampleSpan::parse(one(v, "predictor-baseline"), "predictor-baseline");
+  };
+  k.push_back({"horizons", kPredict, "prediction horizons [s], comma separated", Kind::List, {},
+               [](const FilterConfig& c) -> Values {
+                 Values v;
+                 for (double h : c.settings.horizons)
+                   v.push_back(exact(h));
+                 return v;
+               },
+               [](FilterConfig& c, const Values& v) {
+                 c.settings.horizons.clear();
+                 for (const std::string& s : v)
+                   c.settings.horizons.push_back(real({s}, "horizons"));
+               }});
+  k.push_back({"predict-every", kPredict, "predict at every n-th updated state", Kind::Integer,
+               {},
+               [](const FilterConfig& c) -> Values {
+                 return {std::to_string(c.settings.predict_every)};
+               },
+               [](FilterConfig& c, const Values& v) {
+                 c.settings.predict_every = integer(v, "predict-every");
+               }});
+
+  k.push_back({"max-gap", kRobust,
+               "seconds without a fix before the track is lost; the next fix restarts it",
+               Kind::Real, {},
+               [](const FilterConfig& c) -> Values { return {exact(c.settings.max_gap)}; },
+               [](FilterConfig& c, const Values& v) { c.settings.max_gap = real(v, "max-gap"); }});
+  k.push_back({"gate", kRobust,
+               "reject a measurement whose NIS exceeds this (0: no gate; 13.8 = chi2(2) 99.9%)",
+               Kind::Real, {},
+               [](const FilterConfig& c) -> Values { return {exact(c.settings.gate)}; },
+               [](FilterConfig& c, const Values& v) { c.settings.gate = real(v, "gate"); }});
+  k.push_back({"max-gated", kRobust, "seconds of consecutive rejections before a restart",
+               Kind::Real, {},
+               [](const FilterConfig& c) -> Values { return {exact(c.settings.max_gated)}; },
+               [](FilterConfig& c, const Values& v) {
+                 c.settings.max_gated = real(v, "max-gated");
+               }});
+
+  k.push_back(column_entry<&ColumnMap::t>(
+      "col-t", "header of the time column (default: t, time, timestamp)"));
+  k.push_back(column_entry<&ColumnMap::pe>(
+      "col-pe", "header of the east column (default: pe, x, east)"));
+  k.push_back(column_entry<&ColumnMap::pn>(
+      "col-pn", "header of the north column (default: pn, y, north)"));
+  k.push_back(column_entry<&ColumnMap::pu>("col-pu", "header of the up column (default: pu)"));
+  k.push_back(column_entry<&ColumnMap::speed>(
+      "col-speed", "header of the speed column (default: speed)"));
+  k.push_back(column_entry<&ColumnMap::sigma>(
+      "col-sigma", "header of the per-row sigma column (default: sigma)"));
+  k.push_back(column_entry<&ColumnMap::r_ee>("col-r-ee", "header of the per-row r_ee column"));
+  k.push_back(column_entry<&ColumnMap::r_en>("col-r-en", "header of the per-row r_en column"));
+  k.push_back(column_entry<&ColumnMap::r_nn>("col-r-nn", "header of the per-row r_nn column"));
+  k.push_back(
+      column_entry<&ColumnMap::truth_pe>("col-truth-pe", "header of the truth east column"));
+  k.push_back(
+      column_entry<&ColumnMap::truth_pn>("col-truth-pn", "header of the truth north column"));
+  k.push_back({"ignore-column", kColumns, "a column to skip (repeatable)", Kind::List, {},
+               [](const FilterConfig& c) -> Values { return c.columns.ignore; },
+               [](FilterConfig& c, const Values& v) { c.columns.ignore = v; }});
+  k.push_back({"ignore-unknown", kColumns,
+               "skip every column outside the data contract instead of failing", Kind::Flag, {},
+               [](const FilterConfig& c) -> Values {
+                 return c.columns.ignore_unknown ? Values{"true"} : Values{};
+               },
+               [](FilterConfig& c, const Values& v) {
+                 c.columns.ignore_unknown = flag(v, "ignore-unknown");
+               }});
+  return k;
+}
+
+}  // namespace
+
+const std::vector<SettingKey>& setting_keys() {
+  static const std::vector<SettingKey> keys = make_keys();
+  return keys;
+}
+
+std::string config_toml(const FilterConfig& c, const std::string& header_comment) {
+  std::string text;
+  std::size_t start = 0;
+  while (start <= header_comment.size()) {
+    const std::size_t end = header_comment.find('\n', start);
+    text += "# " + header_comment.substr(start, end - start) + "\n";
+    if (end == std::string::npos) break;
+    start = end + 1;
+  }
+  std::string group;
+  for (const SettingKey& k : setting_keys()) {
+    const Values v = k.get(c);
+    if (v.empty()) continue;
+    if (k.group != group) {
+      group = k.group;
+      text += "\n# " + group + "\n";
+    }
+    text += std::string("# ") + k.help + "\n" + k.key + "=" +
+            (k.kind == Kind::List ? config_array(v) : config_scalar(v.front())) + "\n";
+  }
+  return text;
+}
+
+void apply_setting(const SettingKey& key, FilterConfig& c, const std::vector<std::string>& values) {
+  try {
+    key.set(c, values);
+  } catch (const ConfigError& error) {
+    const std::string what = error.what();
+    if (what.rfind(key.key, 0) == 0) throw;
+    throw ConfigError(std::string(key.key) + ": " + what);
+  }
+}
+
+FilterConfig parse_config_toml(std::string_view text, const std::string& name,
+                               FilterConfig start) {
+  for (const ConfigEntry& e : parse_config(text, name)) {
+    const SettingKey* key = nullptr;
+    for (const SettingKey& k : setting_keys())
+      if (e.key == k.key) key = &k;
+    if (!key)
+      throw InputError(name, e.line, 0,
+                       "unknown setting '" + e.key + "' (the keys are tsp-filter's long options)");
+    if (e.array && key->kind != Kind::List)
+      throw InputError(name, e.line, 0, e.key + ": expected one value, not an array");
+    try {
+      apply_setting(*key, start, e.values);
+    } catch (const ConfigError& error) {
+      throw InputError(name, e.line, 0, error.what());
+    }
+  }
+  return start;
+}
+
+}  // namespace tsp
