@@ -1,5 +1,6 @@
-# What the tools share: the filter's settings as flags and config keys, and
-# options that take a list of numbers.
-add_library(tsp_cli filter_options.cpp number_list.cpp)
+# What the tools share on the command line: the filter's settings as flags
+# (from the library's settings table), --config read with tsp's config
+# grammar, and options that take a list of numbers.
+add_library(tsp_cli filter_options.cpp config_format.cpp number_list.cpp)
 target_include_directories(tsp_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(tsp_cli PUBLIC tsp::filter tsp::io CLI11::CLI11 PRIVATE tsp_warnings)
+target_link_libraries(tsp_cli PUBLIC tsp::filter tsp::io tsp::run CLI11::CLI11 PRIVATE tsp_warnings)

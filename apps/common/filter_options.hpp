@@ -1,38 +1,49 @@
 #pragma once
-// The settings of a filter run as command-line flags and config-file keys:
-// one table for tsp-filter's flags, its --config files, the config.toml it
-// writes into each run folder, and (later) the files tsp-tune writes.
+// The settings of a filter run as command-line flags: one flag per key of
+// the library's settings table (lib/run/config_toml.hpp, which also reads
+// and writes config.toml), plus the shorthands --q, --sigma and --paper.
+// tsp-filter and tsp-tune register them; --config files read through the
+// same table.
+//
+//   CLI::App app;
+//   FilterOptions options(app);            // every key, in groups
+//   app.parse(argc, argv);
+//   const FilterConfig c = options.config();   // throws ConfigError
 
 #include <CLI/CLI.hpp>
+#include <deque>
 #include <string>
 #include <vector>
 
-#include "filter/settings.hpp"
-#include "io/position_log_reader.hpp"
+#include "run/config_toml.hpp"
 
 namespace tsp::cli {
 
 class FilterOptions {
  public:
-  /// Registers every setting on `app`, in groups, starting from `initial`.
-  FilterOptions(CLI::App& app, const FilterSettings& initial = {}, const ColumnMap& columns = {});
+  /// Registers every setting on `app`, in groups, starting from `initial`,
+  /// and sets `app`'s config formatter to tsp's grammar.
+  explicit FilterOptions(CLI::App& app, const FilterConfig& initial = {});
 
-  /// The settings after parsing: the --paper preset under any explicit
-  /// flag, shorthands (--q, --sigma) expanded. Throws ConfigError.
-  FilterSettings settings() const;
-  const ColumnMap& columns() const { return columns_; }
-
-  /// The config file (TOML) that reproduces `s` and `columns` through --config.
-  static std::string to_config(const FilterSettings& s, const ColumnMap& columns,
-                               const std::string& header_comment);
+  /// The config after parsing: `initial`, then every key given (flag or
+  /// config file), the --paper preset under any explicit flag, shorthands
+  /// (--q, --sigma) expanded; validated. Throws ConfigError.
+  FilterConfig config() const;
+  FilterSettings settings() const { return config().settings; }
+  ColumnMap columns() const { return config().columns; }
 
  private:
+  struct Registered {
+    const SettingKey* key;
+    CLI::Option* option;
+  };
   CLI::App& app_;
-  FilterSettings s_;
-  ColumnMap columns_;
-  std::string fit_window_, baseline_, observation_window_, predictor_baseline_;
-  std::string fit_source_, speed_source_, heading_;
-  double q_ee_, q_en_, q_nn_, r_ee_, r_en_, r_nn_, p0_ee_, p0_en_, p0_nn_;
+  FilterConfig initial_;
+  std::vector<Registered> registered_;
+  // What CLI11 stores per key; deques, so that the references it keeps stay valid.
+  std::deque<std::string> scalars_;
+  std::deque<std::vector<std::string>> lists_;
+  std::deque<bool> flags_;
   double q_ = 0, sigma_ = 0;
   bool paper_ = false;
 };

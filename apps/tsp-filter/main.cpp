@@ -5,14 +5,14 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
-#include <nlohmann/json.hpp>
 #include <string>
 
 #include "core/error.hpp"
 #include "filter_options.hpp"
 #include "io/atomic_output.hpp"
 #include "io/position_log_reader.hpp"
-#include "pipeline/filter_run.hpp"
+#include "run/run_folder.hpp"
+#include "run/run_writer.hpp"
 
 namespace {
 
@@ -27,59 +27,6 @@ const char* kDescription =
     "repeats the run).\n"
     "\n"
     "Example: tsp-filter data/eight_gerono_20hz.csv -o out/eight --gate 13.8\n";
-
-nlohmann::json summary_json(const std::string& log_path, const tsp::PositionLog& log,
-                            const tsp::FilterRun& run, double seconds) {
-  using nlohmann::json;
-  const tsp::TrackStats& st = run.stats;
-  const tsp::ResolvedSettings& rs = run.resolved;
-  json j;
-  j["tool"] = "tsp-filter";
-  // Absolute, so that tsp-report finds the log from any folder.
-  j["input"] = std::filesystem::absolute(log_path).lexically_normal().string();
-  j["rows"] = log.rows.size();
-  j["time"] = {{"start", log.rows.front().t},
-               {"end", log.rows.back().t},
-               {"median_interval", rs.median_dt},
-               {"longest_interval", run.longest_gap}};
-  j["gaps"] = {{"rows_without_measurement", run.gap_rows},
-               {"intervals_over_1.5x_median", run.time_gaps}};
-  j["status"] = {
-      {"updated", st.updated},
-      {"predicted", st.predicted},
-      {"gated", st.gated},
-      {"lost", st.lost},
-      {"reset", st.resets_first + st.resets_gap + st.resets_gated + st.resets_numerical}};
-  j["resets"] = {{"first-fix", st.resets_first},
-                 {"gap", st.resets_gap},
-                 {"gated", st.resets_gated},
-                 {"numerical", st.resets_numerical}};
-  j["model_use"] = {{"circle", st.circle}, {"straight", st.straight}, {"still", st.still}};
-  j["resolved"] = {{"fit_window_pairs", rs.fit.window},
-                   {"baseline_samples", rs.fit.baseline},
-                   {"observation_window_pairs", rs.observer.window},
-                   {"predictor_baseline_samples", rs.observer.baseline},
-                   {"speed_from_column", rs.speed_from_column}};
-  j["predictions"] = run.predictions;
-  if (run.has_truth) {
-    j["truth"] = {{"filtered_rmse", run.truth.filtered_rmse},
-                  {"raw_rmse", run.truth.raw_rmse},
-                  {"ratio", run.truth.ratio()},
-                  {"filtered_count", run.truth.filtered_count},
-                  {"raw_count", run.truth.raw_count}};
-    json horizons = json::array();
-    for (std::size_t k = 0; k < rs.settings.horizons.size(); ++k)
-      horizons.push_back({{"horizon", rs.settings.horizons[k]},
-                          {"rmse", run.truth.prediction_rmse[k]},
-                          {"count", run.truth.prediction_count[k]}});
-    j["truth"]["predictions"] = horizons;
-  } else {
-    j["truth"] = nullptr;
-  }
-  j["outputs"] = {"track.csv", "predictions.csv", "summary.json", "config.toml"};
-  j["elapsed_seconds"] = seconds;
-  return j;
-}
 
 }  // namespace
 
@@ -109,34 +56,32 @@ int main(int argc, char** argv) {
 
   try {
     const auto start = std::chrono::steady_clock::now();
-    const tsp::FilterSettings settings = options.settings();
+    const tsp::FilterConfig config = options.config();
     std::vector<std::filesystem::path> inputs{log_path};
     if (auto* c = app.get_config_ptr(); c && c->count() > 0)
       inputs.emplace_back(c->as<std::string>());
     // Refuse a bad output folder before the work, and stage every file so
     // that all of them appear or none does.
     tsp::OutputSet out(out_dir, inputs);
-    const tsp::PositionLog log = tsp::read_position_log(log_path, options.columns());
+    const tsp::PositionLog log = tsp::read_position_log(log_path, config.columns);
 
     const bool show_progress = !quiet && ::isatty(STDERR_FILENO) && log.rows.size() > 200000;
-    tsp::RunSinks sinks{[&](std::string_view text) { out.append("track.csv", text); },
-                        [&](std::string_view text) { out.append("predictions.csv", text); },
-                        [&](std::size_t done, std::size_t all) {
-                          if (show_progress)
-                            std::fprintf(stderr, "\rtsp-filter: %3zu%%",
-                                         all ? done * 100 / all : 100);
-                        }};
-    const tsp::FilterRun run = tsp::run_filter(log, settings, sinks);
+    tsp::RunCsvWriter files([&](std::string_view text) { out.append(tsp::kTrackFile, text); },
+                            [&](std::string_view text) { out.append(tsp::kPredictionsFile, text); });
+    const tsp::FilterRun run =
+        tsp::run_filter(log, config.settings, &files, [&](std::size_t done, std::size_t all) {
+          if (show_progress) std::fprintf(stderr, "\rtsp-filter: %3zu%%", all ? done * 100 / all : 100);
+        });
+    files.finish();
     if (show_progress) std::fprintf(stderr, "\r              \r");
 
     const double seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    out.stage("summary.json", summary_json(log_path, log, run, seconds).dump(2) + "\n");
-    out.stage("config.toml",
-              tsp::cli::FilterOptions::to_config(
-                  settings, options.columns(),
-                  "tsp-filter settings of the run on " + log_path +
-                      "\nrepeat it with: tsp-filter LOG -o OUTDIR --config config.toml"));
+    out.stage(tsp::kSummaryFile, tsp::summary_json(log_path, log, run, seconds));
+    out.stage(tsp::kConfigFile,
+              tsp::config_toml(config, "tsp-filter settings of the run on " + log_path +
+                                           "\nrepeat it with: tsp-filter LOG -o OUTDIR --config "
+                                           "config.toml"));
     out.commit();
 
     if (!quiet) {

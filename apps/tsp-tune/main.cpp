@@ -247,7 +247,7 @@ int main(int argc, char** argv) {
         "OUTDIR --config " +
         fs::path(config_path).filename().string();
     out.stage(config_path,
-              tsp::cli::FilterOptions::to_config(r.settings, options.columns(), header));
+              tsp::config_toml({r.settings, options.columns()}, header));
     if (!table_path.empty()) out.stage(table_path, table_csv(r));
     out.commit();
 

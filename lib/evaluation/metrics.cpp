@@ -165,36 +165,45 @@ Autocorrelation autocorrelation(const std::vector<double>& x, std::size_t max_la
   return a;
 }
 
-StatusCounts count_statuses(const std::vector<std::string_view>& status,
-                            const std::vector<std::string_view>& reset) {
+StatusCounts count_statuses(const std::vector<TrackStatus>& status,
+                            const std::vector<ResetCause>& reset) {
   require_same_size(status.size(), reset.size(), "count_statuses");
   StatusCounts c;
   c.rows = status.size();
   for (std::size_t i = 0; i < status.size(); ++i) {
-    const std::string_view s = status[i];
-    if (s == "updated") {
-      ++c.updated;
-    } else if (s == "predicted") {
-      ++c.predicted;
-    } else if (s == "gated") {
-      ++c.gated;
-    } else if (s == "lost") {
-      ++c.lost;
-    } else if (s == "reset") {
-      ++c.reset;
-      const std::string_view r = reset[i];
-      if (r == "first-fix")
-        ++c.reset_first_fix;
-      else if (r == "gap")
-        ++c.reset_gap;
-      else if (r == "gated")
-        ++c.reset_gated;
-      else if (r == "numerical")
-        ++c.reset_numerical;
-      else
-        throw std::invalid_argument("count_statuses: unknown reset cause '" + std::string(r) + "'");
-    } else {
-      throw std::invalid_argument("count_statuses: unknown status '" + std::string(s) + "'");
+    switch (status[i]) {
+      case TrackStatus::Updated:
+        ++c.updated;
+        break;
+      case TrackStatus::Predicted:
+        ++c.predicted;
+        break;
+      case TrackStatus::Gated:
+        ++c.gated;
+        break;
+      case TrackStatus::Lost:
+        ++c.lost;
+        break;
+      case TrackStatus::Reset:
+        ++c.reset;
+        switch (reset[i]) {
+          case ResetCause::FirstFix:
+            ++c.reset_first_fix;
+            break;
+          case ResetCause::Gap:
+            ++c.reset_gap;
+            break;
+          case ResetCause::Gated:
+            ++c.reset_gated;
+            break;
+          case ResetCause::Numerical:
+            ++c.reset_numerical;
+            break;
+          case ResetCause::None:
+            throw std::invalid_argument("count_statuses: a reset without its cause (row " +
+                                        std::to_string(i + 1) + ")");
+        }
+        break;
     }
   }
   return c;

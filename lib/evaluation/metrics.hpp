@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "core/types.hpp"
+#include "filter/track_status.hpp"
 
 namespace tsp::eval {
 
@@ -95,10 +96,9 @@ struct StatusCounts {
   std::size_t rows = 0, updated = 0, predicted = 0, gated = 0, reset = 0, lost = 0;
   std::size_t reset_first_fix = 0, reset_gap = 0, reset_gated = 0, reset_numerical = 0;
 };
-/// Counts `status` values (updated, predicted, gated, reset, lost) and, for
-/// resets, `reset` causes (first-fix, gap, gated, numerical); same length.
-/// Throws std::invalid_argument on a value outside these.
-StatusCounts count_statuses(const std::vector<std::string_view>& status,
-                            const std::vector<std::string_view>& reset);
+/// Counts `status` values and, for resets, `reset` causes; same length.
+/// Throws std::invalid_argument on a reset without its cause.
+StatusCounts count_statuses(const std::vector<TrackStatus>& status,
+                            const std::vector<ResetCause>& reset);
 
 }  // namespace tsp::eval

@@ -146,7 +146,7 @@ void evaluate_consistency(const RunInput& in, const ReportSettings& settings, Ru
     if (std::isfinite(row.nis)) nis.push_back(row.nis);
     // Innovations of the accepted measurements, in order; rows between
     // them (predicted, gated) are skipped, so a lag counts updates.
-    if (row.status == "updated" && row.innovation.allFinite()) {
+    if (row.status == TrackStatus::Updated && row.innovation.allFinite()) {
       e.push_back(row.innovation.x());
       n.push_back(row.innovation.y());
     }
@@ -179,7 +179,8 @@ RunReport evaluate_run(const RunInput& in, const ReportSettings& settings) {
   check_track_matches_log(in);
   RunReport r;
   r.name = in.name;
-  std::vector<std::string_view> status, reset;
+  std::vector<TrackStatus> status;
+  std::vector<ResetCause> reset;
   for (const TrackRow& row : in.files.track) {
     status.push_back(row.status);
     reset.push_back(row.reset);
@@ -338,7 +339,7 @@ std::string errors_csv(const std::vector<RunReport>& runs) {
       const Vec2 e = s.estimate - s.truth;
       w.text(r.name);
       w.fixed(s.t, 6);
-      w.text(s.status);
+      w.text(to_string(s.status));
       for (double v :
            {s.estimate.x(), s.estimate.y(), s.truth.x(), s.truth.y(), e.x(), e.y(), e.norm(),
             s.measurement.x(), s.measurement.y(), (s.measurement - s.truth).norm(), s.nees, s.nis})

@@ -2,7 +2,7 @@
 // One run evaluated whole (what tsp-report computes per tsp-filter output
 // folder), and the text of the tables tsp-report writes.
 //
-//   RunInput in{"eight", read_run_folder("out/eight"), log.rows, truth};
+//   RunInput in{"eight", read_run_tables("out/eight"), log.rows, truth};
 //   const RunReport r = evaluate_run(in, {});   // InputError when truth never overlaps
 //   out.stage("summary.csv", summary_csv({r}));
 
@@ -14,13 +14,13 @@
 #include "core/measurement.hpp"
 #include "evaluation/association.hpp"
 #include "evaluation/metrics.hpp"
-#include "evaluation/run_files.hpp"
+#include "run/run_folder.hpp"
 
 namespace tsp::eval {
 
 struct RunInput {
   std::string name;  ///< how tables and plots call the run
-  RunFiles files;    ///< track.csv, predictions.csv
+  RunTables files;   ///< track.csv, predictions.csv
   /// The log's rows, one per track row, with R filled in on every row (the
   /// run's r-* setting where the log has no noise columns).
   std::vector<Measurement> measurements;
@@ -39,7 +39,7 @@ struct ReportSettings {
 /// Per track row, for errors.csv and the plots over time.
 struct StepError {
   double t = 0;
-  std::string status;
+  TrackStatus status = TrackStatus::Lost;
   Vec2 estimate, truth, measurement;  ///< NaN where absent or unmatched
   double nees = 0, nis = 0;           ///< NaN where absent
 };

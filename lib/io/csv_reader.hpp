@@ -12,7 +12,9 @@
 //
 // What it skips: a UTF-8 byte-order mark, blank lines and '#' comment lines
 // (indented or not). Line ends are "\n" or "\r\n". Cells are trimmed of
-// spaces and tabs; a trailing delimiter makes a last, empty cell. Columns in
+// spaces and tabs; a trailing delimiter makes a last, empty cell. With the
+// delimiter ' ', cells are separated by runs of spaces and tabs instead
+// (TUM trajectories and other whitespace-separated text), and no cell is empty. Columns in
 // errors are 1-based field numbers, not character offsets: a reader says
 // "column 3" and means the third field, whatever the widths before it.
 // Common mistake: keeping a cell's string_view past the next call of next();
@@ -137,6 +139,19 @@ inline void CsvReader::split() {
   count_ = 0;
   const char* data = line_.data();
   const std::size_t size = line_.size();
+  if (delimiter_ == ' ') {
+    for (std::size_t i = 0; i < size;) {
+      while (i < size && detail::is_blank(data[i]))
+        ++i;
+      const std::size_t start = i;
+      while (i < size && !detail::is_blank(data[i]))
+        ++i;
+      if (i == start) break;
+      if (count_ == cells_.size()) cells_.emplace_back();
+      cells_[count_++] = line_.substr(start, i - start);
+    }
+    return;
+  }
   std::size_t start = 0;
   while (true) {
     std::size_t end = start;

@@ -2,46 +2,11 @@
 
 #include <cmath>
 
-#include "io/csv_writer.hpp"
 #include "prediction/predictor.hpp"
 
 namespace tsp {
 
-const char* const kTrackColumns =
-    "t,pe,pn,p_ee,p_en,p_nn,status,reset,innov_e,innov_n,nis,model,speed,heading_e,heading_n,"
-    "turn_rate,centre_e,centre_n,radius";
-const char* const kPredictionColumns = "t,horizon,pe,pn";
-
 namespace {
-
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-
-void write_track_row(CsvWriter& w, const TrackPoint<double>& p) {
-  const bool lost = p.status == TrackStatus::Lost;
-  w.fixed(p.t, 6);
-  w.fixed(p.belief.x.x(), 6);
-  w.fixed(p.belief.x.y(), 6);
-  w.exact(lost ? kNaN : p.belief.P(0, 0));
-  w.exact(lost ? kNaN : p.belief.P(0, 1));
-  w.exact(lost ? kNaN : p.belief.P(1, 1));
-  w.text(to_string(p.status));
-  w.text(to_string(p.reset));
-  w.fixed(p.innovation.x(), 6);
-  w.fixed(p.innovation.y(), 6);
-  w.fixed(p.nis, 6);
-  const MotionInput<double>& u = p.model;
-  const bool moving = !lost && u.kind != MotionKind::Still;
-  const bool circle = !lost && u.kind == MotionKind::Circle;
-  w.text(lost ? "" : to_string(u.kind));
-  w.fixed(moving ? u.speed : kNaN, 6);
-  w.fixed(moving ? u.heading.x() : kNaN, 6);
-  w.fixed(moving ? u.heading.y() : kNaN, 6);
-  w.fixed(moving ? u.turn_rate : kNaN, 6);
-  w.fixed(circle ? u.centre.x() : kNaN, 6);
-  w.fixed(circle ? u.centre.y() : kNaN, 6);
-  w.fixed(circle ? u.radius : kNaN, 6);
-  w.end_row();
-}
 
 void count_gaps(const PositionLog& log, double median_dt, FilterRun& run) {
   for (std::size_t i = 0; i < log.rows.size(); ++i) {
@@ -68,19 +33,8 @@ bool truth_at(const PositionLog& log, double t, std::size_t& at, Vec2& out) {
 
 }  // namespace
 
-FilterRun run_filter(const PositionLog& log, const FilterSettings& settings) {
-  std::string track, predictions;
-  FilterRun run = run_filter(
-      log, settings,
-      {[&](std::string_view t) { track += t; }, [&](std::string_view p) { predictions += p; }, {}});
-  run.track_csv = std::move(track);
-  run.predictions_csv = std::move(predictions);
-  return run;
-}
-
-FilterRun run_filter(const PositionLog& log, const FilterSettings& settings,
-                     const RunSinks& sinks) {
-  const auto& progress = sinks.progress;
+FilterRun run_filter(const PositionLog& log, const FilterSettings& settings, RunRows* rows,
+                     const Progress& progress) {
   FilterRun run;
   run.resolved = resolve(settings, log);
   const FilterSettings& s = run.resolved.settings;
@@ -89,12 +43,6 @@ FilterRun run_filter(const PositionLog& log, const FilterSettings& settings,
   Tracker<double> tracker(run.resolved, NoiseModel<double>::from(s));
   Predictor<double> predictor(run.resolved.observer);
   const std::size_t n = log.rows.size();
-  // Text leaves in chunks: holding a big run's ~350 MB whole cost more in
-  // page faults than formatting it.
-  constexpr std::size_t kChunk = 1 << 20;
-  CsvWriter track(kChunk + 4096), predictions(kChunk + 4096);
-  track.header(kTrackColumns);
-  predictions.header(kPredictionColumns);
 
   run.has_truth = log.has_truth();
   double se_filtered = 0, se_raw = 0;
@@ -106,30 +54,21 @@ FilterRun run_filter(const PositionLog& log, const FilterSettings& settings,
   for (std::size_t i = 0; i < n; ++i) {
     const Measurement& m = log.rows[i];
     const TrackPoint<double>& p = tracker.step(m);
-    write_track_row(track, p);
+    if (rows) rows->track(p);
 
-    if (p.status == TrackStatus::Reset) predictor.reset();
-    if (p.status == TrackStatus::Updated || p.status == TrackStatus::Reset) {
-      predictor.observe(p.t, p.belief.x);
-      const MotionInput<double> u = predictor.input();
-      // Still: nothing fitted yet (fewer than a baseline of states).
-      if (u.kind != MotionKind::Still &&
-          updates_seen++ % static_cast<std::size_t>(s.predict_every) == 0) {
-        for (std::size_t k = 0; k < nh; ++k) {
-          const double h = s.horizons[k];
-          const Vec2 x = predictor.predict(u, h);
-          Vec2 truth;
-          if (run.has_truth && truth_at(log, p.t + h, truth_cursor[k], truth)) {
-            se_predicted[k] += (x - truth).squaredNorm();
-            ++run.truth.prediction_count[k];
-          }
-          predictions.fixed(p.t, 6);
-          predictions.exact(h);
-          predictions.fixed(x.x(), 6);
-          predictions.fixed(x.y(), 6);
-          predictions.end_row();
-          ++run.predictions;
+    MotionInput<double> u;
+    if (predictor.follow(p.status, p.t, p.belief.x, u) &&
+        updates_seen++ % static_cast<std::size_t>(s.predict_every) == 0) {
+      for (std::size_t k = 0; k < nh; ++k) {
+        const double h = s.horizons[k];
+        const Vec2 x = predictor.predict(u, h);
+        Vec2 truth;
+        if (run.has_truth && truth_at(log, p.t + h, truth_cursor[k], truth)) {
+          se_predicted[k] += (x - truth).squaredNorm();
+          ++run.truth.prediction_count[k];
         }
+        if (rows) rows->prediction({p.t, h, x});
+        ++run.predictions;
       }
     }
 
@@ -143,14 +82,6 @@ FilterRun run_filter(const PositionLog& log, const FilterSettings& settings,
         ++run.truth.raw_count;
       }
     }
-    if (track.size() > kChunk) {
-      sinks.track(track.str());
-      track.clear();
-    }
-    if (predictions.size() > kChunk) {
-      sinks.predictions(predictions.str());
-      predictions.clear();
-    }
     if (progress && (i & 0xFFFF) == 0) progress(i, n);
   }
   if (progress) progress(n, n);
@@ -162,8 +93,6 @@ FilterRun run_filter(const PositionLog& log, const FilterSettings& settings,
     run.truth.prediction_rmse.push_back(c ? std::sqrt(se_predicted[k] / c) : 0.0);
   }
   run.stats = tracker.stats();
-  sinks.track(track.str());
-  sinks.predictions(predictions.str());
   return run;
 }
 

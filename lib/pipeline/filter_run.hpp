@@ -1,15 +1,20 @@
 #pragma once
-// One tsp-filter run over a whole log: filter, predictor, and the text of
-// its output files. The app only parses options and writes what this returns.
+// One tsp-filter run over a whole log: the tracker, the predictor at each
+// horizon, and the scores against the log's truth. The rows go to a
+// RunRows consumer as they are made (the run folder's writer formats them,
+// lib/run/run_writer.hpp); the app only parses options and writes files.
+//
+//   RunCsvWriter files(track_sink, predictions_sink);     // or nullptr: scores only
+//   const FilterRun run = run_filter(log, settings, &files);
+//   run.truth.filtered_rmse;                               // with truth columns
 
 #include <cstddef>
 #include <functional>
-#include <string>
-#include <string_view>
 #include <vector>
 
 #include "core/measurement.hpp"
 #include "filter/tracker.hpp"
+#include "prediction/prediction.hpp"
 
 namespace tsp {
 
@@ -33,30 +38,24 @@ struct FilterRun {
   std::size_t predictions = 0;  ///< rows of predictions.csv
   bool has_truth = false;
   TruthErrors truth;
-  std::string track_csv;        ///< text of track.csv
-  std::string predictions_csv;  ///< text of predictions.csv
 };
 
-/// Column names of track.csv and predictions.csv, in order.
-extern const char* const kTrackColumns;
-extern const char* const kPredictionColumns;
-
-/// Where the text of an output file goes, a chunk at a time.
-using TextSink = std::function<void(std::string_view)>;
-
-struct RunSinks {
-  TextSink track;        ///< text of track.csv
-  TextSink predictions;  ///< text of predictions.csv
-  /// When set, called now and then with (rows done, rows in all).
-  std::function<void(std::size_t, std::size_t)> progress;
+/// Where the rows of a run go, in order: one track point per log row, and
+/// after it the predictions made there.
+class RunRows {
+ public:
+  virtual ~RunRows() = default;
+  virtual void track(const TrackPoint<double>& p) = 0;
+  virtual void prediction(const Prediction& p) = 0;
 };
 
-/// Runs the filter and the predictor over every row of `log`; the output
-/// text goes to the sinks in chunks of about a megabyte (a 1M-row log makes
-/// ~350 MB of it). Throws ConfigError for settings that do not fit the log.
-FilterRun run_filter(const PositionLog& log, const FilterSettings& settings, const RunSinks& sinks);
+/// Called now and then with (rows done, rows in all).
+using Progress = std::function<void(std::size_t, std::size_t)>;
 
-/// The same, keeping the text in run.track_csv and run.predictions_csv.
-FilterRun run_filter(const PositionLog& log, const FilterSettings& settings);
+/// Runs the filter and the predictor over every row of `log`, handing each
+/// row to `rows` (none: the scores only). Throws ConfigError for settings
+/// that do not fit the log.
+FilterRun run_filter(const PositionLog& log, const FilterSettings& settings,
+                     RunRows* rows = nullptr, const Progress& progress = {});
 
 }  // namespace tsp

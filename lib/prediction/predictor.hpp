@@ -10,6 +10,7 @@
 #include <cmath>
 #include <vector>
 
+#include "filter/track_status.hpp"
 #include "models/circle_fit.hpp"
 #include "models/motion_model.hpp"
 
@@ -50,6 +51,17 @@ class Predictor {
   }
   /// The fitted input at the latest state.
   MotionInput<T> input() const { return fit_.input(); }
+  /// tsp-filter's use of the predictor along a track: a reset forgets the
+  /// states before it; updated and reset states are observed, the others
+  /// (predicted, gated, lost) are not. True when the fit can predict from
+  /// here (an input other than Still), which is then in `u`.
+  bool follow(TrackStatus status, double t, const Vec2T<T>& x, MotionInput<T>& u) {
+    if (status == TrackStatus::Reset) reset();
+    if (status != TrackStatus::Updated && status != TrackStatus::Reset) return false;
+    observe(t, x);
+    u = input();
+    return u.kind != MotionKind::Still;  // Still: fewer than a baseline of states yet
+  }
   /// Prediction phase: position `horizon` seconds after the latest state.
   Vec2T<T> predict(const MotionInput<T>& u, double horizon) const {
     if (u.kind == MotionKind::Still) return latest_;

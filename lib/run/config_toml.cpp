@@ -265,7 +265,7 @@ std::vector<SettingKey> make_keys() {
       column_entry<&ColumnMap::truth_pe>("col-truth-pe", "header of the truth east column"));
   k.push_back(
       column_entry<&ColumnMap::truth_pn>("col-truth-pn", "header of the truth north column"));
-  k.push_back({"ignore-column", kColumns, "a column to skip (repeatable)", Kind::List, {},
+  k.push_back({"ignore-column", kColumns, "a column to skip (repeatable)", Kind::Repeat, {},
                [](const FilterConfig& c) -> Values { return c.columns.ignore; },
                [](FilterConfig& c, const Values& v) { c.columns.ignore = v; }});
   k.push_back({"ignore-unknown", kColumns,
@@ -304,7 +304,7 @@ std::string config_toml(const FilterConfig& c, const std::string& header_comment
       text += "\n# " + group + "\n";
     }
     text += std::string("# ") + k.help + "\n" + k.key + "=" +
-            (k.kind == Kind::List ? config_array(v) : config_scalar(v.front())) + "\n";
+            (k.is_array() ? config_array(v) : config_scalar(v.front())) + "\n";
   }
   return text;
 }
@@ -328,7 +328,7 @@ FilterConfig parse_config_toml(std::string_view text, const std::string& name,
     if (!key)
       throw InputError(name, e.line, 0,
                        "unknown setting '" + e.key + "' (the keys are tsp-filter's long options)");
-    if (e.array && key->kind != Kind::List)
+    if (e.array && !key->is_array())
       throw InputError(name, e.line, 0, e.key + ": expected one value, not an array");
     try {
       apply_setting(*key, start, e.values);

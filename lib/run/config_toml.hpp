@@ -33,15 +33,19 @@ struct FilterConfig {
 /// One setting: its key, the group and help line it is listed under, and how
 /// its value is read and written as text.
 struct SettingKey {
-  enum class Kind : unsigned char { Real, Integer, Span, Choice, Text, List, Flag };
+  /// Real, Integer: a number; Span: samples or seconds ("10", "0.5s");
+  /// Choice: one of `choices`; Text: a name; List: numbers, comma separated
+  /// on the command line; Repeat: names, one per flag; Flag: true or false.
+  enum class Kind : unsigned char { Real, Integer, Span, Choice, Text, List, Repeat, Flag };
+  bool is_array() const { return kind == Kind::List || kind == Kind::Repeat; }
   const char* key;    ///< "q-ee": the flag without its dashes, and the config key
   const char* group;  ///< heading in --help and in config.toml
   const char* help;   ///< one line
   Kind kind;
   std::vector<std::string> choices;  ///< for Kind::Choice
-  /// The value of `c` as text: one element, several for List (none: unset).
+  /// The value of `c` as text: one element, several for an array (none: unset).
   std::vector<std::string> (*get)(const FilterConfig& c);
-  /// Sets the value from text (one element, or a List's several); throws
+  /// Sets the value from text (one element, or an array's several); throws
   /// ConfigError naming the key when it is not a valid value.
   void (*set)(FilterConfig& c, const std::vector<std::string>& values);
 };

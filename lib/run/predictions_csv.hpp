@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "core/types.hpp"
+#include "prediction/prediction.hpp"
 #include "io/csv_writer.hpp"
 
 namespace tsp {
@@ -16,10 +17,7 @@ namespace tsp {
 extern const char* const kPredictionColumns;
 
 /// One row of predictions.csv: at time t, the position predicted for t + horizon.
-struct PredictionRow {
-  double t = 0, horizon = 0;  ///< [s]
-  Vec2 x = Vec2::Zero();      ///< [m]
-};
+using PredictionRow = Prediction;
 
 /// Appends `p` to `w`: t and the position with 6 decimals, the horizon exactly.
 void write_prediction_row(CsvWriter& w, const PredictionRow& p);

@@ -30,6 +30,7 @@
 #include "io/position_log_reader.hpp"
 #include "models/circle_fit.hpp"
 #include "pipeline/filter_run.hpp"
+#include "run/run_writer.hpp"
 #include "prediction/predictor.hpp"
 #include "simulate/scenario.hpp"
 
@@ -202,12 +203,12 @@ void BM_RunFilter(benchmark::State& state) {
   std::size_t bytes = 0;
   // Sinks that only count: the text is made in 1 MB chunks as tsp-filter
   // makes it, without the file writes.
-  const tsp::RunSinks sinks{[&](std::string_view t) { bytes += t.size(); },
-                            [&](std::string_view t) { bytes += t.size(); },
-                            {}};
   for (auto _ : state) {
     bytes = 0;
-    tsp::FilterRun run = tsp::run_filter(d.log, d.settings, sinks);
+    tsp::RunCsvWriter files([&](std::string_view t) { bytes += t.size(); },
+                            [&](std::string_view t) { bytes += t.size(); });
+    tsp::FilterRun run = tsp::run_filter(d.log, d.settings, &files);
+    files.finish();
     benchmark::DoNotOptimize(run.predictions);
   }
   set_items(state, d.log.rows.size());

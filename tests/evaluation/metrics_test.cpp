@@ -121,9 +121,11 @@ TEST(Autocorrelation, OfASpikeIsInsideTheBand) {
 }
 
 TEST(CountStatuses, CountsRowsAndResetCauses) {
-  const StatusCounts c =
-      count_statuses({"reset", "updated", "updated", "predicted", "gated", "reset", "lost"},
-                     {"first-fix", "", "", "", "", "gap", ""});
+  using S = TrackStatus;
+  using C = ResetCause;
+  const StatusCounts c = count_statuses(
+      {S::Reset, S::Updated, S::Updated, S::Predicted, S::Gated, S::Reset, S::Lost},
+      {C::FirstFix, C::None, C::None, C::None, C::None, C::Gap, C::None});
   EXPECT_EQ(c.rows, 7u);
   EXPECT_EQ(c.updated, 2u);
   EXPECT_EQ(c.predicted, 1u);
@@ -133,8 +135,8 @@ TEST(CountStatuses, CountsRowsAndResetCauses) {
   EXPECT_EQ(c.reset_first_fix, 1u);
   EXPECT_EQ(c.reset_gap, 1u);
   EXPECT_EQ(c.reset_gated + c.reset_numerical, 0u);
-  EXPECT_THROW(count_statuses({"flying"}, {""}), std::invalid_argument);
-  EXPECT_THROW(count_statuses({"reset"}, {"boredom"}), std::invalid_argument);
+  EXPECT_THROW(count_statuses({S::Reset}, {C::None}), std::invalid_argument);
+  EXPECT_THROW(count_statuses({S::Updated, S::Lost}, {C::None}), std::invalid_argument);
 }
 
 }  // namespace

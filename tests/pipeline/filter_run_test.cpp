@@ -1,6 +1,7 @@
 // A whole run: the summary's errors against an independent computation
 // from the output text and the truth.
 #include "pipeline/filter_run.hpp"
+#include "run/run_writer.hpp"
 
 #include <gtest/gtest.h>
 
@@ -35,8 +36,9 @@ TEST(RunFilter, SummaryErrorsMatchAnIndependentComputationFromTheFiles) {
   sc.dropout = 0.05;
   sc.seed = 9;
   const PositionLog log = testing::simulated_log(sc);
-  const FilterRun run = run_filter(log, FilterSettings{});
-  const std::vector<PredictionRow> rows = parse_predictions(run.predictions_csv);
+  const RunText text = run_filter_text(log, FilterSettings{});
+  const FilterRun& run = text.run;
+  const std::vector<PredictionRow> rows = parse_predictions(text.predictions_csv);
   ASSERT_EQ(rows.size(), run.predictions);
   // Truth at t + h from the scenario's exact path (arc = speed * t), not
   // from the interpolated log rows the summary uses: they must agree to

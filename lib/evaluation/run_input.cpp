@@ -1,0 +1,51 @@
+#include "evaluation/run_input.hpp"
+
+#include "core/error.hpp"
+#include "io/log_formats.hpp"
+
+namespace fs = std::filesystem;
+
+namespace tsp::eval {
+
+RunInput load_run(const fs::path& dir, const std::string& log_path,
+                  const std::optional<TimedPath>& truth_file, const std::string& truth_path,
+                  const std::string& name, std::string& truth_source) {
+  RunInput in;
+  in.files = read_run_tables(dir);
+  if (!fs::exists(log_path))
+    throw InputError(log_path, 0, 0,
+                     "the log named by " + (dir / kSummaryFile).string() +
+                         " is not there (run tsp-report from where tsp-filter ran)");
+  const FilterConfig config = read_run_config(dir);
+  const PositionLog log = read_log(log_path, {config.columns});
+  in.name = name;
+  in.measurements = log.rows;
+  for (Measurement& m : in.measurements)
+    if (!m.has_noise) m.R = config.settings.R;
+  if (truth_file) {
+    in.truth = *truth_file;
+    truth_source = truth_path;
+  } else if (log.has_truth()) {
+    for (std::size_t i = 0; i < log.rows.size(); ++i)
+      if (log.truth[i].allFinite()) {
+        in.truth.t.push_back(log.rows[i].t);
+        in.truth.p.push_back(log.truth[i]);
+      }
+    truth_source = log_path + " (truth_pe, truth_pn)";
+  }
+  return in;
+}
+
+std::string run_name(const fs::path& dir, std::set<std::string>& taken) {
+  std::string base = fs::absolute(dir).lexically_normal().filename().string();
+  if (base.empty()) base = fs::absolute(dir).lexically_normal().parent_path().filename().string();
+  for (char& c : base)
+    if (c == ',' || c == '"' || c == '\n') c = '_';
+  std::string name = base;
+  for (int k = 2; taken.count(name); ++k)
+    name = base + "-" + std::to_string(k);
+  taken.insert(name);
+  return name;
+}
+
+}  // namespace tsp::eval

@@ -1,0 +1,73 @@
+#pragma once
+// Every format a log or a truth file may come in, behind one interface: each
+// reader makes the same PositionLog from the file's bytes, so every tool
+// that takes a log (tsp-filter, tsp-tune) or a truth file (tsp-report) takes
+// every format. Today: the CSV of the data contract and TUM trajectories.
+//
+//   const PositionLog log = read_log("flight.txt");            // format recognised
+//   const PositionLog csv = read_log("log.csv", {.columns = map, .format = "csv"});
+//
+// Adding a format: a LogFormat that recognises its files and parses them,
+// listed in log_formats() before "csv", which takes whatever is left.
+
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "core/measurement.hpp"
+#include "io/position_log_reader.hpp"
+
+namespace tsp {
+
+struct LogReadOptions {
+  ColumnMap columns{};       ///< for the CSV contract's header names
+  std::string format = "auto";  ///< a LogFormat's name, or "auto": the first that recognises it
+};
+
+class LogFormat {
+ public:
+  virtual ~LogFormat() = default;
+  /// "csv", "tum": what --format names it.
+  virtual const char* name() const = 0;
+  /// True when `text` looks like this format (for "auto").
+  virtual bool recognises(std::string_view text) const = 0;
+  /// The log in `text`, the file `name`; throws InputError "name:line:col: ...".
+  virtual PositionLog parse(std::string_view text, const std::string& name,
+                            const LogReadOptions& options) const = 0;
+};
+
+/// The formats, in the order "auto" tries them; "csv" last.
+const std::vector<const LogFormat*>& log_formats();
+
+/// Parses `text` (the file `name`) in the format the options name or recognise.
+/// Throws ConfigError for an unknown format name, InputError for bad content.
+PositionLog parse_log(std::string_view text, const std::string& name,
+                      const LogReadOptions& options = {});
+
+/// Reads and parses the file at `path` (InputError if missing or unreadable).
+PositionLog read_log(const std::string& path, const LogReadOptions& options = {});
+
+/// A TUM trajectory, `t x y z qx qy qz qw` per line, separated by spaces,
+/// '#' comments; recognised when its first data line is eight numbers and
+/// has no comma. As a log: t, x as pe, y as pn and z as pu, every row a
+/// measurement without its own noise; the attitude is not used.
+class TumFormat : public LogFormat {
+ public:
+  const char* name() const override { return "tum"; }
+  bool recognises(std::string_view text) const override;
+  PositionLog parse(std::string_view text, const std::string& name,
+                    const LogReadOptions& options) const override;
+};
+
+/// The data contract's CSV (README, "Data contract"): parse_position_log.
+class CsvFormat : public LogFormat {
+ public:
+  const char* name() const override { return "csv"; }
+  bool recognises(std::string_view) const override { return true; }
+  PositionLog parse(std::string_view text, const std::string& name,
+                    const LogReadOptions& options) const override {
+    return parse_position_log(text, name, options.columns);
+  }
+};
+
+}  // namespace tsp

@@ -1,0 +1,109 @@
+#include "run/run_writer.hpp"
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "run/predictions_csv.hpp"
+#include "run/track_csv.hpp"
+
+namespace tsp {
+
+namespace {
+constexpr std::size_t kChunk = 1 << 20;
+}  // namespace
+
+RunCsvWriter::RunCsvWriter(Sink track, Sink predictions)
+    : track_sink_(std::move(track)),
+      predictions_sink_(std::move(predictions)),
+      track_(kChunk + 4096),
+      predictions_(kChunk + 4096) {
+  track_.header(kTrackColumns);
+  predictions_.header(kPredictionColumns);
+}
+
+void RunCsvWriter::track(const TrackPoint<double>& p) {
+  write_track_row(track_, p);
+  if (track_.size() > kChunk) {
+    track_sink_(track_.str());
+    track_.clear();
+  }
+}
+
+void RunCsvWriter::prediction(const Prediction& p) {
+  write_prediction_row(predictions_, p);
+  if (predictions_.size() > kChunk) {
+    predictions_sink_(predictions_.str());
+    predictions_.clear();
+  }
+}
+
+void RunCsvWriter::finish() {
+  track_sink_(track_.str());
+  predictions_sink_(predictions_.str());
+  track_.clear();
+  predictions_.clear();
+}
+
+RunText run_filter_text(const PositionLog& log, const FilterSettings& settings) {
+  RunText r;
+  RunCsvWriter files([&](std::string_view t) { r.track_csv += t; },
+                     [&](std::string_view t) { r.predictions_csv += t; });
+  r.run = run_filter(log, settings, &files);
+  files.finish();
+  return r;
+}
+
+std::string summary_json(const std::string& log_path, const PositionLog& log, const FilterRun& run,
+                         double seconds) {
+  using nlohmann::json;
+  const TrackStats& st = run.stats;
+  const ResolvedSettings& rs = run.resolved;
+  json j;
+  j["tool"] = "tsp-filter";
+  // Absolute, so that tsp-report finds the log from any folder.
+  j["input"] = std::filesystem::absolute(log_path).lexically_normal().string();
+  j["rows"] = log.rows.size();
+  j["time"] = {{"start", log.rows.front().t},
+               {"end", log.rows.back().t},
+               {"median_interval", rs.median_dt},
+               {"longest_interval", run.longest_gap}};
+  j["gaps"] = {{"rows_without_measurement", run.gap_rows},
+               {"intervals_over_1.5x_median", run.time_gaps}};
+  j["status"] = {
+      {"updated", st.updated},
+      {"predicted", st.predicted},
+      {"gated", st.gated},
+      {"lost", st.lost},
+      {"reset", st.resets_first + st.resets_gap + st.resets_gated + st.resets_numerical}};
+  j["resets"] = {{"first-fix", st.resets_first},
+                 {"gap", st.resets_gap},
+                 {"gated", st.resets_gated},
+                 {"numerical", st.resets_numerical}};
+  j["model_use"] = {{"circle", st.circle}, {"straight", st.straight}, {"still", st.still}};
+  j["resolved"] = {{"fit_window_pairs", rs.fit.window},
+                   {"baseline_samples", rs.fit.baseline},
+                   {"observation_window_pairs", rs.observer.window},
+                   {"predictor_baseline_samples", rs.observer.baseline},
+                   {"speed_from_column", rs.speed_from_column}};
+  j["predictions"] = run.predictions;
+  if (run.has_truth) {
+    j["truth"] = {{"filtered_rmse", run.truth.filtered_rmse},
+                  {"raw_rmse", run.truth.raw_rmse},
+                  {"ratio", run.truth.ratio()},
+                  {"filtered_count", run.truth.filtered_count},
+                  {"raw_count", run.truth.raw_count}};
+    json horizons = json::array();
+    for (std::size_t k = 0; k < rs.settings.horizons.size(); ++k)
+      horizons.push_back({{"horizon", rs.settings.horizons[k]},
+                          {"rmse", run.truth.prediction_rmse[k]},
+                          {"count", run.truth.prediction_count[k]}});
+    j["truth"]["predictions"] = horizons;
+  } else {
+    j["truth"] = nullptr;
+  }
+  j["outputs"] = {"track.csv", "predictions.csv", "summary.json", "config.toml"};
+  j["elapsed_seconds"] = seconds;
+  return j.dump(2) + "\n";
+}
+
+}  // namespace tsp
