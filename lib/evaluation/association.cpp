@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/interpolation.hpp"
+
 namespace tsp::eval {
 
 namespace {
@@ -46,9 +48,8 @@ Association associate(const std::vector<double>& times, const TimedPath& truth,
       ++a.unmatched;
       continue;
     }
-    const double f = (t - shifted[i]) / (shifted[i + 1] - shifted[i]);
     a.index.push_back(q);
-    a.truth.push_back((1.0 - f) * truth.p[i] + f * truth.p[i + 1]);
+    a.truth.push_back(interpolate(shifted[i], truth.p[i], shifted[i + 1], truth.p[i + 1], t));
     a.direction.push_back(unit(truth.p[i + 1] - truth.p[i]));
   }
   return a;

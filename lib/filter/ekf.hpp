@@ -127,4 +127,56 @@ inline void update(Belief<T>& b, const Innovation<T>& in, const Mat2T<T>& R) {
                 (a10 * i10 + a11 * i11) + (c10 * l10 + c11 * l11));
 }
 
+/// The belief a track starts from at a measurement z of covariance R:
+/// x = z, P = P0, or R when P0 is zero (the first fix's own noise).
+template <typename T>
+Belief<T> start_belief(const Vec2T<T>& z, const Mat2T<T>& R, const Mat2T<T>& P0) {
+  Belief<T> b;
+  b.x = z;
+  b.P = P0.isZero() ? R : P0;
+  return b;
+}
+
+/// What one EKF step did with its row.
+enum class StepResult : unsigned char {
+  Predicted,  ///< no measurement: propagated only
+  Updated,    ///< propagated and corrected
+  Gated,      ///< the innovation's NIS exceeded the gate: propagated only
+  Failed,     ///< S not positive definite or the state not finite: restart
+};
+
+template <typename T>
+struct StepOutcome {
+  StepResult result = StepResult::Predicted;
+  Innovation<T> innovation;  ///< of the measurement (Updated, Gated)
+};
+
+/// One step of the continuous-discrete EKF, the one the tracker and tuning's
+/// replay both run: propagate `b` over `dt` with the input `u` and process
+/// noise PSD `Q` (eq. 11, 13); with a measurement `z` (nullptr: none) of
+/// covariance `R`, its innovation (eq. 17), and, unless its NIS exceeds
+/// `gate` (0: no gate), the update (eq. 16-18). On Gated and Failed `b`
+/// keeps the propagated prior.
+template <typename T>
+inline StepOutcome<T> ekf_step(Belief<T>& b, const MotionInput<T>& u, const T& dt,
+                               const Mat2T<T>& Q, const Vec2T<T>* z, const Mat2T<T>& R,
+                               double gate = 0) {
+  using std::isfinite;  // ceres::isfinite for Jets, by ADL
+  StepOutcome<T> out;
+  propagate(b, u, dt, Q);
+  if (!z) return out;
+  out.innovation = innovation(b, *z, R);
+  if (!out.innovation.ok || !isfinite(out.innovation.nis) || !b.x.allFinite()) {
+    out.result = StepResult::Failed;  // item 8: data, not a crash
+    return out;
+  }
+  if (gate > 0 && out.innovation.nis > T(gate)) {
+    out.result = StepResult::Gated;
+    return out;
+  }
+  update(b, out.innovation, R);
+  out.result = StepResult::Updated;
+  return out;
+}
+
 }  // namespace tsp

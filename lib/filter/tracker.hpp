@@ -114,8 +114,7 @@ template <typename T>
 void Tracker<T>::restart(const Measurement& m, const Mat2T<T>& R, ResetCause cause) {
   tracking_ = started_ = true;
   fit_.reset();
-  point_.belief.x = m.z.cast<T>();
-  point_.belief.P = noise_.P0.isZero() ? R : noise_.P0;
+  point_.belief = start_belief(Vec2T<T>(m.z.cast<T>()), R, noise_.P0);
   point_.status = TrackStatus::Reset;
   point_.reset = cause;
   t_fix_ = m.t;
@@ -186,25 +185,23 @@ const TrackPoint<T>& Tracker<T>::step(const Measurement& m) {
     fit_.push(m.t, Vec2T<T>(m.z.cast<T>()));
     fit_.input(point_.model);
   }
-  propagate(point_.belief, u, T(m.t - t_prev), noise_.Q);
   if (std::isfinite(m.speed)) speed_ = m.speed;
-
-  if (!m.has_position) {
+  const Vec2T<T> z = m.z.cast<T>();
+  const StepOutcome<T> o = ekf_step(point_.belief, u, T(m.t - t_prev), noise_.Q,
+                                    m.has_position ? &z : nullptr, R, rs_.settings.gate);
+  if (o.result == StepResult::Predicted) {
     point_.status = TrackStatus::Predicted;
     ++stats_.predicted;
     return point_;
   }
-
-  const Innovation<T> in = innovation(point_.belief, Vec2T<T>(m.z.cast<T>()), R);
-  using std::isfinite;  // ceres::isfinite for Jets, by ADL
-  if (!in.ok || !isfinite(in.nis) || !point_.belief.x.allFinite()) {  // item 8: data, not a crash
+  if (o.result == StepResult::Failed) {
     restart(m, R, ResetCause::Numerical);
     return point_;
   }
-  point_.innovation = in.v;
-  point_.S = in.S;
-  point_.nis = in.nis;
-  if (rs_.settings.gate > 0 && in.nis > T(rs_.settings.gate)) {
+  point_.innovation = o.innovation.v;
+  point_.S = o.innovation.S;
+  point_.nis = o.innovation.nis;
+  if (o.result == StepResult::Gated) {
     if (gated_since_ < 0) gated_since_ = m.t;
     if (m.t - gated_since_ >= rs_.settings.max_gated) {
       restart(m, R, ResetCause::Gated);
@@ -215,7 +212,6 @@ const TrackPoint<T>& Tracker<T>::step(const Measurement& m) {
     return point_;
   }
   gated_since_ = -1;
-  update(point_.belief, in, R);
   point_.status = TrackStatus::Updated;
   ++stats_.updated;
   t_fix_ = m.t;

@@ -25,30 +25,9 @@
 #include <vector>
 
 #include "models/motion_model.hpp"
+#include "models/ring.hpp"
 
 namespace tsp {
-
-/// A fixed-capacity ring, newest last; no division per access.
-template <typename V>
-class Ring {
- public:
-  explicit Ring(std::size_t capacity) : v_(capacity), n_(capacity) {}
-  void push(const V& x) {
-    v_[head_] = x;
-    head_ = head_ + 1 == n_ ? 0 : head_ + 1;
-  }
-  /// The k-th newest element (0: the newest), k < capacity.
-  const V& ago(std::size_t k) const {
-    std::size_t i = head_ + n_ - 1 - k;
-    if (i >= n_) i -= n_;
-    return v_[i];
-  }
-
- private:
-  std::vector<V> v_;
-  std::size_t n_;  // v_.size(), kept: from the pointers it costs a multiply per access
-  std::size_t head_ = 0;
-};
 
 /// Where the heading at the latest sample comes from.
 enum class HeadingFrom : unsigned char {

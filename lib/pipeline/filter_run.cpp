@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "core/interpolation.hpp"
 #include "prediction/predictor.hpp"
 
 namespace tsp {
@@ -21,14 +22,10 @@ void count_gaps(const PositionLog& log, double median_dt, FilterRun& run) {
 // Truth at time t, linearly interpolated between the rows around it; `at`
 // is a cursor that only moves forward (predictions come in time order).
 bool truth_at(const PositionLog& log, double t, std::size_t& at, Vec2& out) {
-  const std::size_t n = log.rows.size();
-  while (at + 1 < n && log.rows[at + 1].t < t)
-    ++at;
-  if (at + 1 >= n || log.rows[at].t > t) return false;
-  const double t0 = log.rows[at].t, t1 = log.rows[at + 1].t;
-  const double f = (t - t0) / (t1 - t0);
-  out = (1 - f) * log.truth[at] + f * log.truth[at + 1];
-  return out.allFinite();
+  const bool inside = interpolate_forward(
+      log.rows.size(), [&](std::size_t i) { return log.rows[i].t; },
+      [&](std::size_t i) -> const Vec2& { return log.truth[i]; }, t, at, out);
+  return inside && out.allFinite();
 }
 
 }  // namespace

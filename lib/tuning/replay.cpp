@@ -1,5 +1,7 @@
 #include "tuning/replay.hpp"
 
+#include "core/interpolation.hpp"
+
 #include <limits>
 #include <stdexcept>
 
@@ -36,15 +38,11 @@ PredictionTarget prediction_target(const PositionLog& log, const ResolvedSetting
   const std::size_t n = log.rows.size();
   target.truth.assign(n, Vec2::Constant(std::numeric_limits<double>::quiet_NaN()));
   std::size_t at = 0;  // the row at or before t + horizon; only moves forward
-  for (std::size_t i = 0; i < n; ++i) {
-    const double t = log.rows[i].t + horizon;
-    while (at + 1 < n && log.rows[at + 1].t < t)
-      ++at;
-    if (at + 1 >= n || log.rows[at].t > t) continue;
-    const double t0 = log.rows[at].t, t1 = log.rows[at + 1].t;
-    const double f = (t - t0) / (t1 - t0);
-    target.truth[i] = (1 - f) * log.truth[at] + f * log.truth[at + 1];
-  }
+  for (std::size_t i = 0; i < n; ++i)
+    interpolate_forward(
+        n, [&](std::size_t k) { return log.rows[k].t; },
+        [&](std::size_t k) -> const Vec2& { return log.truth[k]; }, log.rows[i].t + horizon, at,
+        target.truth[i]);
   return target;
 }
 

@@ -79,7 +79,6 @@ RunScores<T> replay(const PositionLog& data, const MotionTrace& trace, const Noi
   RunScores<T> out;
   Belief<T> b;
   double t_prev = 0, speed = std::numeric_limits<double>::quiet_NaN();
-  const bool use_p0 = !noise.P0.isZero();
   truth = truth && data.has_truth();
   Predictor<T> predictor(prediction ? prediction->observer : CircleFitSettings{});
   for (std::size_t i = 0; i < data.rows.size(); ++i) {
@@ -90,35 +89,33 @@ RunScores<T> replay(const PositionLog& data, const MotionTrace& trace, const Noi
     if (status == TrackStatus::Lost) continue;
     const Mat2T<T> R = m.has_noise ? Mat2T<T>(m.R.cast<T>()) : noise.R;
     if (status == TrackStatus::Reset) {
-      b.x = m.z.cast<T>();
-      b.P = use_p0 ? noise.P0 : R;
+      b = start_belief(Vec2T<T>(m.z.cast<T>()), R, noise.P0);
     } else {
+      // The Tracker's own step (ekf_step), with its decisions replayed: no
+      // gate, a measurement exactly where the trace updated.
       const MotionInput<T> u =
           step_input(cast_input<T>(trace.model[i - 1]), trace.speed_from_column, speed, b.x);
-      propagate(b, u, T(dt), noise.Q);
-      if (status == TrackStatus::Updated) {
-        const Innovation<T> in = innovation(b, Vec2T<T>(m.z.cast<T>()), R);
-        if (!in.ok || !b.x.allFinite()) {
-          out.ok = false;
-          return out;
-        }
+      const Vec2T<T> z = m.z.cast<T>();
+      const bool updated = status == TrackStatus::Updated;
+      const StepOutcome<T> o = ekf_step(b, u, T(dt), noise.Q, updated ? &z : nullptr, R);
+      if (o.result == StepResult::Failed) {
+        out.ok = false;
+        return out;
+      }
+      if (updated) {
         // The Gaussian log-likelihood of the innovation without its constant.
-        const T det = in.S(0, 0) * in.S(1, 1) - in.S(0, 1) * in.S(1, 0);
-        out.nll += T(0.5) * (in.nis + log(det));
+        const Mat2T<T>& S = o.innovation.S;
+        const T det = S(0, 0) * S(1, 1) - S(0, 1) * S(1, 0);
+        out.nll += T(0.5) * (o.innovation.nis + log(det));
         ++out.updated;
-        update(b, in, R);
       }
     }
     if (std::isfinite(m.speed)) speed = m.speed;
-    if (prediction && (status == TrackStatus::Reset || status == TrackStatus::Updated)) {
-      if (status == TrackStatus::Reset) predictor.reset();
-      predictor.observe(m.t, b.x);
-      const MotionInput<T> u = predictor.input();
-      if (u.kind != MotionKind::Still && prediction->truth[i].allFinite()) {
-        const Vec2T<T> p = predictor.predict(u, prediction->horizon);
-        out.prediction_error += (p - prediction->truth[i].cast<T>()).squaredNorm();
-        ++out.predictions;
-      }
+    MotionInput<T> u;
+    if (prediction && predictor.follow(status, m.t, b.x, u) && prediction->truth[i].allFinite()) {
+      const Vec2T<T> p = predictor.predict(u, prediction->horizon);
+      out.prediction_error += (p - prediction->truth[i].cast<T>()).squaredNorm();
+      ++out.predictions;
     }
     if (truth && data.truth[i].allFinite()) {
       out.squared_error += (b.x - data.truth[i].cast<T>()).squaredNorm();
