@@ -1,10 +1,10 @@
 #include "number_list.hpp"
 
 #include <algorithm>
-#include <cmath>
-#include <exception>
+#include <string_view>
 
 #include "core/error.hpp"
+#include "io/csv_reader.hpp"
 
 namespace tsp::cli {
 
@@ -14,16 +14,12 @@ std::vector<double> number_list(const std::string& option, const std::string& te
   while (pos <= text.size()) {  // an empty last cell ("1,2,") is a cell, and not a number
     const std::size_t end = std::min(text.find(',', pos), text.size());
     const std::string cell = text.substr(pos, end - pos);
-    std::size_t used = 0;
+    // Blanks around a number are allowed ("0, -60, 1.5"), as in a CSV cell.
+    std::string_view number = cell;
+    number.remove_prefix(std::min(number.find_first_not_of(" \t"), number.size()));
+    number.remove_suffix(number.size() - (number.find_last_not_of(" \t") + 1));
     double x = 0;
-    try {
-      x = std::stod(cell, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    while (used < cell.size() && cell[used] == ' ')
-      ++used;
-    if (used == 0 || used != cell.size() || !std::isfinite(x))
+    if (tsp::parse_number(number, x) != NumberParse::Ok)
       throw ConfigError(option + ": '" + cell + "' is not a number");
     v.push_back(x);
     pos = end + 1;

@@ -7,8 +7,9 @@
 
 namespace tsp::cli {
 
-/// "a,b,c" -> exactly n finite numbers (spaces after a number allowed), or a
-/// ConfigError naming `option` and the cell that is not a number.
+/// "a,b,c" -> exactly n finite numbers in the number grammar of every tsp
+/// input (tsp::parse_number; blanks around each allowed), or a ConfigError
+/// naming `option` and the cell that is not a number.
 std::vector<double> number_list(const std::string& option, const std::string& text, std::size_t n);
 
 }  // namespace tsp::cli
