@@ -1,5 +1,5 @@
-# What the tools share: the filter's settings as flags and config keys, and
-# options that take a list of numbers.
-add_library(tsp_cli filter_options.cpp number_list.cpp)
+# What the tools share: the filter's settings as flags and config keys,
+# options that take a list of numbers, and the command line as one line.
+add_library(tsp_cli filter_options.cpp number_list.cpp command_line.cpp)
 target_include_directories(tsp_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(tsp_cli PUBLIC tsp::filter tsp::io CLI11::CLI11 PRIVATE tsp_warnings)
