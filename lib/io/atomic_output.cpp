@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -68,32 +69,48 @@ bool same_file(const fs::path& a, const fs::path& b) {
 
 OutputSet::OutputSet(fs::path dir, std::vector<fs::path> inputs)
     : dir_(std::move(dir)), inputs_(std::move(inputs)) {
-  std::error_code ec;
   if (dir_.empty()) throw OutputError("output folder: an empty path was given");
-  if (fs::exists(dir_, ec) && !fs::is_directory(dir_, ec)) {
+  make_folder(dir_);
+}
+
+void OutputSet::make_folder_of(const std::string& name) {
+  const fs::path folder = path_of(name).parent_path();
+  make_folder(folder.empty() ? fs::path(".") : folder);
+}
+
+void OutputSet::make_folder(const fs::path& dir) {
+  std::error_code ec;
+  if (fs::exists(dir, ec) && !fs::is_directory(dir, ec)) {
     for (const auto& in : inputs_)
-      if (same_file(in, dir_))
-        throw OutputError(dir_.string() +
-                          ": the output folder is the input file; give -o a folder");
-    throw OutputError(dir_.string() + ": exists and is not a folder; expected an output folder");
+      if (same_file(in, dir))
+        throw OutputError(dir.string() + ": the output folder is the input file; give -o a folder");
+    throw OutputError(dir.string() + ": exists and is not a folder; expected an output folder");
   }
-  if (!fs::exists(dir_, ec)) {
-    // Note every level that is missing, so that discard() removes them all.
-    for (fs::path p = dir_; !p.empty() && !fs::exists(p, ec); p = p.parent_path()) {
-      created_dirs_.push_back(p);
+  // Every level that is missing, deepest first, so that all of them go if
+  // this fails or the set is discarded.
+  std::vector<fs::path> made;
+  const auto undo = [&made] {
+    std::error_code ignored;
+    for (const auto& d : made)
+      fs::remove(d, ignored);  // only succeeds if still empty
+  };
+  if (!fs::exists(dir, ec)) {
+    for (fs::path p = dir; !p.empty() && !fs::exists(p, ec); p = p.parent_path()) {
+      made.push_back(p);
       if (p == p.parent_path()) break;
     }
-    fs::create_directories(dir_, ec);
+    fs::create_directories(dir, ec);
     if (ec) {
-      discard();  // a partial create leaves some levels behind
-      throw OutputError(dir_.string() + ": cannot create output folder: " + ec.message());
+      undo();  // a partial create leaves some levels behind
+      throw OutputError(dir.string() + ": cannot create output folder: " + ec.message());
     }
   }
-  if (::access(dir_.c_str(), W_OK | X_OK) != 0) {
+  if (::access(dir.c_str(), W_OK | X_OK) != 0) {
     const std::string why = std::strerror(errno);
-    discard();  // the destructor does not run for a constructor that throws
-    throw OutputError(dir_.string() + ": output folder is not writable: " + why);
+    undo();
+    throw OutputError(dir.string() + ": output folder is not writable: " + why);
   }
+  created_dirs_.insert(created_dirs_.end(), made.begin(), made.end());
 }
 
 OutputSet OutputSet::in_existing_folders(std::vector<fs::path> inputs) {
@@ -111,6 +128,8 @@ void OutputSet::discard() noexcept {
     fs::remove(s.temp, ec);
   }
   staged_.clear();
+  // Deepest first also across folders made one after the other (a/ then a/b/).
+  std::sort(created_dirs_.begin(), created_dirs_.end(), std::greater<>());
   for (const auto& d : created_dirs_)
     fs::remove(d, ec);  // only succeeds if still empty
   created_dirs_.clear();
@@ -259,6 +278,22 @@ void write_file_atomically(const fs::path& path, std::string_view content,
   if (ec) {
     fs::remove(temp, ec);
     throw OutputError(path.string() + ": cannot move into place: " + ec.message());
+  }
+}
+
+void check_output_paths(const std::vector<fs::path>& files, const std::vector<fs::path>& inputs) {
+  for (std::size_t i = 0; i < files.size(); ++i)
+    for (std::size_t j = 0; j < i; ++j)
+      if (same_file(files[i], files[j]))
+        throw OutputError(files[i].string() + ": given for two outputs");
+  for (const fs::path& f : files) {
+    if (f.filename().empty()) throw OutputError(f.string() + ": expected a file path");
+    for (const fs::path& in : inputs)
+      if (same_file(f, in))
+        throw OutputError(f.string() + ": output would replace the input " + in.string());
+    std::error_code ec;
+    if (fs::is_directory(f, ec))
+      throw OutputError(f.string() + ": is a folder; expected a file path");
   }
 }
 

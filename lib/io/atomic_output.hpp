@@ -44,6 +44,12 @@ class OutputSet {
   OutputSet(const OutputSet&) = delete;
   OutputSet& operator=(const OutputSet&) = delete;
 
+  /// Makes the folder of output `name` when it is missing (every level),
+  /// for a set from in_existing_folders whose tool creates its outputs'
+  /// folders; they are removed again, if still empty, unless the set is
+  /// committed. Throws OutputError when the folder is a file, cannot be
+  /// made or is not writable.
+  void make_folder_of(const std::string& name);
   /// The final path of output `name` inside the folder.
   std::filesystem::path path_of(const std::string& name) const { return dir_ / name; }
   /// Writes `content` to a temporary beside `name`; throws OutputError.
@@ -72,6 +78,7 @@ class OutputSet {
   };
   struct AnyFolder {};
   OutputSet(AnyFolder, std::vector<std::filesystem::path> inputs) : inputs_(std::move(inputs)) {}
+  void make_folder(const std::filesystem::path& dir);
   Staged& open(const std::string& name);
   Staged& add(const std::string& name, bool reserved);
   static void close(Staged& s);
@@ -81,7 +88,7 @@ class OutputSet {
   std::filesystem::path dir_;
   std::vector<std::filesystem::path> inputs_;
   std::vector<Staged> staged_;
-  std::vector<std::filesystem::path> created_dirs_;  ///< folders it made, deepest first
+  std::vector<std::filesystem::path> created_dirs_;  ///< folders it made
   bool committed_ = false;
 };
 
@@ -90,6 +97,12 @@ class OutputSet {
 /// `inputs`.
 void write_file_atomically(const std::filesystem::path& path, std::string_view content,
                            const std::vector<std::filesystem::path>& inputs = {});
+
+/// Refuses, before any work, output paths that cannot all be written: the
+/// same file given for two outputs, a path without a file name or naming a
+/// folder, a file that is one of `inputs`. Throws OutputError naming it.
+void check_output_paths(const std::vector<std::filesystem::path>& files,
+                        const std::vector<std::filesystem::path>& inputs);
 
 /// Reads a whole file; throws InputError naming it when it cannot.
 std::string read_file(const std::filesystem::path& path);

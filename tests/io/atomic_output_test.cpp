@@ -411,6 +411,64 @@ TEST_F(AtomicOutput, TemporaryNamesDifferAcrossThreads) {
   EXPECT_EQ(distinct.size(), std::size_t(kThreads * kEach));
 }
 
+// A set of outputs named by their own paths may make their folders; the
+// folders it made go again when it is not committed, nested ones too.
+TEST_F(AtomicOutput, MakeFolderOfMakesMissingFoldersAndRemovesThemWithoutCommit) {
+  const std::string config = (root_ / "new" / "t.toml").string();
+  const std::string table = (root_ / "new" / "sub" / "t.csv").string();
+  {
+    OutputSet out = OutputSet::in_existing_folders();
+    out.make_folder_of(config);
+    out.make_folder_of(table);
+    EXPECT_TRUE(fs::is_directory(root_ / "new" / "sub"));
+    out.stage(config, "config");
+  }
+  EXPECT_EQ(names_in(root_), Names{});
+  {
+    OutputSet out = OutputSet::in_existing_folders();
+    out.make_folder_of(config);
+    out.make_folder_of(table);
+    out.stage(config, "config");
+    out.stage(table, "table");
+    out.commit();
+  }
+  EXPECT_EQ(get(config), "config");
+  EXPECT_EQ(get(table), "table");
+
+  put(root_ / "file", "x");
+  OutputSet out = OutputSet::in_existing_folders();
+  try {
+    out.make_folder_of((root_ / "file" / "t.toml").string());
+    ADD_FAILURE() << "a file as the folder";
+  } catch (const OutputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("exists and is not a folder"));
+  }
+  EXPECT_NO_THROW(out.make_folder_of("t.toml"));  // the working folder
+}
+
+TEST_F(AtomicOutput, CheckOutputPathsRefusesWhatCannotBeWrittenNamingIt) {
+  const fs::path in = root_ / "log.csv", dir = root_ / "dir";
+  put(in, "t,pe,pn\n");
+  fs::create_directories(dir);
+  const auto problem = [&](const std::vector<fs::path>& files) -> std::string {
+    try {
+      check_output_paths(files, {in});
+    } catch (const OutputError& e) {
+      return e.what();
+    }
+    return "";
+  };
+  EXPECT_EQ(problem({root_ / "a.toml", root_ / "b.csv"}), "");
+  EXPECT_EQ(problem({root_ / "a.toml", root_ / "." / "a.toml"}),
+            (root_ / "." / "a.toml").string() + ": given for two outputs");
+  EXPECT_EQ(problem({dir / ""}), (dir / "").string() + ": expected a file path");
+  EXPECT_EQ(problem({dir}), dir.string() + ": is a folder; expected a file path");
+  EXPECT_EQ(problem({root_ / "x" / ".." / "log.csv"}), (root_ / "x" / ".." / "log.csv").string() +
+                                                           ": output would replace the input " +
+                                                           in.string());
+  EXPECT_EQ(names_in(root_), (Names{"dir", "log.csv"}));
+}
+
 TEST_F(AtomicOutput, StagingAFileTwiceIsRefused) {
   OutputSet out(root_ / "run");
   out.stage("a.csv", "1");
