@@ -1,0 +1,42 @@
+#pragma once
+// What tsp-tune writes and prints about a tune, as text: the tuning table
+// (one CSV row per candidate), the header of the config it writes (the
+// data, the objective, the scores and how to use it), and a 2x2 matrix on
+// one line.
+//
+//   const TuneResult r = tune(logs, start, options);
+//   const std::string header = config_header(logs, options, r, "tuned.toml");  // above r.settings
+//   out.stage("tuning.csv", table_csv(r));
+//   std::printf("Q = %s\n", matrix_text(r.settings.Q).c_str());
+//
+// The table gives Q, R and the objectives to 9 significant digits; the
+// header and the printed matrices, which are for people, to 4 to 6.
+
+#include <string>
+#include <vector>
+
+#include "core/measurement.hpp"
+#include "core/types.hpp"
+#include "tuning/tuner.hpp"
+
+namespace tsp::tuning {
+
+/// "[a b; c d]", each to 4 significant digits.
+std::string matrix_text(const Mat2& M);
+
+/// The objective in words, with its unit, as the config's header names it.
+std::string objective_words(Objective o, double horizon);
+
+/// The tuning table: a header line, then one row per candidate of r.table
+/// (stage, window, baseline, their samples, Q, R, train, held_out,
+/// iterations, seconds, chosen 0/1).
+std::string table_csv(const TuneResult& r);
+
+/// The comment lines (without '#') that head the tuned config: the logs
+/// and their rows, the objective, the held-out scores of the start and the
+/// chosen candidate, what was chosen, how it was tuned, and the tsp-filter
+/// command that uses `config_name`.
+std::string config_header(const std::vector<PositionLog>& logs, const TuneOptions& o,
+                          const TuneResult& r, const std::string& config_name);
+
+}  // namespace tsp::tuning
