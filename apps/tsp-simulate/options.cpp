@@ -91,7 +91,8 @@ void add_video_options(CLI::App& app, SimulateOptions& o) {
   app.add_option("--video", o.video_path,
                  "Also write this video (.avi/.mkv), frame k at k/rate, and its calibration")
       ->group(video);
-  app.add_option("--calib-out", o.calib_out, "The calibration YAML; default: the video's name .yaml")
+  app.add_option("--calib-out", o.calib_out,
+                 "The calibration YAML; default: the video's name .yaml")
       ->group(video);
   app.add_option("--video-size", o.video_size, "WxH [px]")->group(video);
   app.add_option("--codec", o.codec,
@@ -160,9 +161,9 @@ sim::VideoOptions video(const SimulateOptions& o) {
   v.calibration = o.calib_out;
   const std::string& size = o.video_size;
   const std::size_t x = size.find('x');
-  const std::vector<double> wh = number_list(
-      "video-size", x == std::string::npos ? size : size.substr(0, x) + "," + size.substr(x + 1),
-      2);
+  const std::vector<double> wh =
+      number_list("video-size",
+                  x == std::string::npos ? size : size.substr(0, x) + "," + size.substr(x + 1), 2);
   // Not a whole number of pixels: 0, which problem() rejects naming video-size.
   const auto pixels = [](double d) {
     return d == std::floor(d) && std::fabs(d) <= 1e6 ? static_cast<int>(d) : 0;

@@ -40,10 +40,10 @@ CameraMotion parse_camera_motion(std::string_view name);
 
 struct CameraFlight {
   CameraMotion motion = CameraMotion::Still;
-  Eigen::Vector3d start{0.0, -60.0, 0.0};  ///< p0 [m] ENU, at t = 0
+  Eigen::Vector3d start{0.0, -60.0, 0.0};                  ///< p0 [m] ENU, at t = 0
   double yaw_deg = 90.0, pitch_deg = 9.5, roll_deg = 0.0;  ///< at t = 0
-  double speed = 2.0;   ///< line, orbit [m/s], >= 0
-  double radius = 5.0;  ///< orbit [m], > 0
+  double speed = 2.0;                                      ///< line, orbit [m/s], >= 0
+  double radius = 5.0;                                     ///< orbit [m], > 0
   /// Empty when valid, else what is wrong, naming the option
   /// (camera-speed, camera-radius). A still camera has nothing to check.
   std::string problem() const;
