@@ -1,2 +1,2 @@
-add_executable(tsp-tune main.cpp)
+add_executable(tsp-tune main.cpp options.cpp)
 target_link_libraries(tsp-tune PRIVATE tsp_cli tsp::tuning tsp::io tsp_warnings)

@@ -1,0 +1,94 @@
+#include "options.hpp"
+
+#include "core/error.hpp"
+
+namespace tsp::cli {
+
+namespace {
+
+const char* kDescription =
+    "tsp-tune: the filter's noise (Q, R) and the rotation fit's window and baseline from\n"
+    "position logs, written as a config that `tsp-filter --config` reads.\n"
+    "\n"
+    "For each fit-window and baseline of a coarse grid (then midpoints around the best),\n"
+    "Ceres minimises the objective over Q and R (automatic differentiation through the\n"
+    "whole EKF run), and scores the result on data it was not tuned on: leave one log\n"
+    "out with several logs, k-fold over time blocks with one. The best held-out row is\n"
+    "chosen. Objectives (lower is better):\n"
+    "  likelihood   1/2 mean(v' S^-1 v + log det S) over the innovations; no truth needed\n"
+    "  truth-rmse   filtered RMSE against the log's truth columns [m]; Q is tuned, R stays\n"
+    "               as given (the track depends on Q relative to R only)\n"
+    "  prediction   RMSE of the predictor --horizon seconds ahead against the truth [m];\n"
+    "               Q is tuned, R stays as given\n"
+    "While tuning, the fit uses measurements and the gate is off, so that the objective is\n"
+    "smooth in Q and R (METHOD.md item 4); the config keeps fit-source measurements.\n"
+    "Every tsp-filter setting (flags or --config) is the starting config, the first row\n"
+    "of the table (its fit-window and baseline too; the search uses --windows, --baselines).\n"
+    "\n"
+    "Example: tsp-tune data/eight_gerono_20hz.csv -o tuned.toml --table tuning.csv\n"
+    "         tsp-filter data/eight_gerono_20hz.csv -o out/tuned --config tuned.toml\n";
+
+const char* kTuning = "Tuning";
+
+}  // namespace
+
+tuning::TuneOptions TuneCommand::tune_options() const {
+  tuning::TuneOptions t = tuning;
+  t.objective = tuning::parse_objective(objective_name);
+  t.refine = !no_refine;
+  if (const std::string p = t.problem(); !p.empty()) throw ConfigError(p);
+  return t;
+}
+
+void add_tune_options(CLI::App& app, TuneCommand& o) {
+  app.description(kDescription);
+  app.get_formatter()->column_width(34);
+  app.add_option("LOG", o.log_paths,
+                 "position logs (CSV: t,pe,pn[,...], see README), tuned jointly")
+      ->required()
+      ->configurable(false);
+  app.add_option("-o,--output", o.config_path,
+                 "config file to write (TOML, for tsp-filter --config)")
+      ->required()
+      ->configurable(false);
+  app.add_option("--table", o.table_path, "tuning table to write (CSV, one row per candidate)")
+      ->configurable(false);
+  app.add_flag("-q,--quiet", o.quiet, "print nothing but errors")->configurable(false);
+  app.add_option("--objective", o.objective_name, "what is minimised")
+      ->check(CLI::IsMember({"likelihood", "truth-rmse", "prediction"}))
+      ->capture_default_str()
+      ->group(kTuning)
+      ->configurable(false);
+  app.add_option("--horizon", o.tuning.horizon, "prediction horizon of --objective prediction [s]")
+      ->capture_default_str()
+      ->group(kTuning)
+      ->configurable(false);
+  app.add_option("--windows", o.tuning.windows, "fit-window grid [s], comma separated")
+      ->delimiter(',')
+      ->capture_default_str()
+      ->group(kTuning)
+      ->configurable(false);
+  app.add_option("--baselines", o.tuning.baselines, "baseline grid [s], comma separated")
+      ->delimiter(',')
+      ->capture_default_str()
+      ->group(kTuning)
+      ->configurable(false);
+  app.add_flag("--no-refine", o.no_refine, "the coarse grid only, no midpoints around its best")
+      ->group(kTuning)
+      ->configurable(false);
+  app.add_option("--folds", o.tuning.folds, "time blocks for the held-out score of a single log")
+      ->capture_default_str()
+      ->group(kTuning)
+      ->configurable(false);
+  app.add_flag("--full-covariance", o.tuning.full_covariance,
+               "tune full 2x2 Q and R (Cholesky factors), not diagonal ones")
+      ->group(kTuning)
+      ->configurable(false);
+  app.add_option("--max-iterations", o.tuning.max_iterations, "per Ceres solve")
+      ->capture_default_str()
+      ->group(kTuning)
+      ->configurable(false);
+  app.set_config("--config", "", "starting settings from a TOML file (tsp-filter's config.toml)");
+}
+
+}  // namespace tsp::cli
