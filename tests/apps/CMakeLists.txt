@@ -1,6 +1,6 @@
 # End-to-end tests of the tools: each runs the built binary and checks its
 # files and messages with code of its own (CSV split, RMSE, JSON).
 tsp_add_test(apps_test
-  SOURCES tsp_filter_test.cpp
+  SOURCES tsp_filter_test.cpp tsp_simulate_test.cpp tsp_tune_test.cpp
   LIBS tsp::io nlohmann_json::nlohmann_json)
-add_dependencies(apps_test tsp-filter tsp-simulate)
+add_dependencies(apps_test tsp-filter tsp-simulate tsp-tune)

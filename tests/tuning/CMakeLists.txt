@@ -1,4 +1,3 @@
 tsp_add_test(tuning_test
-  SOURCES replay_test.cpp tuner_test.cpp tsp_tune_test.cpp tune_report_test.cpp
+  SOURCES replay_test.cpp tuner_test.cpp tune_report_test.cpp
   LIBS tsp::tuning tsp::pipeline tsp::simulate Ceres::ceres)
-add_dependencies(tuning_test tsp-tune tsp-filter tsp-simulate)

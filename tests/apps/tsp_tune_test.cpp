@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "../support/csv_table.hpp"
 #include "../support/tool_runner.hpp"
 
 namespace fs = std::filesystem;
@@ -26,23 +27,9 @@ const std::string kTune = std::string(TSP_BINARY_DIR) + "/apps/tsp-tune/tsp-tune
 const std::string kFilter = std::string(TSP_BINARY_DIR) + "/apps/tsp-filter/tsp-filter";
 const std::string kSimulate = std::string(TSP_BINARY_DIR) + "/apps/tsp-simulate/tsp-simulate";
 
+using tsp::testing::lines_of;
 using tsp::testing::slurp;
-
-std::vector<std::string> lines_of(const std::string& text) {
-  std::vector<std::string> lines;
-  std::istringstream in(text);
-  for (std::string line; std::getline(in, line);)
-    lines.push_back(line);
-  return lines;
-}
-
-std::vector<std::string> split(const std::string& line) {
-  std::vector<std::string> cells;
-  std::stringstream in(line);
-  for (std::string cell; std::getline(in, cell, ',');)
-    cells.push_back(cell);
-  return cells;
-}
+using tsp::testing::split;
 
 // key=value lines of a TOML file written by FilterOptions::to_config.
 std::map<std::string, std::string> toml_values(const std::string& text) {
