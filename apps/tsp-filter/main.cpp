@@ -10,7 +10,7 @@
 #include "core/error.hpp"
 #include "filter_options.hpp"
 #include "io/atomic_output.hpp"
-#include "io/position_log_reader.hpp"
+#include "io/log_formats.hpp"
 #include "run/run_folder.hpp"
 #include "run/run_writer.hpp"
 
@@ -63,7 +63,7 @@ int main(int argc, char** argv) {
     // Refuse a bad output folder before the work, and stage every file so
     // that all of them appear or none does.
     tsp::OutputSet out(out_dir, inputs);
-    const tsp::PositionLog log = tsp::read_position_log(log_path, config.columns);
+    const tsp::PositionLog log = tsp::read_log(log_path, {config.columns});
 
     const bool show_progress = !quiet && ::isatty(STDERR_FILENO) && log.rows.size() > 200000;
     tsp::RunCsvWriter files([&](std::string_view text) { out.append(tsp::kTrackFile, text); },
