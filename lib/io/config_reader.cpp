@@ -98,6 +98,7 @@ void ValueParser::parse(ConfigEntry& entry) {
           ++pos_;
           break;
         }
+        if (at_end_or_comment()) fail("unclosed array; expected ']' on the same line");
         fail("expected ',' or ']' in the array");
       }
     }

@@ -1,5 +1,14 @@
 # End-to-end tests of the tools: each runs the built binary and checks its
 # files and messages with code of its own (CSV split, RMSE, JSON).
+
+# tsp-report's PNGs are decoded with zlib (libpng-dev, a dependency of
+# libopencv-dev, brings it along).
+find_package(ZLIB REQUIRED)
+tsp_add_test(report_tool_test
+  SOURCES tsp_report_test.cpp
+  LIBS ZLIB::ZLIB)
+add_dependencies(report_tool_test tsp-report tsp-filter tsp-simulate)
+
 tsp_add_test(apps_test
   SOURCES tsp_filter_test.cpp tsp_simulate_test.cpp tsp_tune_test.cpp
   LIBS tsp::io nlohmann_json::nlohmann_json)

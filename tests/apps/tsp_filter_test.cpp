@@ -752,6 +752,23 @@ TEST_F(FilterTool, ColumnAliasesAndMappedColumnsGiveTheSameTrack) {
   EXPECT_FALSE(fs::exists(work_ / "unmapped"));
 }
 
+// --ignore-unknown was once lost on the way through config.toml: the replay
+// of a run on a log with extra columns then refused the log.
+TEST_F(FilterTool, IgnoreUnknownIsReplayedFromConfigToml) {
+  const fs::path sim = simulate("sim.csv", {"--shape", "circle", "--duration", "10", "--seed", "3"});
+  std::string text = slurp(sim);
+  text = with_header(text, "t,pe,pn,truth_pe,truth_pn");
+  std::string extra;
+  for (const std::string& line : tsp::testing::lines_of(text))
+    if (tsp::testing::is_data_line(line))
+      extra += line + (line.rfind("t,", 0) == 0 ? ",battery\n" : ",12.5\n");
+  spit(work_ / "extra.csv", extra);
+  const fs::path first = run_ok({"extra.csv", "--ignore-unknown"}, "first");
+  EXPECT_TRUE(contains(slurp(first / "config.toml"), "\nignore-unknown=true\n"));
+  const fs::path replay = run_ok({"extra.csv", "--config", "first/config.toml"}, "replay");
+  EXPECT_EQ(slurp(replay / "track.csv"), slurp(first / "track.csv"));
+}
+
 // ------------------------------------------------------------------ 9. per-row noise
 
 TEST_F(FilterTool, PerRowSigmaSetsTheMeasurementNoise) {

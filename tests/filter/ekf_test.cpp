@@ -124,3 +124,56 @@ TEST(EkfPropagate, CircleCovarianceMatchesIntegratedEquation13) {
 
 }  // namespace
 }  // namespace tsp
+
+namespace tsp {
+namespace {
+
+// ekf_step is propagate, innovation, gate and update in that order: checked
+// against the three called by hand, and its outcomes.
+TEST(EkfStep, IsPropagateThenInnovationThenUpdate) {
+  MotionInput<double> u;
+  u.kind = MotionKind::Straight;
+  u.speed = 2.0;
+  u.heading = Vec2(0.6, 0.8);
+  const Mat2 Q = Mat2::Identity() * 0.5, R = Mat2::Identity() * 0.25;
+  Belief<double> a, b;
+  a.x = b.x = Vec2(1, 2);
+  a.P = b.P = Mat2::Identity();
+  const Vec2 z(1.4, 2.3);
+  const StepOutcome<double> o = ekf_step(a, u, 0.1, Q, &z, R);
+  propagate(b, u, 0.1, Q);  // x + 0.2 heading, P + 0.05 I
+  EXPECT_EQ(b.x, Vec2(1.12, 2.16));
+  const Innovation<double> in = innovation(b, z, R);
+  update(b, in, R);
+  EXPECT_EQ(o.result, StepResult::Updated);
+  EXPECT_EQ(o.innovation.nis, in.nis);
+  EXPECT_EQ(a.x, b.x);
+  EXPECT_EQ(a.P, b.P);
+}
+
+TEST(EkfStep, WithoutAMeasurementOrPastTheGateItKeepsThePrior) {
+  MotionInput<double> still;
+  const Mat2 Q = Mat2::Identity(), R = Mat2::Identity();
+  Belief<double> b;
+  const Vec2* none = nullptr;
+  EXPECT_EQ(ekf_step(b, still, 0.5, Q, none, R).result, StepResult::Predicted);
+  EXPECT_EQ(b.P, Mat2::Identity() * 1.5);
+  // NIS of (3, 0) against S = P + R = 3.5 I is 9/3.5 = 2.57.
+  const Vec2 far(3, 0);
+  EXPECT_EQ(ekf_step(b, still, 0.5, Q, &far, R, 2.5).result, StepResult::Gated);
+  EXPECT_EQ(b.x, Vec2::Zero());
+  EXPECT_EQ(b.P, Mat2::Identity() * 2.0);
+  EXPECT_EQ(ekf_step(b, still, 0.0, Q, &far, R, 3.5).result, StepResult::Updated);
+  const Mat2 bad = -Mat2::Identity() * 5;  // S not positive definite
+  EXPECT_EQ(ekf_step(b, still, 0.0, Q, &far, bad).result, StepResult::Failed);
+}
+
+TEST(EkfStep, StartBeliefTakesP0OrTheFixsOwnR) {
+  const Mat2 R = Mat2::Identity() * 0.3, P0 = Mat2::Identity() * 7;
+  EXPECT_EQ(start_belief(Vec2(1, 2), R, Mat2::Zero().eval()).P, R);
+  EXPECT_EQ(start_belief(Vec2(1, 2), R, P0).P, P0);
+  EXPECT_EQ(start_belief(Vec2(1, 2), R, P0).x, Vec2(1, 2));
+}
+
+}  // namespace
+}  // namespace tsp

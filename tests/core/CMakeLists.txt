@@ -1,0 +1,3 @@
+tsp_add_test(core_test
+  SOURCES interpolation_test.cpp
+  LIBS tsp::core)

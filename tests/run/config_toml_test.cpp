@@ -1,0 +1,139 @@
+// config.toml as a library type: every key written and read back, what the
+// file looks like, and the errors of a bad file.
+#include "run/config_toml.hpp"
+
+#include <gtest/gtest.h>
+
+#include <set>
+
+#include "core/error.hpp"
+
+namespace tsp {
+namespace {
+
+// A config with every setting away from its default.
+FilterConfig unusual() {
+  FilterConfig c;
+  FilterSettings& s = c.settings;
+  s.Q << 0.3, 0.01, 0.01, 0.7;
+  s.R << 0.1, -0.02, -0.02, 0.2;
+  s.P0 << 2, 0.5, 0.5, 3;
+  s.fit_window = {41, false};
+  s.baseline = {0.25, true};
+  s.min_pairs = 4;
+  s.min_turn_rate = 0.0125;
+  s.heading = HeadingFrom::LastDifference;
+  s.fit_source = FitSource::Filtered;
+  s.speed_source = SpeedSource::Column;
+  s.max_gap = 1.5;
+  s.gate = 13.8;
+  s.max_gated = 0.75;
+  s.observation_window = {3, true};
+  s.predictor_baseline = {7, false};
+  s.horizons = {0.4, 0.8, 1.2, 4};
+  s.predict_every = 3;
+  ColumnMap& m = c.columns;
+  m.t = "time [s]";
+  m.pe = "east";
+  m.pn = "north";
+  m.pu = "alt";
+  m.speed = "v";
+  m.sigma = "s";
+  m.truth_pe = "gt_x";
+  m.truth_pn = "gt_y";
+  m.ignore = {"frame", "b ar", "with,comma"};
+  m.ignore_unknown = true;
+  return c;
+}
+
+void expect_same(const FilterConfig& a, const FilterConfig& b) {
+  const FilterSettings &s = a.settings, &t = b.settings;
+  EXPECT_EQ(s.Q, t.Q);
+  EXPECT_EQ(s.R, t.R);
+  EXPECT_EQ(s.P0, t.P0);
+  EXPECT_EQ(s.fit_window.str(), t.fit_window.str());
+  EXPECT_EQ(s.baseline.str(), t.baseline.str());
+  EXPECT_EQ(s.observation_window.str(), t.observation_window.str());
+  EXPECT_EQ(s.predictor_baseline.str(), t.predictor_baseline.str());
+  EXPECT_EQ(s.min_pairs, t.min_pairs);
+  EXPECT_EQ(s.min_turn_rate, t.min_turn_rate);
+  EXPECT_EQ(s.heading, t.heading);
+  EXPECT_EQ(s.fit_source, t.fit_source);
+  EXPECT_EQ(s.speed_source, t.speed_source);
+  EXPECT_EQ(s.max_gap, t.max_gap);
+  EXPECT_EQ(s.gate, t.gate);
+  EXPECT_EQ(s.max_gated, t.max_gated);
+  EXPECT_EQ(s.horizons, t.horizons);
+  EXPECT_EQ(s.predict_every, t.predict_every);
+  const ColumnMap &m = a.columns, &n = b.columns;
+  EXPECT_EQ(m.t, n.t);
+  EXPECT_EQ(m.pe, n.pe);
+  EXPECT_EQ(m.pn, n.pn);
+  EXPECT_EQ(m.pu, n.pu);
+  EXPECT_EQ(m.speed, n.speed);
+  EXPECT_EQ(m.sigma, n.sigma);
+  EXPECT_EQ(m.r_ee, n.r_ee);
+  EXPECT_EQ(m.truth_pe, n.truth_pe);
+  EXPECT_EQ(m.truth_pn, n.truth_pn);
+  EXPECT_EQ(m.ignore, n.ignore);
+  EXPECT_EQ(m.ignore_unknown, n.ignore_unknown);
+}
+
+TEST(ConfigToml, EverySettingReadsBackExactly) {
+  const FilterConfig c = unusual();
+  expect_same(parse_config_toml(config_toml(c, "test"), "config.toml"), c);
+  // The defaults' file read over unusual settings gives the defaults back:
+  // every setting is written (names and flags are written when set).
+  FilterConfig over;
+  over.settings = c.settings;
+  expect_same(parse_config_toml(config_toml(FilterConfig{}, "defaults"), "config.toml", over),
+              FilterConfig{});
+}
+
+TEST(ConfigToml, TheDefaultFileAsUsersSeeIt) {
+  const std::string text = config_toml(FilterConfig{}, "made by a test\nsecond line");
+  EXPECT_TRUE(text.starts_with(
+      "# made by a test\n# second line\n\n# Noise (what tsp-tune estimates)\n"
+      "# process noise PSD, east [m^2/s]\nq-ee=1\n"))
+      << text;
+  for (const char* line :
+       {"\nq-ee=1\n", "\nr-nn=0.25\n", "\nfit-window=\"2s\"\n", "\nfit-source=\"measurements\"\n",
+        "\nhorizons=[0.5,1,2,3]\n", "\nmin-turn-rate=0.001\n", "\nmax-gap=3\n"})
+    EXPECT_NE(text.find(line), std::string::npos) << line;
+  // Unset names and a false flag are left out: the defaults need no line.
+  EXPECT_EQ(text.find("col-"), std::string::npos);
+  EXPECT_EQ(text.find("ignore-unknown"), std::string::npos);
+  EXPECT_NE(config_toml(unusual(), "").find("\nignore-unknown=true\n"), std::string::npos);
+}
+
+TEST(ConfigToml, EveryKeyIsInTheTableOnce) {
+  std::set<std::string> keys;
+  for (const SettingKey& k : setting_keys()) EXPECT_TRUE(keys.insert(k.key).second) << k.key;
+  EXPECT_EQ(keys.size(), 36u);  // 9 noise, 7 fit, 4 prediction, 3 robustness, 13 columns
+}
+
+TEST(ConfigToml, ABadEntryNamesTheFileLineAndKey) {
+  const auto error = [](const std::string& text) {
+    try {
+      parse_config_toml(text, "c.toml");
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_EQ(error("q-ee=1\nq-xx=2\n"),
+            "c.toml:2: unknown setting 'q-xx' (the keys are tsp-filter's long options)");
+  EXPECT_EQ(error("q-ee=abc\n"), "c.toml:1: q-ee: expected a number, got 'abc'");
+  EXPECT_EQ(error("min-pairs=1.5\n"), "c.toml:1: min-pairs: expected a whole number, got '1.5'");
+  EXPECT_EQ(error("fit-source=\"raw\"\n"),
+            "c.toml:1: fit-source: expected one of measurements, filtered, got 'raw'");
+  EXPECT_EQ(error("gate=[1,2]\n"), "c.toml:1: gate: expected one value, not an array");
+  EXPECT_EQ(error("baseline=\"x\"\n"),
+            "c.toml:1: baseline: expected a whole number of samples (\"10\") or seconds "
+            "(\"0.5s\"), got 'x'");
+  EXPECT_EQ(error("ignore-unknown=maybe\n"),
+            "c.toml:1: ignore-unknown: expected true or false, got 'maybe'");
+}
+
+}  // namespace
+}  // namespace tsp

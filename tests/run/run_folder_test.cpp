@@ -1,0 +1,121 @@
+// The run folder read back: track.csv and predictions.csv from their
+// writers, and the errors of files that are not a run's.
+#include "run/run_folder.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include "core/error.hpp"
+#include "run/run_writer.hpp"
+
+namespace tsp {
+namespace {
+
+namespace fs = std::filesystem;
+
+TrackPoint<double> point(double t, TrackStatus status, ResetCause reset = ResetCause::None) {
+  TrackPoint<double> p;
+  p.t = t;
+  p.status = status;
+  p.reset = reset;
+  p.belief.x = Vec2(1.25 + t, -3.5);
+  p.belief.P << 0.1 / 3, 0.001, 0.001, 0.2;
+  p.innovation = Vec2(0.5, -0.25);
+  p.nis = 1.5;
+  return p;
+}
+
+TEST(RunFolder, TrackRowsReadBackAsWritten) {
+  std::string text;
+  RunCsvWriter files([&](std::string_view t) { text += t; }, [](std::string_view) {});
+  files.track(point(0.0, TrackStatus::Reset, ResetCause::FirstFix));
+  files.track(point(0.05, TrackStatus::Updated));
+  TrackPoint<double> lost = point(0.1, TrackStatus::Lost);
+  lost.belief.x.setConstant(std::nan(""));
+  files.track(lost);
+  files.finish();
+  const std::vector<TrackRow> rows = parse_track_csv(text, "track.csv");
+  ASSERT_EQ(rows.size(), 3u);
+  EXPECT_EQ(rows[0].status, TrackStatus::Reset);
+  EXPECT_EQ(rows[0].reset, ResetCause::FirstFix);
+  EXPECT_EQ(rows[1].t, 0.05);
+  EXPECT_EQ(rows[1].x, Vec2(1.3, -3.5));  // 6 decimals, exact here
+  EXPECT_EQ(rows[1].P(0, 0), 0.1 / 3);    // the covariance exactly
+  EXPECT_EQ(rows[1].P(0, 1), 0.001);
+  EXPECT_EQ(rows[1].P(1, 0), 0.001);
+  EXPECT_EQ(rows[1].innovation, Vec2(0.5, -0.25));
+  EXPECT_EQ(rows[1].nis, 1.5);
+  EXPECT_TRUE(rows[1].has_estimate());
+  EXPECT_FALSE(rows[2].has_estimate());
+  EXPECT_TRUE(std::isnan(rows[2].P(0, 0)));
+}
+
+TEST(RunFolder, PredictionsReadBackAsWritten) {
+  std::string text;
+  RunCsvWriter files([](std::string_view) {}, [&](std::string_view t) { text += t; });
+  files.prediction({1.5, 0.5, Vec2(10, -2)});
+  files.prediction({1.5, 1.0 / 3, Vec2(10.125, -2.5)});
+  files.finish();
+  EXPECT_EQ(text, "t,horizon,pe,pn\n1.500000,0.5,10.000000,-2.000000\n"
+                  "1.500000,0.3333333333333333,10.125000,-2.500000\n");
+  const std::vector<PredictionRow> rows = parse_predictions_csv(text, "predictions.csv");
+  ASSERT_EQ(rows.size(), 2u);
+  EXPECT_EQ(rows[1].horizon, 1.0 / 3);
+  EXPECT_EQ(rows[1].x, Vec2(10.125, -2.5));
+}
+
+TEST(RunFolder, FilesThatAreNotARunsSayWhy) {
+  const auto error = [](auto&& read) {
+    try {
+      read();
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_EQ(error([] { parse_track_csv("t,pe,pn\n0,1,2\n", "track.csv"); }),
+            "track.csv:1: no column 'p_ee' (not a tsp-filter output?)");
+  const std::string header = std::string(kTrackColumns) + "\n";
+  const std::string row = "0,1,2,0.1,0,0.1,%s,,,,,,,,,,,,\n";
+  const auto with = [&](const std::string& status, const std::string& reset = "") {
+    std::string r = "0,1,2,0.1,0,0.1," + status + "," + reset + ",,,,,,,,,,,\n";
+    return header + r;
+  };
+  EXPECT_EQ(error([&] { parse_track_csv(with("flying"), "track.csv"); }),
+            "track.csv:2:7: expected a status (updated, predicted, gated, reset, lost), found "
+            "'flying'");
+  EXPECT_EQ(error([&] { parse_track_csv(with("reset", "boredom"), "track.csv"); }),
+            "track.csv:2:8: expected a reset cause (first-fix, gap, gated, numerical or empty), "
+            "found 'boredom'");
+  EXPECT_EQ(error([&] { parse_track_csv(header, "track.csv"); }), "track.csv: a header without rows");
+  EXPECT_EQ(error([&] { parse_track_csv(with("updated") + with("updated").substr(header.size()), "track.csv"); }),
+            "track.csv:3:1: time does not increase");
+  EXPECT_EQ(error([] { parse_predictions_csv("t,horizon,pe,pn\n1,0.5,+2,3\n0,0.5,1,1\n", "p.csv"); }),
+            "p.csv:3:1: time goes back");
+  EXPECT_EQ(error([] { parse_predictions_csv("t,horizon,pe,pn\n1,0.5,2\n", "p.csv"); }),
+            "p.csv:2: expected 4 fields, found 3");
+
+  const fs::path dir = fs::temp_directory_path() / ("tsp-run-folder-" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  EXPECT_EQ(error([&] { read_run_tables(dir); }),
+            dir.string() + ": not a tsp-filter output folder (no track.csv)");
+  std::ofstream(dir / "summary.json") << "{\"tool\": \"tsp-report\"}";
+  EXPECT_EQ(error([&] { read_run_summary(dir); }),
+            (dir / "summary.json").string() +
+                ": not a tsp-filter summary (expected \"tool\": \"tsp-filter\" and \"input\": "
+                "the log path)");
+  std::ofstream(dir / "summary.json") << "{not json";
+  EXPECT_NE(error([&] { read_run_summary(dir); }).find("summary.json: not JSON: "),
+            std::string::npos);
+  // No config.toml: the defaults (a run from before config.toml).
+  EXPECT_EQ(read_run_config(dir).settings.R, FilterSettings{}.R);
+  std::ofstream(dir / "config.toml") << "r-ee=0.5\nr-nn=0.7\n";
+  EXPECT_EQ(read_run_config(dir).settings.R, (Mat2() << 0.5, 0, 0, 0.7).finished());
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace tsp
