@@ -24,6 +24,11 @@ class TspConfig : public CLI::ConfigTOML {
     std::vector<CLI::ConfigItem> out;
     try {
       for (const ConfigEntry& e : parse_config(text, name)) {
+        // CLI11 would say "INI was not able to parse KEY": say where it is.
+        if (app_.get_allow_config_extras() == CLI::config_extras_mode::error &&
+            !app_.get_option_no_throw("--" + e.key))
+          throw InputError(name, e.line, 0,
+                           "unknown setting '" + e.key + "'; the keys are the long options");
         CLI::ConfigItem item;
         item.name = e.key;
         item.inputs = e.values;

@@ -405,11 +405,7 @@ TEST_F(FilterTool, ConfigTomlReplaysSettingsWithManyDigits) {
   const fs::path second = run_ok({log, "--config", "first/config.toml"}, "second");
   const bool same = slurp(first / "track.csv") == slurp(second / "track.csv") &&
                     slurp(first / "predictions.csv") == slurp(second / "predictions.csv");
-  if (!same)
-    GTEST_SKIP() << "known bug: config.toml writes numbers with 6 significant digits "
-                    "(CLI11 default-string capture), e.g. q-ee=0.123457 for 0.123456789, so "
-                    "--config does not reproduce the run";
-  EXPECT_TRUE(same);
+  EXPECT_TRUE(same) << "config.toml must write numbers that read back exactly";
 }
 
 // ------------------------------------------------------------------ 4. determinism
@@ -687,10 +683,9 @@ TEST_F(FilterTool, ConfigFileWithAnUnknownKeyIsRefused) {
   const fs::path good = run_ok({log}, "good");
   spit(work_ / "typo.toml", slurp(good / "config.toml") + "max-gapp=1\n");
   const Result r = run({log, "-o", "out", "--config", "typo.toml"});
-  if (r.code == 0)
-    GTEST_SKIP() << "known bug: tsp-filter ignores unknown keys in --config files "
-                    "(apps/tsp-filter/main.cpp never calls app.allow_config_extras(false))";
-  EXPECT_NE(r.code, 0) << r;
+  EXPECT_EQ(r.code, 2) << r;
+  expect_one_error_line(r, "typo.toml:");
+  EXPECT_TRUE(contains(r.err, "unknown setting 'max-gapp'")) << r;
   EXPECT_FALSE(fs::exists(work_ / "out"));
 }
 
