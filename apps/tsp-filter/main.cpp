@@ -66,11 +66,13 @@ int main(int argc, char** argv) {
     const tsp::PositionLog log = tsp::read_log(log_path, {config.columns});
 
     const bool show_progress = !quiet && ::isatty(STDERR_FILENO) && log.rows.size() > 200000;
-    tsp::RunCsvWriter files([&](std::string_view text) { out.append(tsp::kTrackFile, text); },
-                            [&](std::string_view text) { out.append(tsp::kPredictionsFile, text); });
+    tsp::RunCsvWriter files(
+        [&](std::string_view text) { out.append(tsp::kTrackFile, text); },
+        [&](std::string_view text) { out.append(tsp::kPredictionsFile, text); });
     const tsp::FilterRun run =
         tsp::run_filter(log, config.settings, &files, [&](std::size_t done, std::size_t all) {
-          if (show_progress) std::fprintf(stderr, "\rtsp-filter: %3zu%%", all ? done * 100 / all : 100);
+          if (show_progress)
+            std::fprintf(stderr, "\rtsp-filter: %3zu%%", all ? done * 100 / all : 100);
         });
     files.finish();
     if (show_progress) std::fprintf(stderr, "\r              \r");

@@ -2,7 +2,7 @@
 # installed (a pyenv or venv python3 on PATH may not see it); the build tree
 # is the installed tree, so the script's source path is compiled in.
 set(TSP_PLOT_PYTHON "/usr/bin/python3" CACHE FILEPATH "Python with matplotlib, for tsp-report's plots")
-add_executable(tsp-report main.cpp)
+add_executable(tsp-report main.cpp options.cpp)
 target_link_libraries(tsp-report PRIVATE tsp_cli tsp::evaluation tsp::run tsp::io tsp_warnings)
 target_compile_definitions(tsp-report PRIVATE
   TSP_PLOT_PYTHON="${TSP_PLOT_PYTHON}"

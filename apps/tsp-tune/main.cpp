@@ -77,8 +77,7 @@ int main(int argc, char** argv) {
 
     const std::string header =
         tsp::tuning::config_header(logs, tuning, r, fs::path(cmd.config_path).filename().string());
-    out.stage(cmd.config_path,
-              tsp::config_toml({r.settings, options.columns()}, header));
+    out.stage(cmd.config_path, tsp::config_toml({r.settings, options.columns()}, header));
     if (!cmd.table_path.empty()) out.stage(cmd.table_path, tsp::tuning::table_csv(r));
     out.commit();
 

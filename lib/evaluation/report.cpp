@@ -391,6 +391,44 @@ std::string autocorrelation_csv(const std::vector<RunReport>& runs) {
   return w.str();
 }
 
+namespace {
+// printf into a string: the console summary's lines.
+template <typename... Args>
+void appendf(std::string& s, const char* format, Args... args) {
+  char buf[512];
+  std::snprintf(buf, sizeof buf, format, args...);
+  s += buf;
+}
+}  // namespace
+
+std::string console_summary(const std::vector<RunReport>& runs) {
+  std::string s;
+  for (const RunReport& r : runs) {
+    appendf(
+        s,
+        "tsp-report: %s: %zu rows (%zu updated, %zu predicted, %zu gated, %zu reset, %zu lost)\n",
+        r.name.c_str(), r.counts.rows, r.counts.updated, r.counts.predicted, r.counts.gated,
+        r.counts.reset, r.counts.lost);
+    if (r.track) {
+      appendf(s, "  matched %zu estimates to truth, %zu unmatched\n", r.matched, r.unmatched);
+      appendf(s, "  error: filtered %.3f m RMSE, raw %.3f m (filtered/raw %.2f)\n",
+              r.track->filtered.norm.rmse, r.track->raw.norm.rmse, r.track->ratio);
+    } else {
+      s += "  no truth: consistency from NIS only, predictions against measurements\n";
+    }
+    if (r.intercept && r.horizons_against_truth)
+      appendf(s, "  final-point error at %g s: %.3f m RMSE, %.3f m median (%zu scored)\n",
+              r.intercept->horizon, r.intercept->norm.rmse, r.intercept->norm.median,
+              r.intercept->norm.count);
+    for (const auto& [name, c] : {std::pair{"NEES", &r.nees}, std::pair{"NIS", &r.nis}})
+      if (*c)
+        appendf(s, "  %s mean %.2f (run interval %.2f..%.2f), %.1f%% inside %.3f..%.2f\n", name,
+                (*c)->mean, (*c)->mean_lower, (*c)->mean_upper, 100 * (*c)->fraction_inside,
+                (*c)->lower, (*c)->upper);
+  }
+  return s;
+}
+
 std::string paths_csv(const std::vector<RunReport>& runs) {
   CsvWriter w;
   w.header("run,t,horizon,pe,pn");

@@ -81,4 +81,8 @@ std::string consistency_csv(const std::vector<RunReport>& runs);
 std::string autocorrelation_csv(const std::vector<RunReport>& runs);
 std::string paths_csv(const std::vector<RunReport>& runs);
 
+/// What tsp-report prints per run: counts, errors, the final-point error
+/// and the consistency tests, a few lines each.
+std::string console_summary(const std::vector<RunReport>& runs);
+
 }  // namespace tsp::eval

@@ -77,7 +77,8 @@ std::string ValueParser::bare(bool in_array) {
 
 void ValueParser::parse(ConfigEntry& entry) {
   skip_blanks();
-  if (at_end_or_comment()) fail("no value after '='; expected a number, a word, \"text\" or [a, b]");
+  if (at_end_or_comment())
+    fail("no value after '='; expected a number, a word, \"text\" or [a, b]");
   if (line_[pos_] == '[') {
     entry.array = true;
     ++pos_;
@@ -143,9 +144,9 @@ std::vector<ConfigEntry> parse_config(std::string_view text, const std::string& 
     entry.line = line_no;
     for (const ConfigEntry& e : entries)
       if (e.key == entry.key)
-        throw InputError(name, line_no, i + 1,
-                         "'" + entry.key + "' is given twice (also on line " +
-                             std::to_string(e.line) + ")");
+        throw InputError(
+            name, line_no, i + 1,
+            "'" + entry.key + "' is given twice (also on line " + std::to_string(e.line) + ")");
     ValueParser(line, eq + 1, name, line_no).parse(entry);
     entries.push_back(std::move(entry));
   }

@@ -33,9 +33,6 @@ CsvReader::CsvReader(std::string_view text, std::string name, char delimiter)
   if (text_.starts_with("\xEF\xBB\xBF")) text_.remove_prefix(3);
 }
 
-
-
-
 std::vector<std::string_view> CsvReader::read_header(std::string_view what) {
   if (!next()) throw InputError(name_, 0, 0, std::string("empty file; expected ").append(what));
   return {cells_.begin(), cells_.begin() + static_cast<std::ptrdiff_t>(count_)};
@@ -45,7 +42,8 @@ double CsvReader::number(std::size_t i, std::string_view what) const {
   double v = 0.0;
   const std::string_view s = cell(i);
   if (parse_number(s, v) == NumberParse::Ok) return v;
-  fail(i + 1, std::string("expected a number for ").append(what).append(", got ").append(quoted(s)));
+  fail(i + 1,
+       std::string("expected a number for ").append(what).append(", got ").append(quoted(s)));
 }
 
 double CsvReader::number_or_nan(std::size_t i, std::string_view what) const {
@@ -56,6 +54,5 @@ double CsvReader::number_or_nan(std::size_t i, std::string_view what) const {
 void CsvReader::fail(std::size_t col, const std::string& message) const {
   throw InputError(name_, line_no_, col, message);
 }
-
 
 }  // namespace tsp

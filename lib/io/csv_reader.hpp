@@ -60,9 +60,7 @@ class CsvReader {
   std::span<const std::string_view> cells() const { return {cells_.data(), count_}; }
   std::size_t size() const { return count_; }
   /// Cell `i` (0-based) of the current line; empty past the last.
-  std::string_view cell(std::size_t i) const {
-    return i < count_ ? cells_[i] : std::string_view();
-  }
+  std::string_view cell(std::size_t i) const { return i < count_ ? cells_[i] : std::string_view(); }
   /// The current line as it stands in the file (without its line end).
   std::string_view line_text() const { return line_; }
 

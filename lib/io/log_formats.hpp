@@ -20,7 +20,7 @@
 namespace tsp {
 
 struct LogReadOptions {
-  ColumnMap columns{};       ///< for the CSV contract's header names
+  ColumnMap columns{};          ///< for the CSV contract's header names
   std::string format = "auto";  ///< a LogFormat's name, or "auto": the first that recognises it
 };
 

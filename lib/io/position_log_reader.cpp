@@ -269,8 +269,7 @@ void Parser::check_header_complete(std::string_view line) {
 
 void Parser::split_row(Cells& cells) const {
   const std::size_t expected = header_.role.size();
-  if (csv_.size() != expected)
-    fail(0, cat("expected ", expected, " fields, found ", csv_.size()));
+  if (csv_.size() != expected) fail(0, cat("expected ", expected, " fields, found ", csv_.size()));
   for (std::size_t c = 0; c < expected; ++c)
     if (const int f = header_.role[c]; f != kSkip) cells[f] = csv_.cell(c);
 }

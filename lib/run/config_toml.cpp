@@ -99,12 +99,9 @@ SettingKey matrix_entry(const char* key, const char* help) {
 
 template <SampleSpan FilterSettings::*S>
 SettingKey span_entry(const char* key, const char* group, const char* help) {
-  return {key,
-          group,
-          help,
-          Kind::Span,
-          {},
-          [](const FilterConfig& c) -> Values { return {(c.settings.*S).str()}; },
+  return {key,    group,
+          help,   Kind::Span,
+          {},     [](const FilterConfig& c) -> Values { return {(c.settings.*S).str()}; },
           nullptr};
 }
 
@@ -150,19 +147,23 @@ std::vector<SettingKey> make_keys() {
   k.back().set = [](FilterConfig& c, const Values& v) {
     c.settings.baseline = SampleSpan::parse(one(v, "baseline"), "baseline");
   };
-  k.push_back({"fit-source", kFit, "positions that fill the fit", Kind::Choice,
-               {"measurements", "filtered"},
-               [](const FilterConfig& c) -> Values {
-                 return {fit_source_name(c.settings.fit_source)};
-               },
-               [](FilterConfig& c, const Values& v) {
-                 c.settings.fit_source =
-                     choice(v, "fit-source", {"measurements", "filtered"}) == "filtered"
-                         ? FitSource::Filtered
-                         : FitSource::Measurements;
-               }});
-  k.push_back({"heading", kFit, "heading from the window's differences or the last one",
-               Kind::Choice, {"window", "last-difference"},
+  k.push_back(
+      {"fit-source",
+       kFit,
+       "positions that fill the fit",
+       Kind::Choice,
+       {"measurements", "filtered"},
+       [](const FilterConfig& c) -> Values { return {fit_source_name(c.settings.fit_source)}; },
+       [](FilterConfig& c, const Values& v) {
+         c.settings.fit_source = choice(v, "fit-source", {"measurements", "filtered"}) == "filtered"
+                                     ? FitSource::Filtered
+                                     : FitSource::Measurements;
+       }});
+  k.push_back({"heading",
+               kFit,
+               "heading from the window's differences or the last one",
+               Kind::Choice,
+               {"window", "last-difference"},
                [](const FilterConfig& c) -> Values { return {heading_name(c.settings.heading)}; },
                [](FilterConfig& c, const Values& v) {
                  c.settings.heading =
@@ -170,27 +171,32 @@ std::vector<SettingKey> make_keys() {
                          ? HeadingFrom::LastDifference
                          : HeadingFrom::Window;
                }});
-  k.push_back({"speed-source", kFit, "Va from the fit, the log's speed column, or auto",
-               Kind::Choice, {"auto", "fit", "column"},
-               [](const FilterConfig& c) -> Values {
-                 return {speed_source_name(c.settings.speed_source)};
-               },
-               [](FilterConfig& c, const Values& v) {
-                 const std::string& s = choice(v, "speed-source", {"auto", "fit", "column"});
-                 c.settings.speed_source = s == "fit"      ? SpeedSource::Fit
-                                           : s == "column" ? SpeedSource::Column
-                                                           : SpeedSource::Auto;
-               }});
-  k.push_back({"min-pairs", kFit, "pairs before the circle is used (0: a full window)",
-               Kind::Integer, {},
-               [](const FilterConfig& c) -> Values {
-                 return {std::to_string(c.settings.min_pairs)};
-               },
-               [](FilterConfig& c, const Values& v) {
-                 c.settings.min_pairs = integer(v, "min-pairs");
-               }});
-  k.push_back({"min-turn-rate", kFit, "below this |turn rate| the motion is straight [rad/s]",
-               Kind::Real, {},
+  k.push_back(
+      {"speed-source",
+       kFit,
+       "Va from the fit, the log's speed column, or auto",
+       Kind::Choice,
+       {"auto", "fit", "column"},
+       [](const FilterConfig& c) -> Values { return {speed_source_name(c.settings.speed_source)}; },
+       [](FilterConfig& c, const Values& v) {
+         const std::string& s = choice(v, "speed-source", {"auto", "fit", "column"});
+         c.settings.speed_source = s == "fit"      ? SpeedSource::Fit
+                                   : s == "column" ? SpeedSource::Column
+                                                   : SpeedSource::Auto;
+       }});
+  k.push_back(
+      {"min-pairs",
+       kFit,
+       "pairs before the circle is used (0: a full window)",
+       Kind::Integer,
+       {},
+       [](const FilterConfig& c) -> Values { return {std::to_string(c.settings.min_pairs)}; },
+       [](FilterConfig& c, const Values& v) { c.settings.min_pairs = integer(v, "min-pairs"); }});
+  k.push_back({"min-turn-rate",
+               kFit,
+               "below this |turn rate| the motion is straight [rad/s]",
+               Kind::Real,
+               {},
                [](const FilterConfig& c) -> Values { return {exact(c.settings.min_turn_rate)}; },
                [](FilterConfig& c, const Values& v) {
                  c.settings.min_turn_rate = real(v, "min-turn-rate");
@@ -209,7 +215,11 @@ std::vector<SettingKey> make_keys() {
     c.settings.predictor_baseline =
         SampleSpan::parse(one(v, "predictor-baseline"), "predictor-baseline");
   };
-  k.push_back({"horizons", kPredict, "prediction horizons [s], comma separated", Kind::List, {},
+  k.push_back({"horizons",
+               kPredict,
+               "prediction horizons [s], comma separated",
+               Kind::List,
+               {},
                [](const FilterConfig& c) -> Values {
                  Values v;
                  for (double h : c.settings.horizons)
@@ -221,41 +231,49 @@ std::vector<SettingKey> make_keys() {
                  for (const std::string& s : v)
                    c.settings.horizons.push_back(real({s}, "horizons"));
                }});
-  k.push_back({"predict-every", kPredict, "predict at every n-th updated state", Kind::Integer,
-               {},
-               [](const FilterConfig& c) -> Values {
-                 return {std::to_string(c.settings.predict_every)};
-               },
-               [](FilterConfig& c, const Values& v) {
-                 c.settings.predict_every = integer(v, "predict-every");
-               }});
+  k.push_back(
+      {"predict-every",
+       kPredict,
+       "predict at every n-th updated state",
+       Kind::Integer,
+       {},
+       [](const FilterConfig& c) -> Values { return {std::to_string(c.settings.predict_every)}; },
+       [](FilterConfig& c, const Values& v) {
+         c.settings.predict_every = integer(v, "predict-every");
+       }});
 
-  k.push_back({"max-gap", kRobust,
+  k.push_back({"max-gap",
+               kRobust,
                "seconds without a fix before the track is lost; the next fix restarts it",
-               Kind::Real, {},
+               Kind::Real,
+               {},
                [](const FilterConfig& c) -> Values { return {exact(c.settings.max_gap)}; },
                [](FilterConfig& c, const Values& v) { c.settings.max_gap = real(v, "max-gap"); }});
-  k.push_back({"gate", kRobust,
+  k.push_back({"gate",
+               kRobust,
                "reject a measurement whose NIS exceeds this (0: no gate; 13.8 = chi2(2) 99.9%)",
-               Kind::Real, {},
+               Kind::Real,
+               {},
                [](const FilterConfig& c) -> Values { return {exact(c.settings.gate)}; },
                [](FilterConfig& c, const Values& v) { c.settings.gate = real(v, "gate"); }});
-  k.push_back({"max-gated", kRobust, "seconds of consecutive rejections before a restart",
-               Kind::Real, {},
-               [](const FilterConfig& c) -> Values { return {exact(c.settings.max_gated)}; },
-               [](FilterConfig& c, const Values& v) {
-                 c.settings.max_gated = real(v, "max-gated");
-               }});
+  k.push_back(
+      {"max-gated",
+       kRobust,
+       "seconds of consecutive rejections before a restart",
+       Kind::Real,
+       {},
+       [](const FilterConfig& c) -> Values { return {exact(c.settings.max_gated)}; },
+       [](FilterConfig& c, const Values& v) { c.settings.max_gated = real(v, "max-gated"); }});
 
   k.push_back(column_entry<&ColumnMap::t>(
       "col-t", "header of the time column (default: t, time, timestamp)"));
-  k.push_back(column_entry<&ColumnMap::pe>(
-      "col-pe", "header of the east column (default: pe, x, east)"));
-  k.push_back(column_entry<&ColumnMap::pn>(
-      "col-pn", "header of the north column (default: pn, y, north)"));
+  k.push_back(
+      column_entry<&ColumnMap::pe>("col-pe", "header of the east column (default: pe, x, east)"));
+  k.push_back(
+      column_entry<&ColumnMap::pn>("col-pn", "header of the north column (default: pn, y, north)"));
   k.push_back(column_entry<&ColumnMap::pu>("col-pu", "header of the up column (default: pu)"));
-  k.push_back(column_entry<&ColumnMap::speed>(
-      "col-speed", "header of the speed column (default: speed)"));
+  k.push_back(
+      column_entry<&ColumnMap::speed>("col-speed", "header of the speed column (default: speed)"));
   k.push_back(column_entry<&ColumnMap::sigma>(
       "col-sigma", "header of the per-row sigma column (default: sigma)"));
   k.push_back(column_entry<&ColumnMap::r_ee>("col-r-ee", "header of the per-row r_ee column"));
@@ -265,11 +283,18 @@ std::vector<SettingKey> make_keys() {
       column_entry<&ColumnMap::truth_pe>("col-truth-pe", "header of the truth east column"));
   k.push_back(
       column_entry<&ColumnMap::truth_pn>("col-truth-pn", "header of the truth north column"));
-  k.push_back({"ignore-column", kColumns, "a column to skip (repeatable)", Kind::Repeat, {},
+  k.push_back({"ignore-column",
+               kColumns,
+               "a column to skip (repeatable)",
+               Kind::Repeat,
+               {},
                [](const FilterConfig& c) -> Values { return c.columns.ignore; },
                [](FilterConfig& c, const Values& v) { c.columns.ignore = v; }});
-  k.push_back({"ignore-unknown", kColumns,
-               "skip every column outside the data contract instead of failing", Kind::Flag, {},
+  k.push_back({"ignore-unknown",
+               kColumns,
+               "skip every column outside the data contract instead of failing",
+               Kind::Flag,
+               {},
                [](const FilterConfig& c) -> Values {
                  return c.columns.ignore_unknown ? Values{"true"} : Values{};
                },
@@ -319,8 +344,7 @@ void apply_setting(const SettingKey& key, FilterConfig& c, const std::vector<std
   }
 }
 
-FilterConfig parse_config_toml(std::string_view text, const std::string& name,
-                               FilterConfig start) {
+FilterConfig parse_config_toml(std::string_view text, const std::string& name, FilterConfig start) {
   for (const ConfigEntry& e : parse_config(text, name)) {
     const SettingKey* key = nullptr;
     for (const SettingKey& k : setting_keys())

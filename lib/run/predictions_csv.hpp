@@ -8,8 +8,8 @@
 #include <vector>
 
 #include "core/types.hpp"
-#include "prediction/prediction.hpp"
 #include "io/csv_writer.hpp"
+#include "prediction/prediction.hpp"
 
 namespace tsp {
 

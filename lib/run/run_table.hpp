@@ -29,7 +29,8 @@ class RunTable {
   }
   /// A number; an empty cell, or a column the file lacks, is NaN.
   double number(std::size_t c) const {
-    return c == kAbsent ? std::numeric_limits<double>::quiet_NaN() : csv_.number_or_nan(c, header_[c]);
+    return c == kAbsent ? std::numeric_limits<double>::quiet_NaN()
+                        : csv_.number_or_nan(c, header_[c]);
   }
   double required_number(std::size_t c) const { return csv_.number(c, header_[c]); }
   [[noreturn]] void fail(std::size_t c, const std::string& message) const {

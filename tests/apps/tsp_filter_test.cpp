@@ -750,7 +750,8 @@ TEST_F(FilterTool, ColumnAliasesAndMappedColumnsGiveTheSameTrack) {
 // --ignore-unknown was once lost on the way through config.toml: the replay
 // of a run on a log with extra columns then refused the log.
 TEST_F(FilterTool, IgnoreUnknownIsReplayedFromConfigToml) {
-  const fs::path sim = simulate("sim.csv", {"--shape", "circle", "--duration", "10", "--seed", "3"});
+  const fs::path sim =
+      simulate("sim.csv", {"--shape", "circle", "--duration", "10", "--seed", "3"});
   std::string text = slurp(sim);
   text = with_header(text, "t,pe,pn,truth_pe,truth_pn");
   std::string extra;

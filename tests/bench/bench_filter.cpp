@@ -30,8 +30,8 @@
 #include "io/position_log_reader.hpp"
 #include "models/circle_fit.hpp"
 #include "pipeline/filter_run.hpp"
-#include "run/run_writer.hpp"
 #include "prediction/predictor.hpp"
+#include "run/run_writer.hpp"
 #include "simulate/scenario.hpp"
 
 #ifndef TSP_BENCH_UZH_FPV_CSV

@@ -123,9 +123,9 @@ TEST(Autocorrelation, OfASpikeIsInsideTheBand) {
 TEST(CountStatuses, CountsRowsAndResetCauses) {
   using S = TrackStatus;
   using C = ResetCause;
-  const StatusCounts c = count_statuses(
-      {S::Reset, S::Updated, S::Updated, S::Predicted, S::Gated, S::Reset, S::Lost},
-      {C::FirstFix, C::None, C::None, C::None, C::None, C::Gap, C::None});
+  const StatusCounts c =
+      count_statuses({S::Reset, S::Updated, S::Updated, S::Predicted, S::Gated, S::Reset, S::Lost},
+                     {C::FirstFix, C::None, C::None, C::None, C::None, C::Gap, C::None});
   EXPECT_EQ(c.rows, 7u);
   EXPECT_EQ(c.updated, 2u);
   EXPECT_EQ(c.predicted, 1u);

@@ -44,7 +44,8 @@ TEST(ParseNumber, TheGrammarOfEveryReader) {
 }
 
 TEST(CsvReader, SkipsBomCommentsAndBlankLinesAndTrimsCells) {
-  const std::string text = "\xEF\xBB\xBF# made by hand\r\n\r\nt , pe\r\n  # indented\n 1 ,\t2\n\n3,4,\n";
+  const std::string text =
+      "\xEF\xBB\xBF# made by hand\r\n\r\nt , pe\r\n  # indented\n 1 ,\t2\n\n3,4,\n";
   CsvReader csv(text, "f.csv");
   EXPECT_EQ(csv.read_header(), (std::vector<std::string_view>{"t", "pe"}));
   EXPECT_EQ(csv.line(), 3u);
@@ -72,7 +73,8 @@ TEST(CsvReader, ErrorsNameTheFileLineAndFieldNumber) {
   EXPECT_EQ(error_of(""), "f.csv: empty file; expected a header row");
   EXPECT_EQ(error_of("# only a comment\n"), "f.csv: empty file; expected a header row");
   // Field 3 of line 3, whatever the widths before it.
-  EXPECT_EQ(error_of("a,b,c\n1,2,3\n10000,20000,x\n"), "f.csv:3:3: expected a number for x, got 'x'");
+  EXPECT_EQ(error_of("a,b,c\n1,2,3\n10000,20000,x\n"),
+            "f.csv:3:3: expected a number for x, got 'x'");
   EXPECT_EQ(error_of("a\n1\n\n\nnan\n"), "f.csv:5:1: expected a number for x, got 'nan'");
   EXPECT_EQ(error_of("a,b\n,1\n"), "f.csv:2:1: expected a number for x, got ''");
   const std::string wide(60, '9');

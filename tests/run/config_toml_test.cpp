@@ -92,9 +92,9 @@ TEST(ConfigToml, EverySettingReadsBackExactly) {
 
 TEST(ConfigToml, TheDefaultFileAsUsersSeeIt) {
   const std::string text = config_toml(FilterConfig{}, "made by a test\nsecond line");
-  EXPECT_TRUE(text.starts_with(
-      "# made by a test\n# second line\n\n# Noise (what tsp-tune estimates)\n"
-      "# process noise PSD, east [m^2/s]\nq-ee=1\n"))
+  EXPECT_TRUE(
+      text.starts_with("# made by a test\n# second line\n\n# Noise (what tsp-tune estimates)\n"
+                       "# process noise PSD, east [m^2/s]\nq-ee=1\n"))
       << text;
   for (const char* line :
        {"\nq-ee=1\n", "\nr-nn=0.25\n", "\nfit-window=\"2s\"\n", "\nfit-source=\"measurements\"\n",
@@ -108,7 +108,8 @@ TEST(ConfigToml, TheDefaultFileAsUsersSeeIt) {
 
 TEST(ConfigToml, EveryKeyIsInTheTableOnce) {
   std::set<std::string> keys;
-  for (const SettingKey& k : setting_keys()) EXPECT_TRUE(keys.insert(k.key).second) << k.key;
+  for (const SettingKey& k : setting_keys())
+    EXPECT_TRUE(keys.insert(k.key).second) << k.key;
   EXPECT_EQ(keys.size(), 36u);  // 9 noise, 7 fit, 4 prediction, 3 robustness, 13 columns
 }
 

@@ -59,8 +59,9 @@ TEST(RunFolder, PredictionsReadBackAsWritten) {
   files.prediction({1.5, 0.5, Vec2(10, -2)});
   files.prediction({1.5, 1.0 / 3, Vec2(10.125, -2.5)});
   files.finish();
-  EXPECT_EQ(text, "t,horizon,pe,pn\n1.500000,0.5,10.000000,-2.000000\n"
-                  "1.500000,0.3333333333333333,10.125000,-2.500000\n");
+  EXPECT_EQ(text,
+            "t,horizon,pe,pn\n1.500000,0.5,10.000000,-2.000000\n"
+            "1.500000,0.3333333333333333,10.125000,-2.500000\n");
   const std::vector<PredictionRow> rows = parse_predictions_csv(text, "predictions.csv");
   ASSERT_EQ(rows.size(), 2u);
   EXPECT_EQ(rows[1].horizon, 1.0 / 3);
@@ -90,11 +91,15 @@ TEST(RunFolder, FilesThatAreNotARunsSayWhy) {
   EXPECT_EQ(error([&] { parse_track_csv(with("reset", "boredom"), "track.csv"); }),
             "track.csv:2:8: expected a reset cause (first-fix, gap, gated, numerical or empty), "
             "found 'boredom'");
-  EXPECT_EQ(error([&] { parse_track_csv(header, "track.csv"); }), "track.csv: a header without rows");
-  EXPECT_EQ(error([&] { parse_track_csv(with("updated") + with("updated").substr(header.size()), "track.csv"); }),
+  EXPECT_EQ(error([&] { parse_track_csv(header, "track.csv"); }),
+            "track.csv: a header without rows");
+  EXPECT_EQ(error([&] {
+              parse_track_csv(with("updated") + with("updated").substr(header.size()), "track.csv");
+            }),
             "track.csv:3:1: time does not increase");
-  EXPECT_EQ(error([] { parse_predictions_csv("t,horizon,pe,pn\n1,0.5,+2,3\n0,0.5,1,1\n", "p.csv"); }),
-            "p.csv:3:1: time goes back");
+  EXPECT_EQ(
+      error([] { parse_predictions_csv("t,horizon,pe,pn\n1,0.5,+2,3\n0,0.5,1,1\n", "p.csv"); }),
+      "p.csv:3:1: time goes back");
   EXPECT_EQ(error([] { parse_predictions_csv("t,horizon,pe,pn\n1,0.5,2\n", "p.csv"); }),
             "p.csv:2: expected 4 fields, found 3");
 
