@@ -10,6 +10,7 @@
 
 #include "core/error.hpp"
 #include "io/atomic_output.hpp"
+#include "io/read_file.hpp"
 
 namespace fs = std::filesystem;
 

@@ -3,8 +3,8 @@
 #include <cctype>
 
 #include "core/error.hpp"
-#include "io/atomic_output.hpp"
 #include "io/log_formats.hpp"
+#include "io/read_file.hpp"
 
 namespace tsp::eval {
 

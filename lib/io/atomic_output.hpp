@@ -104,9 +104,6 @@ void write_file_atomically(const std::filesystem::path& path, std::string_view c
 void check_output_paths(const std::vector<std::filesystem::path>& files,
                         const std::vector<std::filesystem::path>& inputs);
 
-/// Reads a whole file; throws InputError naming it when it cannot.
-std::string read_file(const std::filesystem::path& path);
-
 /// True when a and b name the same file (existing or not).
 bool same_file(const std::filesystem::path& a, const std::filesystem::path& b);
 

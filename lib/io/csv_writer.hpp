@@ -10,7 +10,7 @@
 namespace tsp {
 
 /// Builds CSV text in memory; the caller writes the buffer out (see
-/// AtomicFile). Fields are separated by commas, rows end in '\n'. A NaN is
+/// OutputSet). Fields are separated by commas, rows end in '\n'. A NaN is
 /// written as an empty field, which the log reader reads back as "absent".
 class CsvWriter {
  public:

@@ -1,8 +1,8 @@
 #include "io/log_formats.hpp"
 
 #include "core/error.hpp"
-#include "io/atomic_output.hpp"
 #include "io/csv_reader.hpp"
+#include "io/read_file.hpp"
 
 namespace tsp {
 

@@ -8,8 +8,8 @@
 #include <string>
 
 #include "core/error.hpp"
-#include "io/atomic_output.hpp"
 #include "io/csv_reader.hpp"
+#include "io/read_file.hpp"
 
 namespace tsp {
 

@@ -3,7 +3,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/error.hpp"
-#include "io/atomic_output.hpp"
+#include "io/read_file.hpp"
 
 namespace fs = std::filesystem;
 

@@ -1,4 +1,5 @@
 #include "io/atomic_output.hpp"
+#include "io/read_file.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
