@@ -1,6 +1,7 @@
 # What the tools share on the command line: the filter's settings as flags
 # (from the library's settings table), --config read with tsp's config
-# grammar, options that take a list of numbers, and the command line as one line.
-add_library(tsp_cli filter_options.cpp config_format.cpp number_list.cpp command_line.cpp)
+# grammar, the command line as one line (and number_list.hpp, which
+# forwards to lib/io's parser).
+add_library(tsp_cli filter_options.cpp config_format.cpp command_line.cpp)
 target_include_directories(tsp_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(tsp_cli PUBLIC tsp::filter tsp::io tsp::run CLI11::CLI11 PRIVATE tsp_warnings)

@@ -1,4 +1,4 @@
-#include "number_list.hpp"
+#include "io/number_list.hpp"
 
 #include <algorithm>
 #include <string_view>
@@ -6,7 +6,7 @@
 #include "core/error.hpp"
 #include "io/csv_reader.hpp"
 
-namespace tsp::cli {
+namespace tsp {
 
 std::vector<double> number_list(const std::string& option, const std::string& text, std::size_t n) {
   std::vector<double> v;
@@ -30,4 +30,4 @@ std::vector<double> number_list(const std::string& option, const std::string& te
   return v;
 }
 
-}  // namespace tsp::cli
+}  // namespace tsp
