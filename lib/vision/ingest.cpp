@@ -4,11 +4,12 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <opencv2/videoio.hpp>
 
 #include "core/error.hpp"
+#include "io/csv_reader.hpp"
 #include "io/csv_writer.hpp"
+#include "vision/input_text.hpp"
 
 namespace tsp::vision {
 
@@ -250,29 +251,16 @@ IngestSummary ingest(const std::filesystem::path& video, Detector& detector,
 
 std::vector<double> read_frame_times(const std::filesystem::path& path) {
   const std::string name = path.string();
-  std::ifstream in(path);
-  if (!std::filesystem::is_regular_file(path) || !in)
-    throw InputError(name, 0, 0, "cannot be read");
+  const std::string text = read_input_text(path);
+  CsvReader csv(text, name);
   std::vector<double> times;
-  std::size_t line_no = 0;
-  for (std::string line; std::getline(in, line);) {
-    ++line_no;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    const std::size_t first = line.find_first_not_of(" \t");
-    if (first == std::string::npos || line[first] == '#') continue;
-    const std::size_t last = line.find_last_not_of(" \t");
-    const std::string cell = line.substr(first, last - first + 1);
-    std::size_t used = 0;
+  while (csv.next()) {
+    // One cell a line: a comma is part of a malformed time, not a column.
+    const std::string_view cell = tsp::detail::trim(csv.line_text());
     double t = kNaN;
-    try {
-      t = std::stod(cell, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used == 0 || used != cell.size() || !std::isfinite(t))
-      throw InputError(name, line_no, first + 1, "expected a time in seconds, got '" + cell + "'");
-    if (!times.empty() && !(t > times.back()))
-      throw InputError(name, line_no, first + 1, "time does not increase");
+    if (csv.size() != 1 || parse_number(cell, t) != NumberParse::Ok)
+      csv.fail(1, "expected a time in seconds, got '" + std::string(cell) + "'");
+    if (!times.empty() && !(t > times.back())) csv.fail(1, "time does not increase");
     times.push_back(t);
   }
   if (times.empty()) throw InputError(name, 0, 0, "no times");

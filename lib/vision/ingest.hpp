@@ -29,8 +29,9 @@ struct FrameTiming {
 };
 
 /// A timestamp file: one time in seconds per line, frame 0 first; blank
-/// lines and lines starting with '#' skipped. Throws InputError with the
-/// line for a malformed, non-finite or non-increasing time.
+/// lines and lines starting with '#' skipped; numbers in the grammar of
+/// tsp::parse_number. Throws InputError with the line for a malformed,
+/// non-finite or non-increasing time.
 std::vector<double> read_frame_times(const std::filesystem::path& path);
 
 /// A camera placing the target along the ray through its detection: on the

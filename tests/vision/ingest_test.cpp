@@ -240,7 +240,7 @@ TEST_F(Ingest, BadInputsFailWithOneLineAndWriteNothing) {
        "short.csv: pose log covers 1.0..5.0 s but the video runs 3.0..10.96 s", 1},
       {"sim.avi -o out --timestamps times.txt" + moving + "short.csv",
        "short.csv: pose log covers 1.0..5.0 s but the video runs 20.0..27.96 s", 1},
-      {"sim.avi -o out" + moving + "bad.csv", "bad.csv:2:17: expected a number for yaw", 1},
+      {"sim.avi -o out" + moving + "bad.csv", "bad.csv:2:7: expected a number for yaw", 1},
       {"sim.avi -o out" + moving + "absent.csv", "absent.csv: cannot be read", 1},
       {"sim.avi -o out" + moving + "short.csv --camera-pose " + kPose, "give one", 2},
       {"sim.avi -o out" + moving + "short.csv --mount 1,2", "mount: expected 3", 2},

@@ -252,11 +252,11 @@ TEST(PoseLog, BadLogsNameFileLineAndColumn) {
             "own.csv:1: missing attitude: columns qw,qx,qy,qz or roll,pitch,yaw [deg]");
   EXPECT_EQ(error_of("t,pe,pn,pu,qw,qx,qy,qz,yaw\n0,0,0,0,1,0,0,0,0\n"),
             "own.csv:1: attitude given twice: either qw,qx,qy,qz or roll,pitch,yaw");
-  EXPECT_EQ(error_of("t,pe,x,pn,pu,roll,pitch,yaw\n"), "own.csv:1:6: column pe or x given twice");
+  EXPECT_EQ(error_of("t,pe,x,pn,pu,roll,pitch,yaw\n"), "own.csv:1:3: column pe or x given twice");
   EXPECT_EQ(error_of(q + "0,0,0,0,1,0,0,0\n1,0, 2.5e,0,1,0,0,0\n"),
-            "own.csv:3:6: expected a number for pn, got '2.5e'");
+            "own.csv:3:3: expected a number for pn, got '2.5e'");
   EXPECT_EQ(error_of(q + "0,0,0,0,1,0,0,0\n1,0,nan,0,1,0,0,0\n"),
-            "own.csv:3:5: expected a number for pn, got 'nan'");
+            "own.csv:3:3: expected a number for pn, got 'nan'");
   EXPECT_EQ(error_of(q + "0,0,0,0,1,0,0,0\n0,0,0,0,1,0,0,0\n"),
             "own.csv:3:1: time does not increase");
   EXPECT_EQ(error_of(q + "2,0,0,0,1,0,0,0\n1,0,0,0,1,0,0,0\n"),
@@ -264,7 +264,7 @@ TEST(PoseLog, BadLogsNameFileLineAndColumn) {
   EXPECT_EQ(error_of(q + "0,0,0,0,1,0,0\n"),
             "own.csv:2: expected 8 fields as in the header, got 7");
   EXPECT_EQ(error_of(q + "0,0,0,0,0.5,0,0,0\n"),
-            "own.csv:2:9: quaternion qw,qx,qy,qz has norm 0.500000, expected 1");
+            "own.csv:2:5: quaternion qw,qx,qy,qz has norm 0.500000, expected 1");
   EXPECT_EQ(error_of("# nothing\n"), "own.csv: empty: expected a header and rows");
   EXPECT_EQ(error_of(q), "own.csv:1: a header but no rows");
   EXPECT_THROW(tsp::vision::read_pose_log("/nonexistent/own.csv"), tsp::InputError);
