@@ -1,5 +1,6 @@
 # One target per concern, each linked only to what it uses. The data flow
-# reads one way: io -> filter (models) -> prediction -> files.
+# reads one way: io -> filter (models) -> prediction -> files; the overlay
+# (vision and a run folder) is downstream of both.
 add_subdirectory(core)
 add_subdirectory(io)
 add_subdirectory(models)
@@ -11,3 +12,4 @@ add_subdirectory(run)
 add_subdirectory(tuning)
 add_subdirectory(evaluation)
 add_subdirectory(vision)
+add_subdirectory(overlay)

@@ -15,10 +15,11 @@
 #include "core/error.hpp"
 #include "io/atomic_output.hpp"
 #include "number_list.hpp"
+#include "overlay/overlay.hpp"
+#include "run/run_folder.hpp"
 #include "vision/camera.hpp"
 #include "vision/detection.hpp"
 #include "vision/ingest.hpp"
-#include "vision/render.hpp"
 
 namespace {
 
@@ -406,8 +407,8 @@ int main(int argc, char** argv) {
     tsp::OutputSet out(out_dir, inputs);
     if (projection) projection->camera = read_calibration(calib);
     if (projection && !pose_file.empty()) projection->pose_log = read_pose_log(pose_file);
-    std::optional<FilteredRun> run;
-    if (!track_dir.empty()) run = read_filtered_run(track_dir);
+    std::optional<tsp::RunTables> run;
+    if (!track_dir.empty()) run = tsp::read_run_tables(track_dir);
     if (!timestamps.empty()) {
       timing.times = read_frame_times(timestamps);
       timing.times_file = timestamps;
@@ -429,24 +430,12 @@ int main(int argc, char** argv) {
     };
     // OpenCV writes the overlay itself, to a temporary the set renames into
     // place with the other files (or removes).
-    const std::filesystem::path overlay_temp =
-        overlay ? out.reserve("overlay.avi") : std::filesystem::path();
-    std::unique_ptr<VideoSink> overlay_sink;
-    cv::Mat marked;
-    if (overlay)
-      sinks.frame = [&](const FrameView& f) {
-        if (!overlay_sink) {
-          overlay_sink =
-              std::make_unique<VideoSink>(overlay_temp, f.fps, f.image.size(), /*lossless=*/false);
-        }
-        f.image.copyTo(marked);
-        // The track has no height: it is drawn at the plane's, or at the
-        // target's last measured one.
-        if (run && f.pose && f.target_up)
-          draw_track(marked, projection->camera, *f.pose, *f.target_up, *run, f.t, track_tail);
-        draw_detection(marked, f.detection);
-        overlay_sink->write(marked);
-      };
+    std::optional<tsp::overlay::OverlayVideo> overlay_video;
+    if (overlay) {
+      overlay_video.emplace(out.reserve("overlay.avi"), projection ? &*projection : nullptr,
+                            run ? &*run : nullptr, track_tail);
+      sinks.frame = [&](const FrameView& f) { overlay_video->add(f); };
+    }
     const IngestSummary s =
         ingest(video, *detector, timing, projection ? &*projection : nullptr, sinks);
     if (show_progress) std::fprintf(stderr, "\r%*s\r", 70, "");
@@ -459,7 +448,7 @@ int main(int argc, char** argv) {
                   "\n");
     // Every setting, so that `--config OUTDIR/config.toml` repeats the run.
     out.stage("config.toml", config_text(app, video, !pose_file.empty()));
-    if (overlay_sink) overlay_sink->close();
+    if (overlay_video) overlay_video->close();
     out.commit();
 
     if (!quiet) {

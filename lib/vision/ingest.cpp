@@ -78,8 +78,6 @@ IngestSummary ingest(const std::filesystem::path& video, Detector& detector,
   det.header("frame,t,u,v,size,score");
   const bool by_size = projection && projection->by_size();
   if (projection) meas.header(by_size ? "t,pe,pn,pu,r_ee,r_en,r_nn" : "t,pe,pn,r_ee,r_en,r_nn");
-  std::optional<double> target_up;
-  if (projection && !by_size) target_up = projection->plane_height;
 
   // Each frame's detection (for the noise estimates) and, with a
   // projection, its camera: the target is placed once the detection noise
@@ -149,20 +147,12 @@ IngestSummary ingest(const std::filesystem::path& video, Detector& detector,
       }
     }
     sightings.push_back({t, d, pose});
-    if (projection) {
-      // The overlay draws the track at the target's last measured height:
-      // its place alone, without a covariance (no sigma, no Jacobian).
-      if (by_size && sinks.frame && d && pose && !d->clipped)
-        if (const auto fix = place_by_size(projection->camera, *pose, *projection->target_size,
-                                           {d->u, d->v}, d->size, {.pixel = 0, .size = 0}))
-          target_up = fix->p.z();
-    }
     if (sinks.frame)
       sinks.frame({frame, d ? &*d : nullptr,
                    sum.container_fps > 0 ? sum.container_fps
                    : timing.fps > 0      ? timing.fps
                                          : 25.0,
-                   t, pose ? &*pose : nullptr, target_up ? &*target_up : nullptr});
+                   t, pose ? &*pose : nullptr});
     ++sum.frames;
     if (det.size() > kChunk) {
       sinks.detections(det.str());

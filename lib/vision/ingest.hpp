@@ -60,9 +60,6 @@ struct FrameView {
   double fps;                  ///< the container's frame rate, else --fps, else 25
   double t;                    ///< the frame's time [s]
   const CameraPose* pose;  ///< with a projection, the camera then (nullptr outside the pose log)
-  /// With a projection, the target's height [m]: the plane's, or by size
-  /// the last one measured (nullptr before the first).
-  const double* target_up;
 };
 
 struct IngestSinks {

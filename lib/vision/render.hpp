@@ -3,16 +3,23 @@
 // by a camera of known calibration and pose (set per frame for a moving
 // camera), drawn exactly (each pixel's coverage by the sphere from its
 // sub-pixel rays), so the detector's error is its own and not the drawing's.
+//
+//   SphereScene scene{read_calibration("cam.yaml"), {{0, -60, 0}, 90, 9.5, 0}};
+//   VideoSink video("sim.avi", 25.0, scene.camera.size);     // video_sink.hpp
+//   cv::Mat frame;
+//   render_sphere(scene, {x, y, 10.0}, frame);                // the pixel of the centre
+//   video.write(frame);
+//
+// The common mistake is a supersample of 1: the edge pixels are then all or
+// nothing, and the detector's sub-pixel size is measured against a staircase.
 
 #include <Eigen/Core>
 #include <filesystem>
 #include <opencv2/core.hpp>
-#include <opencv2/videoio.hpp>
 #include <optional>
-#include <vector>
 
 #include "vision/camera.hpp"
-#include "vision/detection.hpp"
+#include "vision/video_sink.hpp"  // tsp-simulate writes what it renders
 
 namespace tsp::vision {
 
@@ -31,61 +38,5 @@ struct SphereScene {
 /// background only).
 std::optional<Eigen::Vector2d> render_sphere(const SphereScene& scene,
                                              const Eigen::Vector3d& centre_w, cv::Mat& frame);
-
-/// Marks `detection` on `frame` (a circle of its size and a cross at its
-/// centre, with the score), or "no detection" in a gap.
-void draw_detection(cv::Mat& frame, const Detection* detection);
-
-/// A tsp-filter run read back for drawing: its filtered track (track.csv)
-/// and its predicted paths (predictions.csv, long form).
-struct FilteredRun {
-  struct TrackPoint {
-    double t = 0.0;
-    std::optional<Eigen::Vector2d> p;  ///< [pe, pn] [m]; nothing on a lost row
-  };
-  struct Prediction {
-    double t = 0.0, horizon = 0.0;  ///< made at t, for t + horizon [s]
-    Eigen::Vector2d p = Eigen::Vector2d::Zero();
-  };
-  std::vector<TrackPoint> track;        ///< by time
-  std::vector<Prediction> predictions;  ///< by time, then horizon
-};
-
-/// Reads RUN_DIR/track.csv and RUN_DIR/predictions.csv. Throws InputError
-/// naming the file for a folder without them, a missing column (t,pe,pn,
-/// status; t,horizon,pe,pn), a malformed number or times that go back.
-FilteredRun read_filtered_run(const std::filesystem::path& dir);
-
-/// Draws on `frame` (seen from `pose` through `cam`) the run at time `t` on
-/// the plane up = `plane_height`: the filtered track over `tail` seconds up
-/// to `t` as a polyline (broken at lost rows), and as dots the predicted
-/// path made at the last row at or before `t` that has one (none when that
-/// is older than `tail`). Points behind the camera are left out.
-void draw_track(cv::Mat& frame, const CameraModel& cam, const CameraPose& pose, double plane_height,
-                const FilteredRun& run, double t, double tail = 3.0);
-
-/// How a VideoSink encodes, through OpenCV's FFmpeg backend.
-enum class VideoCodec {
-  ffv1,   ///< lossless (.avi, .mkv): round trips see the detector's error alone
-  mjpg,   ///< Motion JPEG at full quality: every frame a key frame
-  mpeg4,  ///< MPEG-4 part 2 ('mp4v'): lossy, as cameras and transcoders give
-};
-
-/// A video file written frame by frame. Throws OutputError naming the file
-/// when it cannot be written in that codec.
-class VideoSink {
- public:
-  VideoSink(const std::filesystem::path& path, double fps, cv::Size size,
-            VideoCodec codec = VideoCodec::ffv1);
-  /// `lossless`: FFV1, or MJPG when this FFmpeg has no FFV1; else MJPG.
-  VideoSink(const std::filesystem::path& path, double fps, cv::Size size, bool lossless);
-  void write(const cv::Mat& frame);
-  void close() { writer_.release(); }
-
- private:
-  bool open(VideoCodec codec, double fps, cv::Size size);
-  cv::VideoWriter writer_;
-  std::filesystem::path path_;
-};
 
 }  // namespace tsp::vision

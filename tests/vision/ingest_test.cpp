@@ -22,7 +22,6 @@
 #include "../support/tool_runner.hpp"
 #include "vision/camera.hpp"
 #include "vision/pose_log.hpp"
-#include "vision/render.hpp"
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -377,38 +376,6 @@ TEST_F(Ingest, TimestampFileGivesEachFrameItsTime) {
 
 namespace {
 
-// The pixel of world point `p` for a camera at `c` with yaw and pitch (roll
-// 0), by the test's own pinhole and Brown-Conrady distortion (k1,k2,p1,p2):
-// right = (sin y, -cos y, 0), forward = (cos p cos y, cos p sin y, sin p),
-// down = forward x right.
-Eigen::Vector2d own_pixel(const Eigen::Vector3d& c, double yaw_deg, double pitch_deg,
-                          const Eigen::Vector3d& p, double f, double cx, double cy, double k1,
-                          double k2, double p1, double p2) {
-  const double y = yaw_deg * M_PI / 180, a = pitch_deg * M_PI / 180;
-  const Eigen::Vector3d right(std::sin(y), -std::cos(y), 0);
-  const Eigen::Vector3d fwd(std::cos(a) * std::cos(y), std::cos(a) * std::sin(y), std::sin(a));
-  const Eigen::Vector3d down = fwd.cross(right);
-  const Eigen::Vector3d d = p - c;
-  const double xn = right.dot(d) / fwd.dot(d), yn = down.dot(d) / fwd.dot(d);
-  const double r2 = xn * xn + yn * yn, radial = 1 + k1 * r2 + k2 * r2 * r2;
-  const double xd = xn * radial + 2 * p1 * xn * yn + p2 * (r2 + 2 * xn * xn);
-  const double yd = yn * radial + p1 * (r2 + 2 * yn * yn) + 2 * p2 * xn * yn;
-  return {f * xd + cx, f * yd + cy};
-}
-
-// Intensity-weighted centre of the non-black pixels of `img` (one channel).
-Eigen::Vector2d centroid(const cv::Mat& img) {
-  double s = 0, su = 0, sv = 0;
-  for (int v = 0; v < img.rows; ++v)
-    for (int u = 0; u < img.cols; ++u) {
-      const double w = img.at<uchar>(v, u);
-      s += w;
-      su += w * u;
-      sv += w * v;
-    }
-  return s > 0 ? Eigen::Vector2d(su / s, sv / s) : Eigen::Vector2d(-1, -1);
-}
-
 // Frames of DRAWN/overlay.avi that differ from PLAIN/overlay.avi (the same
 // run without --track) by more than MJPG's noise within 15 px of the
 // detection in PLAIN/detections.csv.
@@ -433,61 +400,6 @@ int frames_marked_near_the_detection(const fs::path& plain, const fs::path& draw
 
 }  // namespace
 
-TEST(TrackOverlay, DrawsTheTrackAndPredictedPathWhereTheCameraSeesThem) {
-  using namespace tsp::vision;
-  CameraModel cam;
-  cam.K = cv::Matx33d(500, 0, 320, 0, 500, 240, 0, 0, 1);
-  cam.distortion = {-0.25, 0.05, 0.005, -0.004, 0};
-  cam.size = {640, 480};
-  const CameraPose pose{{0, -60, 0}, 90, 9.5, 0};
-  FilteredRun run;
-  run.track = {{0.5, Eigen::Vector2d(-15, 0)},
-               {0.9, std::nullopt},
-               {1.0, Eigen::Vector2d(-5, 2)},
-               {1.5, Eigen::Vector2d(5, 4)}};
-  // Made at 1.0 (the last row before 1.2) and at 1.5 (after it: not drawn).
-  // The first lands near the image's corner, where k2 and p1 move it by
-  // pixels (checked below), so a projection that drops either is caught.
-  const std::optional<Fix> seen = place_on_plane(cam, pose, 10, {610, 25}, {});
-  ASSERT_TRUE(seen);  // the top right: the plane is above the camera
-  const Eigen::Vector2d corner = seen->p.head<2>();
-  run.predictions = {{1.0, 1.0, corner}, {1.5, 1.0, {-20, 8}}};
-  const auto own = [](const Eigen::Vector2d& p, double k2 = 0.05, double p1 = 0.005) {
-    return own_pixel({0, -60, 0}, 90, 9.5, {p.x(), p.y(), 10}, 500, 320, 240, -0.25, k2, p1,
-                     -0.004);
-  };
-  EXPECT_GT((own(corner) - own(corner, 0.0)).norm(), 2.0);
-  EXPECT_GT((own(corner) - own(corner, 0.05, 0.0)).norm(), 1.0);
-
-  cv::Mat frame(cam.size, CV_8UC3, cv::Scalar(0, 0, 0)), ch[3];
-  draw_track(frame, cam, pose, 10, run, 1.2);
-  cv::split(frame, ch);
-  // The dot (magenta: blue and red, no green) is centred on the predicted point.
-  cv::Mat dot = ch[0].clone();
-  dot.setTo(0, ch[1] > 0);
-  const Eigen::Vector2d uv = own(corner);
-  EXPECT_LT((centroid(dot) - uv).norm(), 0.5)
-      << centroid(dot).transpose() << " vs " << uv.transpose();
-  EXPECT_GT(uv.x(), 0);  // in the image
-  EXPECT_LT(uv.x(), 640);
-  // The track (yellow: green and red) runs from the 1.0 row to nothing newer
-  // than 1.2: a lost row breaks it, so only one point remains and no line.
-  EXPECT_EQ(cv::countNonZero(ch[1]), 0);
-
-  // At 1.6 the track over the last 3 s is two polylines' worth: 0.5 (alone,
-  // before the lost row) then 1.0..1.5, drawn through their pixels.
-  frame.setTo(cv::Scalar(0, 0, 0));
-  draw_track(frame, cam, pose, 10, run, 1.6);
-  cv::split(frame, ch);
-  const Eigen::Vector2d mid = 0.5 * (own({-5, 2}) + own({5, 4}));
-  EXPECT_GT(ch[1].at<uchar>(int(std::lround(mid.y())), int(std::lround(mid.x()))), 100);
-  const Eigen::Vector2d lone = own({-15, 0});
-  EXPECT_EQ(ch[1].at<uchar>(int(std::lround(lone.y())), int(std::lround(lone.x()))), 0);
-  cv::Mat dot2 = ch[0].clone();
-  dot2.setTo(0, ch[1] > 0);
-  EXPECT_LT((centroid(dot2) - own({-20, 8})).norm(), 0.5);
-}
-
 TEST_F(Ingest, OverlayDrawsTheFilteredTrackOnEveryFrame) {
   simulate();
   const std::string proj = " --calib sim.yaml --camera-pose " + kPose + " --plane-height 10";
@@ -510,6 +422,7 @@ TEST_F(Ingest, OverlayDrawsTheFilteredTrackOnEveryFrame) {
   fs::create_directory(dir_ / "other");
   std::ofstream(dir_ / "other" / "track.csv") << "t,pe,pn\n0,1,2\n";
   std::ofstream(dir_ / "other" / "predictions.csv") << "t,horizon,pe,pn\n";
+  std::ofstream(dir_ / "other" / "summary.json") << "{}\n";
   struct Case {
     std::string args, message;
     int code;
@@ -518,9 +431,10 @@ TEST_F(Ingest, OverlayDrawsTheFilteredTrackOnEveryFrame) {
       {"--overlay --track filtered --calib sim.yaml", "needs all of --calib", 2},
       {"--overlay --track filtered", "track: needs the projection", 2},
       {"--track filtered" + proj, "give --overlay", 2},
-      {"--overlay --track plain" + proj, "plain/track.csv: cannot be read", 1},
-      {"--overlay --track absent" + proj, "absent/track.csv: cannot be read", 1},
-      {"--overlay --track other" + proj, "other/track.csv:1:1: missing column 'status'", 1},
+      {"--overlay --track plain" + proj, "plain: not a tsp-filter output folder (no track.csv)", 1},
+      {"--overlay --track absent" + proj, "absent: not a folder (expected a tsp-filter output)", 1},
+      {"--overlay --track other" + proj,
+       "other/track.csv:1: no column 'p_ee' (not a tsp-filter output?)", 1},
   };
   for (const Case& c : cases) {
     const Result e = run(kIngest + " sim.avi -o bad " + c.args);
