@@ -80,6 +80,22 @@ void label_blobs(cv::Mat& binary, std::vector<cv::Point>& pixels, std::vector<Bl
   }
 }
 
+// Sub-pixel centre in the frame: the centroid of a blob's `count` pixels
+// `px` (in `roi`) weighted by how much each stands out (for the top-hat:
+// its contrast); nothing when none does.
+std::optional<cv::Point2d> weighted_centre(const cv::Point* px, std::size_t count,
+                                           const cv::Mat& weight, const cv::Rect& roi) {
+  double sw = 0.0, su = 0.0, sv = 0.0;
+  for (std::size_t k = 0; k < count; ++k) {
+    const double w = std::max(0.0f, weight.at<float>(px[k]));
+    sw += w;
+    su += w * px[k].x;
+    sv += w * px[k].y;
+  }
+  if (!(sw > 0.0)) return std::nullopt;
+  return cv::Point2d(roi.x + su / sw, roi.y + sv / sw);
+}
+
 }  // namespace
 
 void validate(const DetectorSettings& s) {
@@ -193,17 +209,9 @@ std::optional<Detection> Detector::search(const cv::Mat& frame, const cv::Mat& g
     if (double(std::max(bw, bh)) / std::min(bw, bh) > s.max_aspect) continue;
     const cv::Point* px = pixels_.data() + blob.first;
 
-    // Sub-pixel centre: the centroid of the blob's pixels weighted by how
-    // much each stands out (for the top-hat: its contrast).
-    double sw = 0.0, su = 0.0, sv = 0.0;
-    for (std::size_t k = 0; k < blob.count; ++k) {
-      const double w = std::max(0.0f, weight_.at<float>(px[k]));
-      sw += w;
-      su += w * px[k].x;
-      sv += w * px[k].y;
-    }
-    if (!(sw > 0.0)) continue;
-    const cv::Point2d centre(roi.x + su / sw, roi.y + sv / sw);
+    const std::optional<cv::Point2d> found = weighted_centre(px, blob.count, weight_, roi);
+    if (!found) continue;
+    const cv::Point2d centre = *found;
     if (predicted && cv::norm(centre - *predicted) > max_jump) continue;
 
     // Score: contrast over the surroundings' noise; low on textured
