@@ -73,30 +73,30 @@ nlohmann::json summary_json(const std::string& video, const std::string& detecto
   j["tool"] = kName;
   j["input"] = std::filesystem::absolute(video).lexically_normal().string();
   j["detector"] = detector;
-  j["frames"] = s.frames;
-  j["detections"] = s.detections;
-  j["gaps"] = s.gaps;
-  j["full_frame_searches"] = s.full_searches;
-  j["frame_size"] = {s.width, s.height};
-  j["time"] = {{"source", s.time_source},
-               {"start", s.t_first},
-               {"end", s.t_last},
-               {"covered", s.t_last - s.t_first},
-               {"container_fps", s.container_fps}};
+  j["frames"] = s.video.frames;
+  j["detections"] = s.video.detections;
+  j["gaps"] = s.video.gaps;
+  j["full_frame_searches"] = s.video.full_searches;
+  j["frame_size"] = {s.video.width, s.video.height};
+  j["time"] = {{"source", s.video.time_source},
+               {"start", s.video.t_first},
+               {"end", s.video.t_last},
+               {"covered", s.video.t_last - s.video.t_first},
+               {"container_fps", s.video.container_fps}};
   j["outputs"] = {"detections.csv", "summary.json", "config.toml"};
   if (overlay) j["outputs"].push_back("overlay.avi");
   if (!track_dir.empty())
     j["overlay_track"] = std::filesystem::absolute(track_dir).lexically_normal().string();
   if (projected) {
-    j["placed"] = s.placed;
-    j["not_placed"] = s.not_placed;
+    j["placed"] = s.placement.placed;
+    j["not_placed"] = s.placement.not_placed;
     const tsp::vision::PlacementNoise& noise = s.noise_used;
     if (projection->by_size())
       j["placement"] = {{"by", "size"},
                         {"target_size", *projection->target_size},
                         {"size_sigma", noise.size},
                         {"size_sigma_from_data", projection->auto_size},
-                        {"clipped", s.clipped}};
+                        {"clipped", s.placement.clipped}};
     else
       j["placement"] = {{"by", "plane"},
                         {"plane_height", projection->plane_height},
@@ -105,10 +105,11 @@ nlohmann::json summary_json(const std::string& video, const std::string& detecto
     j["placement"]["pixel_sigma_from_data"] = projection->auto_pixel;
     j["placement"]["attitude_sigma_deg"] = noise.attitude_deg;
     j["placement"]["position_sigma"] = noise.position;
-    if (!s.ranges.empty())
-      j["range"] = {{"min", *std::min_element(s.ranges.begin(), s.ranges.end())},
-                    {"median", median(s.ranges)},
-                    {"max", *std::max_element(s.ranges.begin(), s.ranges.end())}};
+    if (!s.placement.ranges.empty())
+      j["range"] = {
+          {"min", *std::min_element(s.placement.ranges.begin(), s.placement.ranges.end())},
+          {"median", median(s.placement.ranges)},
+          {"max", *std::max_element(s.placement.ranges.begin(), s.placement.ranges.end())}};
     if (const auto& log = projection->pose_log) {
       const tsp::vision::CameraMount& m = projection->mount;
       j["camera"] = {{"pose_log", std::filesystem::absolute(log->name).lexically_normal().string()},
@@ -122,9 +123,9 @@ nlohmann::json summary_json(const std::string& video, const std::string& detecto
     j["outputs"].push_back("measurements.csv");
   }
   // NaN (too few consecutive detections) is written as null.
-  j["detection_noise"] = {{"u_px", s.noise_u}, {"v_px", s.noise_v}, {"size_px", s.noise_size}};
+  j["detection_noise"] = {{"u_px", s.noise.u}, {"v_px", s.noise.v}, {"size_px", s.noise.size}};
   j["elapsed_seconds"] = s.seconds;
-  j["ingest_fps"] = s.seconds > 0 ? double(s.frames) / s.seconds : 0.0;
+  j["ingest_fps"] = s.seconds > 0 ? double(s.video.frames) / s.seconds : 0.0;
   if (decode_fps > 0) {
     j["decode_fps"] = decode_fps;
     j["ingest_over_decode"] = j["ingest_fps"].get<double>() / decode_fps;
@@ -453,11 +454,11 @@ int main(int argc, char** argv) {
 
     if (!quiet) {
       std::printf("%s: %s: %zu frames (%dx%d) over %.2f s, %zu detections, %zu gaps\n", kName,
-                  video.c_str(), s.frames, s.width, s.height, s.t_last - s.t_first, s.detections,
-                  s.gaps);
-      if (std::isfinite(s.noise_u) && std::isfinite(s.noise_v)) {
+                  video.c_str(), s.video.frames, s.video.width, s.video.height,
+                  s.video.t_last - s.video.t_first, s.video.detections, s.video.gaps);
+      if (std::isfinite(s.noise.u) && std::isfinite(s.noise.v)) {
         std::printf("  detection noise, from the data: centre %.3f, %.3f px; size %.3f px",
-                    s.noise_u, s.noise_v, s.noise_size);
+                    s.noise.u, s.noise.v, s.noise.size);
         if (projection)
           std::printf(" (the covariance used %.3g and %.3g: --pixel-sigma, --size-sigma)",
                       s.noise_used.pixel, s.noise_used.size);
@@ -467,15 +468,15 @@ int main(int argc, char** argv) {
         std::printf(
             "  placed by the apparent size of a %g m target: %zu, median range %.1f m (%zu at "
             "the frame's edge or a mask not placed)\n",
-            target_size, s.placed, median(s.ranges), s.clipped);
+            target_size, s.placement.placed, median(s.placement.ranges), s.placement.clipped);
       else if (projection)
         std::printf("  placed on the plane up = %g m: %zu (%zu rays missed it)\n", plane_height,
-                    s.placed, s.not_placed);
+                    s.placement.placed, s.placement.not_placed);
       if (projection && projection->pose_log)
         std::printf("  camera moving with %s (%zu rows over %.2f..%.2f s)\n", pose_file.c_str(),
                     projection->pose_log->rows.size(), projection->pose_log->t_first(),
                     projection->pose_log->t_last());
-      const double fps = s.seconds > 0 ? double(s.frames) / s.seconds : 0.0;
+      const double fps = s.seconds > 0 ? double(s.video.frames) / s.seconds : 0.0;
       if (benchmark)
         std::printf("  speed: ingest %.1f fps, decode alone %.1f fps (ratio %.2f)\n", fps, decode,
                     decode > 0 ? fps / decode : 0.0);

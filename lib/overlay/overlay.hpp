@@ -24,6 +24,7 @@
 #include "vision/camera.hpp"
 #include "vision/detection.hpp"
 #include "vision/ingest.hpp"
+#include "vision/placement.hpp"
 #include "vision/video_sink.hpp"
 
 namespace tsp::overlay {

@@ -1,9 +1,12 @@
-# Video front end of tsp-ingest: detection in frames, the camera model, the
+# Video front end of tsp-ingest, in stages: sightings from the frames, the
+# detection noise, placement into a measurement log; the camera model, the
 # synthetic renderer and the video writer. Its headers take cv::Mat, so
-# OpenCV is public (lib/overlay, above it, draws with it).
-add_library(tsp_vision detection.cpp camera.cpp ingest.cpp pose_log.cpp video_sink.cpp render.cpp)
+# OpenCV is public (lib/overlay, above it, draws with it), and CsvWriter,
+# the writers' type, makes tsp::io public.
+add_library(tsp_vision detection.cpp camera.cpp pose_log.cpp sightings.cpp detection_noise.cpp
+                       placement.cpp ingest.cpp video_sink.cpp render.cpp)
 target_include_directories(tsp_vision SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
-target_link_libraries(tsp_vision PUBLIC tsp::core opencv_core opencv_imgproc opencv_videoio
+target_link_libraries(tsp_vision PUBLIC tsp::core tsp::io opencv_core opencv_imgproc opencv_videoio
                                         opencv_calib3d opencv_video
-                             PRIVATE tsp::io tsp_warnings)
+                             PRIVATE tsp_warnings)
 add_library(tsp::vision ALIAS tsp_vision)
