@@ -13,3 +13,10 @@ tsp_add_test(apps_test
   SOURCES tsp_filter_test.cpp tsp_simulate_test.cpp tsp_tune_test.cpp
   LIBS tsp::io nlohmann_json::nlohmann_json)
 add_dependencies(apps_test tsp-filter tsp-simulate tsp-tune)
+
+# tsp-ingest end to end: videos rendered by tsp-simulate through the tool,
+# the measurements through tsp-filter and tsp-report, the overlay of a run.
+tsp_add_test(ingest_tool_test
+  SOURCES tsp_ingest_test.cpp
+  LIBS tsp::vision nlohmann_json::nlohmann_json)
+add_dependencies(ingest_tool_test tsp-ingest tsp-simulate tsp-filter tsp-report)
