@@ -119,8 +119,7 @@ SettingKey column_entry(const char* key, const char* help) {
           [](FilterConfig& c, const Values& v) { c.columns.*F = v.empty() ? "" : v.back(); }};
 }
 
-std::vector<SettingKey> make_keys() {
-  std::vector<SettingKey> k;
+void noise_keys(std::vector<SettingKey>& k) {
   k.push_back(matrix_entry<&FilterSettings::Q, 0, 0>("q-ee", "process noise PSD, east [m^2/s]"));
   k.push_back(
       matrix_entry<&FilterSettings::Q, 0, 1>("q-en", "process noise PSD, east-north [m^2/s]"));
@@ -135,7 +134,9 @@ std::vector<SettingKey> make_keys() {
   k.push_back(
       matrix_entry<&FilterSettings::P0, 0, 1>("p0-en", "initial covariance, east-north [m^2]"));
   k.push_back(matrix_entry<&FilterSettings::P0, 1, 1>("p0-nn", "initial covariance, north [m^2]"));
+}
 
+void fit_keys(std::vector<SettingKey>& k) {
   k.push_back(span_entry<&FilterSettings::fit_window>(
       "fit-window", kFit, "positions the rotation fit spans: samples (40) or seconds (2s)"));
   k.back().set = [](FilterConfig& c, const Values& v) {
@@ -201,7 +202,9 @@ std::vector<SettingKey> make_keys() {
                [](FilterConfig& c, const Values& v) {
                  c.settings.min_turn_rate = real(v, "min-turn-rate");
                }});
+}
 
+void prediction_keys(std::vector<SettingKey>& k) {
   k.push_back(span_entry<&FilterSettings::observation_window>(
       "observation-window", kPredict, "filtered states the predictor fits: samples or seconds"));
   k.back().set = [](FilterConfig& c, const Values& v) {
@@ -241,7 +244,9 @@ std::vector<SettingKey> make_keys() {
        [](FilterConfig& c, const Values& v) {
          c.settings.predict_every = integer(v, "predict-every");
        }});
+}
 
+void robustness_keys(std::vector<SettingKey>& k) {
   k.push_back({"max-gap",
                kRobust,
                "seconds without a fix before the track is lost; the next fix restarts it",
@@ -264,7 +269,9 @@ std::vector<SettingKey> make_keys() {
        {},
        [](const FilterConfig& c) -> Values { return {exact(c.settings.max_gated)}; },
        [](FilterConfig& c, const Values& v) { c.settings.max_gated = real(v, "max-gated"); }});
+}
 
+void column_keys(std::vector<SettingKey>& k) {
   k.push_back(column_entry<&ColumnMap::t>(
       "col-t", "header of the time column (default: t, time, timestamp)"));
   k.push_back(
@@ -301,6 +308,15 @@ std::vector<SettingKey> make_keys() {
                [](FilterConfig& c, const Values& v) {
                  c.columns.ignore_unknown = flag(v, "ignore-unknown");
                }});
+}
+
+std::vector<SettingKey> make_keys() {
+  std::vector<SettingKey> k;
+  noise_keys(k);
+  fit_keys(k);
+  prediction_keys(k);
+  robustness_keys(k);
+  column_keys(k);
   return k;
 }
 

@@ -415,8 +415,10 @@ std::vector<double> around(std::vector<double> vs, double best) {
 }
 }  // namespace
 
-TuneResult tune(const std::vector<PositionLog>& logs, const FilterSettings& start,
-                const TuneOptions& options) {
+namespace {
+
+void check_tune_inputs(const std::vector<PositionLog>& logs, const FilterSettings& start,
+                       const TuneOptions& options) {
   if (const std::string p = options.problem(); !p.empty()) throw ConfigError(p);
   if (logs.empty()) throw ConfigError("give at least one log");
   start.validate();
@@ -426,8 +428,13 @@ TuneResult tune(const std::vector<PositionLog>& logs, const FilterSettings& star
         throw ConfigError(log.path + ": --objective " + to_string(options.objective) +
                           " needs truth columns (truth_pe, truth_pn), and this log has none; use "
                           "--objective likelihood");
+}
 
-  Search search{logs, options, {}, start, {}, {}, {}, 0};
+// The search's parameters and its held-out pieces: the logs themselves
+// (leave one out) or time blocks of the one log; `scheme` says which.
+void set_up_search(Search& search, std::string& scheme) {
+  const std::vector<PositionLog>& logs = search.logs;
+  const TuneOptions& options = search.options;
   search.base.fit_source = FitSource::Measurements;
   search.base.gate = 0;
   bool r_used = false;  // some row without its own noise: R matters
@@ -436,21 +443,68 @@ TuneResult tune(const std::vector<PositionLog>& logs, const FilterSettings& star
       r_used = r_used || (m.has_position && !m.has_noise);
   search.parameters = NoiseParameters::for_matrices(
       true, options.objective == Objective::Likelihood && r_used, options.full_covariance);
-
-  TuneResult result;
   if (logs.size() >= 2) {
     for (const PositionLog& log : logs)
       search.segments.push_back(log);
-    result.held_out_scheme = "leave-one-log-out over " + std::to_string(logs.size()) + " logs";
+    scheme = "leave-one-log-out over " + std::to_string(logs.size()) + " logs";
   } else {
     search.segments = time_blocks(logs.front(), options.folds);
-    result.held_out_scheme = std::to_string(options.folds) + "-fold time blocks of one log";
+    scheme = std::to_string(options.folds) + "-fold time blocks of one log";
   }
   for (std::size_t i = 0; i < search.segments.size(); ++i) {
     search.pieces.push_back(&search.segments[i]);
     search.fold.push_back(i);
   }
   search.folds = search.segments.size();
+}
+
+// Why no candidate of the grid was tuned: the spans never fit, or the
+// shortest window that does is too long for a piece.
+[[noreturn]] void throw_nothing_fits(const Search& search, std::size_t skipped, double shortest,
+                                     const Search::Fit& short_fit) {
+  const std::vector<PositionLog>& logs = search.logs;
+  if (skipped == 0)
+    throw ConfigError("--windows, --baselines: no fit-window spans 2 baselines + 2 samples on " +
+                      logs.front().path + " (median interval " +
+                      std::to_string(resolve(search.base, logs.front()).median_dt) +
+                      " s); give longer --windows or shorter --baselines");
+  const PositionLog& p = *short_fit.piece;
+  const std::string what = logs.size() >= 2 ? "the log has "
+                                            : "a held-out block (the log cut into " +
+                                                  std::to_string(search.options.folds) + ") has ";
+  throw InputError(logs.size() >= 2 ? p.path : logs.front().path, 0, 0,
+                   what + std::to_string(p.rows.size()) + " rows: too short for fit-window " +
+                       seconds_text(shortest) + " (" + std::to_string(short_fit.span) +
+                       " samples), which needs " + std::to_string(kWindowsPerBlock) + " x " +
+                       std::to_string(short_fit.span) +
+                       " rows; give a longer log or shorter --windows");
+}
+
+// The filtered RMSE against truth of the whole logs, at the start and at the
+// chosen settings; NaN unless every log has truth.
+void truth_rmse(const std::vector<PositionLog>& logs, const FilterSettings& start,
+                const FilterSettings& chosen, TuneResult& result) {
+  result.start_truth_rmse = result.chosen_truth_rmse = kNaN;
+  if (!std::all_of(logs.begin(), logs.end(), [](const PositionLog& l) { return l.has_truth(); }))
+    return;
+  std::vector<const PositionLog*> whole;
+  for (const PositionLog& log : logs)
+    whole.push_back(&log);
+  const NoiseParameters q_only = NoiseParameters::for_matrices(true, false, false);
+  const TuningProblem at_start(whole, start, Objective::TruthRmse, q_only);
+  result.start_truth_rmse = at_start.evaluate(at_start.initial());
+  const TuningProblem at_chosen(whole, chosen, Objective::TruthRmse, q_only);
+  result.chosen_truth_rmse = at_chosen.evaluate(at_chosen.initial());
+}
+
+}  // namespace
+
+TuneResult tune(const std::vector<PositionLog>& logs, const FilterSettings& start,
+                const TuneOptions& options) {
+  check_tune_inputs(logs, start, options);
+  Search search{logs, options, {}, start, {}, {}, {}, 0};
+  TuneResult result;
+  set_up_search(search, result.held_out_scheme);
 
   const auto add = [&](Candidate c) {
     if (options.progress) options.progress(c);
@@ -497,23 +551,7 @@ TuneResult tune(const std::vector<PositionLog>& logs, const FilterSettings& star
   for (double b : options.baselines)
     for (double w : options.windows)
       consider("grid", w, b);
-  if (best_row == 0 && result.skipped == 0)
-    throw ConfigError("--windows, --baselines: no fit-window spans 2 baselines + 2 samples on " +
-                      logs.front().path + " (median interval " +
-                      std::to_string(resolve(search.base, logs.front()).median_dt) +
-                      " s); give longer --windows or shorter --baselines");
-  if (best_row == 0) {
-    const PositionLog& p = *short_fit.piece;
-    const std::string what = logs.size() >= 2 ? "the log has "
-                                              : "a held-out block (the log cut into " +
-                                                    std::to_string(options.folds) + ") has ";
-    throw InputError(logs.size() >= 2 ? p.path : logs.front().path, 0, 0,
-                     what + std::to_string(p.rows.size()) + " rows: too short for fit-window " +
-                         seconds_text(shortest) + " (" + std::to_string(short_fit.span) +
-                         " samples), which needs " + std::to_string(kWindowsPerBlock) + " x " +
-                         std::to_string(short_fit.span) +
-                         " rows; give a longer log or shorter --windows");
-  }
+  if (best_row == 0) throw_nothing_fits(search, result.skipped, shortest, short_fit);
   if (options.refine) {
     const double w0 = result.table[best_row].window.value,
                  b0 = result.table[best_row].baseline.value;
@@ -527,19 +565,7 @@ TuneResult tune(const std::vector<PositionLog>& logs, const FilterSettings& star
   result.settings = result.table[best_row].settings;
   result.settings.gate = start.gate;  // tuned without it; kept as the user set it
 
-  // The error against truth of the whole logs, start and chosen.
-  result.start_truth_rmse = result.chosen_truth_rmse = kNaN;
-  if (std::all_of(logs.begin(), logs.end(), [](const PositionLog& l) { return l.has_truth(); })) {
-    std::vector<const PositionLog*> whole;
-    for (const PositionLog& log : logs)
-      whole.push_back(&log);
-    const NoiseParameters q_only = NoiseParameters::for_matrices(true, false, false);
-    const TuningProblem at_start(whole, search.base, Objective::TruthRmse, q_only);
-    result.start_truth_rmse = at_start.evaluate(at_start.initial());
-    const TuningProblem at_chosen(whole, result.table[best_row].settings, Objective::TruthRmse,
-                                  q_only);
-    result.chosen_truth_rmse = at_chosen.evaluate(at_chosen.initial());
-  }
+  truth_rmse(logs, search.base, result.table[best_row].settings, result);
   return result;
 }
 
