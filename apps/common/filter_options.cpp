@@ -53,7 +53,7 @@ FilterOptions::FilterOptions(CLI::App& app, const FilterConfig& initial)
       ->configurable(false);
   app.add_flag("--paper", paper_,
                "the paper literally: baseline 1 sample, heading from the last difference, fit on "
-               "measurements (explicit flags still win)")
+               "measurements, its predictor (explicit flags still win)")
       ->group("Motion fit (eq. 4-8)")
       ->configurable(false);
 }
@@ -95,6 +95,7 @@ FilterConfig FilterOptions::config() const {
     if (!given("--predictor-baseline")) s.predictor_baseline = p.predictor_baseline;
     if (!given("--heading")) s.heading = p.heading;
     if (!given("--fit-source")) s.fit_source = p.fit_source;
+    if (!given("--predictor")) s.predictor = p.predictor;
   }
   s.validate();
   return c;

@@ -30,7 +30,14 @@ void add_scenario_options(CLI::App& app, SimulateOptions& o) {
                  "or a leg, a left turn and a leg")
       ->check(CLI::IsMember({"gerono", "bernoulli", "circle", "straight-turn-straight"}))
       ->group(path);
-  app.add_option("--speed", s.speed, "Speed along the path [m/s]")->group(path);
+  app.add_option("--speed", s.speed, "Speed along the path [m/s] (the mean with --speed-wobble)")
+      ->group(path);
+  app.add_option("--speed-wobble", s.speed_wobble,
+                 "The speed swings by this fraction, v (1 + w sin(2 pi t / period)): laps of "
+                 "changing length in time")
+      ->group(path);
+  app.add_option("--wobble-period", s.wobble_period, "Period of the speed's swing [s]")
+      ->group(path);
   app.add_option("--size", s.size,
                  "a: half-width of a lemniscate, radius of the circle or the turn [m]")
       ->group(path);

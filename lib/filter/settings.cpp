@@ -67,6 +67,14 @@ void FilterSettings::validate() const {
     if (!(h > 0) || !std::isfinite(h))
       throw ConfigError("horizons: each horizon must be a finite number of seconds > 0");
   if (predict_every < 1) throw ConfigError("predict-every must be >= 1");
+  if (predictor != "paper" && predictor != "cv" && predictor != "ct" && predictor != "lap" &&
+      predictor != "auto")
+    throw ConfigError("predictor: expected paper, cv, ct, lap or auto, got '" + predictor + "'");
+  if (!(lap_radius > 0) || !std::isfinite(lap_radius))
+    throw ConfigError("lap-radius must be a finite number of metres > 0");
+  if (lap_passages < 1) throw ConfigError("lap-passages must be >= 1");
+  if (!(lap_memory > 0) || !std::isfinite(lap_memory))
+    throw ConfigError("lap-memory must be a finite number of seconds > 0");
 }
 
 FilterSettings paper_settings() {
@@ -75,6 +83,7 @@ FilterSettings paper_settings() {
   s.predictor_baseline = {1, false};
   s.heading = HeadingFrom::LastDifference;
   s.fit_source = FitSource::Measurements;
+  s.predictor = "paper";
   return s;
 }
 

@@ -60,6 +60,11 @@ struct FilterSettings {
   SampleSpan predictor_baseline{0.5, true};  ///< difference span of the predictor's fit
   std::vector<double> horizons{0.5, 1.0, 2.0, 3.0};  ///< [s]
   int predict_every = 1;                             ///< predict at every n-th updated state
+  /// "paper", "cv", "ct", "lap" or "auto" (lib/prediction/prediction.hpp).
+  std::string predictor = "auto";
+  double lap_radius = 2.0;   ///< [m] an earlier lap matches within this
+  int lap_passages = 4;      ///< earlier laps combined
+  double lap_memory = 3600;  ///< [s] of track the lap predictor keeps
 
   /// Throws ConfigError naming the first setting out of range.
   void validate() const;

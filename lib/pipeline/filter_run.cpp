@@ -1,9 +1,10 @@
 #include "pipeline/filter_run.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "core/interpolation.hpp"
-#include "prediction/predictor.hpp"
+#include "prediction/forecaster.hpp"
 
 namespace tsp {
 
@@ -28,6 +29,25 @@ bool truth_at(const PositionLog& log, double t, std::size_t& at, Vec2& out) {
   return inside && out.allFinite();
 }
 
+// The predictors' settings from the run's: spans in seconds, the fit resolved.
+ForecastSettings forecast_settings(const ResolvedSettings& rs) {
+  const FilterSettings& s = rs.settings;
+  const double dt = rs.median_dt > 0 ? rs.median_dt : 1.0;
+  const auto seconds = [&](const SampleSpan& span) {
+    return span.seconds ? span.value : span.value * dt;
+  };
+  ForecastSettings f;
+  f.predictor = *parse_predictor(s.predictor);  // validated by FilterSettings
+  f.predictors.observer = rs.observer;
+  f.predictors.window = seconds(s.observation_window);
+  f.predictors.baseline = seconds(s.predictor_baseline);
+  f.predictors.Q = s.Q;
+  f.predictors.lap.radius = s.lap_radius;
+  f.predictors.lap.passages = s.lap_passages;
+  f.predictors.lap.memory = s.lap_memory;
+  return f;
+}
+
 }  // namespace
 
 FilterRun run_filter(const PositionLog& log, const FilterSettings& settings, RunRows* rows,
@@ -38,7 +58,7 @@ FilterRun run_filter(const PositionLog& log, const FilterSettings& settings, Run
   count_gaps(log, run.resolved.median_dt, run);
 
   Tracker<double> tracker(run.resolved, NoiseModel<double>::from(s));
-  Predictor<double> predictor(run.resolved.observer);
+  Forecaster forecaster(forecast_settings(run.resolved), s.horizons);
   const std::size_t n = log.rows.size();
 
   run.has_truth = log.has_truth();
@@ -48,23 +68,30 @@ FilterRun run_filter(const PositionLog& log, const FilterSettings& settings, Run
   std::vector<std::size_t> truth_cursor(nh, 0);
   run.truth.prediction_count.assign(nh, 0);
   std::size_t updates_seen = 0;
+  std::vector<Prediction> predicted;
   for (std::size_t i = 0; i < n; ++i) {
     const Measurement& m = log.rows[i];
     const TrackPoint<double>& p = tracker.step(m);
     if (rows) rows->track(p);
 
-    MotionInput<double> u;
-    if (predictor.follow(p.status, p.t, p.belief.x, u) &&
+    // The measurement the row used (updated, reset), for the predictors'
+    // record of their errors; then predictions at updated and reset rows.
+    const bool fix = p.status == TrackStatus::Updated || p.status == TrackStatus::Reset;
+    const Mat2 R = m.has_noise ? m.R : s.R;
+    forecaster.observe({p.t, p.status, p.belief.x, p.belief.P}, fix ? &m.z : nullptr, R);
+    if (fix && forecaster.ready() &&
         updates_seen++ % static_cast<std::size_t>(s.predict_every) == 0) {
-      for (std::size_t k = 0; k < nh; ++k) {
-        const double h = s.horizons[k];
-        const Vec2 x = predictor.predict(u, h);
+      predicted.clear();
+      forecaster.forecast(p.t, predicted);
+      for (const Prediction& q : predicted) {
+        const std::size_t k = static_cast<std::size_t>(
+            std::find(s.horizons.begin(), s.horizons.end(), q.horizon) - s.horizons.begin());
         Vec2 truth;
-        if (run.has_truth && truth_at(log, p.t + h, truth_cursor[k], truth)) {
-          se_predicted[k] += (x - truth).squaredNorm();
+        if (run.has_truth && truth_at(log, p.t + q.horizon, truth_cursor[k], truth)) {
+          se_predicted[k] += (q.x - truth).squaredNorm();
           ++run.truth.prediction_count[k];
         }
-        if (rows) rows->prediction({p.t, h, x});
+        if (rows) rows->prediction(q);
         ++run.predictions;
       }
     }
@@ -90,6 +117,11 @@ FilterRun run_filter(const PositionLog& log, const FilterSettings& settings, Run
     run.truth.prediction_rmse.push_back(c ? std::sqrt(se_predicted[k] / c) : 0.0);
   }
   run.stats = tracker.stats();
+  for (std::size_t k = 0; k < nh; ++k) {
+    run.predictions_by_source.emplace_back();
+    for (std::size_t j = 0; j < 5; ++j)
+      run.predictions_by_source[k][j] = forecaster.made(k, static_cast<PredictorKind>(j));
+  }
   return run;
 }
 

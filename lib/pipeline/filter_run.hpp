@@ -8,6 +8,7 @@
 //   const FilterRun run = run_filter(log, settings, &files);
 //   run.truth.filtered_rmse;                               // with truth columns
 
+#include <array>
 #include <cstddef>
 #include <functional>
 #include <vector>
@@ -36,6 +37,9 @@ struct FilterRun {
   std::size_t time_gaps = 0;    ///< intervals longer than 1.5 x the median interval
   double longest_gap = 0;       ///< [s]
   std::size_t predictions = 0;  ///< rows of predictions.csv
+  /// Rows of predictions.csv per horizon (as the settings give them) and per
+  /// source (PredictorKind): what auto chose, and how often lap matched.
+  std::vector<std::array<std::size_t, 5>> predictions_by_source;
   bool has_truth = false;
   TruthErrors truth;
 };

@@ -4,13 +4,17 @@
 
 namespace tsp {
 
-const char* const kPredictionColumns = "t,horizon,pe,pn";
+const char* const kPredictionColumns = "t,horizon,pe,pn,p_ee,p_en,p_nn,source";
 
 void write_prediction_row(CsvWriter& w, const PredictionRow& p) {
   w.fixed(p.t, 6);
   w.exact(p.horizon);
   w.fixed(p.x.x(), 6);
   w.fixed(p.x.y(), 6);
+  w.exact(p.P(0, 0));
+  w.exact(p.P(0, 1));
+  w.exact(p.P(1, 1));
+  w.text(to_string(p.source));
   w.end_row();
 }
 
@@ -18,6 +22,9 @@ std::vector<PredictionRow> parse_predictions_csv(std::string_view text, const st
   detail::RunTable csv(text, name);
   const std::size_t t = csv.column("t"), h = csv.column("horizon");
   const std::size_t pe = csv.column("pe"), pn = csv.column("pn");
+  // A run from before covariances and sources: NaN, and the paper's predictor.
+  const std::size_t pee = csv.column("p_ee", false), pen = csv.column("p_en", false),
+                    pnn = csv.column("p_nn", false), source = csv.column("source", false);
   std::vector<PredictionRow> rows;
   while (csv.next()) {
     PredictionRow r;
@@ -25,6 +32,14 @@ std::vector<PredictionRow> parse_predictions_csv(std::string_view text, const st
     if (!rows.empty() && r.t < rows.back().t) csv.fail(t, "time goes back");
     r.horizon = csv.required_number(h);
     r.x = {csv.required_number(pe), csv.required_number(pn)};
+    r.P << csv.number(pee), csv.number(pen), csv.number(pen), csv.number(pnn);
+    if (source != detail::RunTable::kAbsent) {
+      const auto k = parse_predictor(csv.text(source));
+      if (!k || *k == PredictorKind::Auto)
+        csv.fail(source, "expected a predictor (paper, cv, ct, lap), found '" +
+                             std::string(csv.text(source)) + "'");
+      r.source = *k;
+    }
     rows.push_back(r);
   }
   return rows;  // a run too short to predict has none: not an error

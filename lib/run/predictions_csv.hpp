@@ -1,7 +1,8 @@
 #pragma once
 // predictions.csv of a tsp-filter run folder, written and read in one
-// place: long form `t,horizon,pe,pn`, at time t the position predicted for
-// t + horizon (README, "tsp-filter").
+// place: long form `t,horizon,pe,pn,p_ee,p_en,p_nn,source`, at time t the
+// position predicted for t + horizon, its covariance (calibrated, written
+// exactly) and the predictor that made it (README, "tsp-filter").
 
 #include <string>
 #include <string_view>
@@ -19,11 +20,14 @@ extern const char* const kPredictionColumns;
 /// One row of predictions.csv: at time t, the position predicted for t + horizon.
 using PredictionRow = Prediction;
 
-/// Appends `p` to `w`: t and the position with 6 decimals, the horizon exactly.
+/// Appends `p` to `w`: t and the position with 6 decimals, the horizon and
+/// the covariance exactly.
 void write_prediction_row(CsvWriter& w, const PredictionRow& p);
 
-/// Parses the text of predictions.csv; every cell must be a number, times
-/// must not go back. A run too short to predict has no rows: not an error.
+/// Parses the text of predictions.csv; t, horizon, pe, pn must be numbers,
+/// times must not go back. The covariance and source columns may be absent
+/// (a run from before them): NaN and paper. A run too short to predict has
+/// no rows: not an error.
 /// Throws InputError "name:line:col: ...".
 std::vector<PredictionRow> parse_predictions_csv(std::string_view text, const std::string& name);
 

@@ -86,6 +86,16 @@ std::string summary_json(const std::string& log_path, const PositionLog& log, co
                    {"predictor_baseline_samples", rs.observer.baseline},
                    {"speed_from_column", rs.speed_from_column}};
   j["predictions"] = run.predictions;
+  j["predictor"] = rs.settings.predictor;
+  json by_source = json::array();
+  for (std::size_t k = 0; k < rs.settings.horizons.size(); ++k) {
+    json counts = json::object();
+    for (std::size_t s = 0; s < 4; ++s)
+      if (const std::size_t c = run.predictions_by_source[k][s])
+        counts[to_string(static_cast<PredictorKind>(s))] = c;
+    by_source.push_back({{"horizon", rs.settings.horizons[k]}, {"rows", counts}});
+  }
+  j["predictions_by_source"] = by_source;
   if (run.has_truth) {
     j["truth"] = {{"filtered_rmse", run.truth.filtered_rmse},
                   {"raw_rmse", run.truth.raw_rmse},

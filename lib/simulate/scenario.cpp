@@ -242,11 +242,23 @@ std::uint64_t parse_seed(std::string_view text) {
   return seed;
 }
 
+double arc_at(const Scenario& s, double t) {
+  if (s.speed_wobble == 0.0) return s.speed * t;
+
+  return s.speed * (t + s.speed_wobble * s.wobble_period / kTwoPi *
+                            (1.0 - std::cos(kTwoPi * t / s.wobble_period)));
+}
+
 // ------------------------------------------------------------ validation
 
 void validate(const Scenario& s) {
   require_finite("--speed", s.speed);
   require(s.speed >= 0.0, "--speed", ">= 0", s.speed);
+  require_finite("--speed-wobble", s.speed_wobble);
+  require(s.speed_wobble >= 0.0 && s.speed_wobble < 1.0, "--speed-wobble", "in [0, 1)",
+          s.speed_wobble);
+  require_finite("--wobble-period", s.wobble_period);
+  require(s.wobble_period > 0.0, "--wobble-period", "> 0", s.wobble_period);
   require_finite("--size", s.size);
   require(s.size > 0.0, "--size", "> 0", s.size);
   require_finite("--leg", s.leg);
@@ -366,7 +378,7 @@ std::vector<Sample> simulate(const Scenario& s) {
 
     // Strictly increasing: consecutive times differ by at least 0.1/rate.
     x.t = std::max(0.0, static_cast<double>(k) / s.rate + jitter);
-    x.truth = path_position(s, s.speed * x.t);
+    x.truth = path_position(s, arc_at(s, x.t));
 
     // The first burst that has not ended by t covers t if it has started.
     bool in_burst = false;
@@ -403,6 +415,8 @@ Summary summarize(const std::vector<Sample>& samples) {
 std::string describe(const Scenario& s) {
   std::string d = "shape=" + std::string(shape_name(s.shape));
   d += " speed=" + shortest(s.speed) + " size=" + shortest(s.size);
+  if (s.speed_wobble != 0.0)
+    d += " speed_wobble=" + shortest(s.speed_wobble) + " wobble_period=" + shortest(s.wobble_period);
   if (s.shape == Shape::StraightTurnStraight)
     d += " leg=" + shortest(s.leg) + " turn_deg=" + shortest(s.turn_deg);
   d += std::string(" clockwise=") + (s.clockwise ? "true" : "false");

@@ -21,7 +21,11 @@ enum class Shape {
 
 struct Scenario {
   Shape shape = Shape::Gerono;
-  double speed = 4.5;           ///< along the path [m/s]
+  double speed = 4.5;           ///< along the path [m/s], the mean with a wobble
+  /// The speed swings by this fraction, v (1 + w sin(2 pi t / period)), so
+  /// that laps take longer and shorter in turn (0: constant speed).
+  double speed_wobble = 0.0;
+  double wobble_period = 60.0;  ///< [s]
   double size = 20.0;           ///< a: lemniscate half-width, circle or turn radius [m]
   double leg = 40.0;            ///< straight-turn-straight: length of each straight leg [m]
   double turn_deg = 180.0;      ///< straight-turn-straight: angle turned [deg]
@@ -61,6 +65,10 @@ void validate(const Scenario& s);
 /// continues straight on; a negative arc extends the first leg backwards.
 Vec2 path_position(const Scenario& s, double arc);
 
+/// How far along the path the target is at time t [m]: speed * t, or with
+/// a wobble its integral, v (t + w T / (2 pi) (1 - cos(2 pi t / T))).
+double arc_at(const Scenario& s, double t);
+
 /// Length of one lap of a closed path [m]; for straight-turn-straight, the
 /// length of leg + turn + leg.
 double path_length(const Scenario& s);
@@ -85,7 +93,7 @@ std::size_t sample_count(const Scenario& s);
 /// All samples of the scenario: same scenario (and seed), same samples, on
 /// every platform (own Gaussian from std::mt19937_64, no std distributions).
 /// Sample k is taken at t = k/rate + jitter, the jitter clamped to 0.45/rate
-/// (and t to >= 0), and its truth is path_position(speed * t). Each effect
+/// (and t to >= 0), and its truth is path_position(arc_at(t)). Each effect
 /// (jitter, noise, dropouts, bursts, outliers, outlier errors) draws from its
 /// own stream, for every sample, so turning one on leaves the others as
 /// they were. Bursts start as a Poisson process (burst_rate per second) and

@@ -107,7 +107,7 @@ void write_video(const Scenario& s, const VideoOptions& o, OutputSet& out) {
       scene.pose = vision::camera_pose(b, {});
     }
     if (k == n) break;
-    const Vec2 q = path_position(s, s.speed * double(k) / s.rate);
+    const Vec2 q = path_position(s, arc_at(s, double(k) / s.rate));
     vision::render_sphere(scene, {q.x(), q.y(), o.target_height}, frame);
     sink.write(frame);
   }

@@ -1,0 +1,58 @@
+#pragma once
+// The predictions of a run: the predictor chosen (`--predictor`), each of
+// its predictions calibrated by its own record of errors (ledger.hpp), and
+// for `auto` the choice per horizon among paper, cv, ct and lap of the one
+// whose recent errors against the later measurements are the least.
+//
+//   Forecaster f({PredictorKind::Auto, settings}, {0.5, 1, 2, 3});
+//   for (row : track) {
+//     f.observe(sample, measurement_or_null);
+//     if (is a prediction instant && f.ready()) f.forecast(t, rows);  // one per horizon
+//   }
+//   f.chosen(k, PredictorKind::Lap);   // how often auto took lap at horizons[k]
+
+#include <array>
+#include <memory>
+#include <vector>
+
+#include "prediction/ledger.hpp"
+#include "prediction/track_predictor.hpp"
+
+namespace tsp {
+
+struct ForecastSettings {
+  PredictorKind predictor = PredictorKind::Auto;
+  PredictorSettings predictors;
+  double calibration_memory = 200;  ///< scored predictions the ledger remembers, about
+  /// auto takes a predictor's record once it has this many scored predictions
+  double min_record = 5;
+};
+
+class Forecaster {
+ public:
+  Forecaster(const ForecastSettings& s, std::vector<double> horizons);
+
+  /// The track's next row, and the measurement it used (nullptr: none).
+  void observe(const TrackSample& s, const Vec2* z, const Mat2& R);
+  /// Some predictor can predict from the latest row.
+  bool ready() const;
+  /// Appends a prediction from the latest row (time t) at every horizon
+  /// some predictor reaches; returns how many.
+  std::size_t forecast(double t, std::vector<Prediction>& out);
+
+  /// Predictions made at horizons[k] by `source`.
+  std::size_t made(std::size_t k, PredictorKind source) const {
+    return made_[k][static_cast<std::size_t>(source)];
+  }
+  const std::vector<double>& horizons() const { return horizons_; }
+
+ private:
+  ForecastSettings s_;
+  std::vector<double> horizons_;
+  std::vector<std::unique_ptr<TrackPredictor>> members_;
+  PredictionLedger ledger_;
+  std::vector<std::array<std::size_t, 5>> made_;
+  std::vector<ModelPrediction> candidates_;  // reused per horizon
+};
+
+}  // namespace tsp

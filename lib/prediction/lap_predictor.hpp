@@ -1,0 +1,113 @@
+#pragma once
+// The lap predictor: a target that flies a closed path again (a figure of
+// eight, racing laps) is predicted along its earlier laps rather than by a
+// local model. The paper names the case ("the interception strategy can
+// also be modified if the target is known to follow a fixed trajectory
+// repetitively") and leaves it as future work.
+//
+// - Memory: every filtered position of the last `memory` seconds, with its
+//   heading and speed (over a baseline) and its arc length along the track,
+//   in a grid index of cell size `radius`.
+// - Matching: an earlier passage matches when it comes within `radius` of
+//   the current position with a heading within `heading_deg`, and lies at
+//   least `min_age` seconds and `min_arc` metres back (so the current
+//   passage is not its own lap). Up to `passages` of them are followed from
+//   row to row along their own track (a cursor each, O(1) per row); the index
+//   is searched for more every `search_every` seconds, never scanned whole.
+// - Phase: where the current position falls on a passage, by projection onto
+//   its segments: the match is in arc length, so a lap flown faster or
+//   slower still matches. Speed: the ratio k of the current speed to the
+//   passage's there.
+// - Prediction H seconds ahead along a passage: where the passage was k H
+//   seconds after the matched point (it covered that stretch at its own
+//   speed profile, scaled to the current speed), plus the current offset
+//   from it fading over `offset_time`. The passages are combined weighted by
+//   how near they matched.
+// - Covariance: the spread of the passages' predictions, the phase's
+//   uncertainty along the path (the current along-track error and 10% of the
+//   speed ratio over H), and the current position's covariance.
+// - Fallback: where no passage matches (the first lap, a new route, a
+//   target that left the path or stopped), the local predictor given.
+//
+//   LapPredictor lap(settings, std::make_unique<PaperPredictor>(settings));
+//   lap.observe(sample);                      // each row
+//   ModelPrediction m;
+//   if (lap.ready() && lap.predict(2.0, m))   // m.source: Lap, or the fallback's
+
+#include <cstddef>
+#include <cstdint>
+#include <deque>
+#include <memory>
+#include <unordered_map>
+#include <vector>
+
+#include "prediction/track_predictor.hpp"
+
+namespace tsp {
+
+class LapPredictor : public TrackPredictor {
+ public:
+  /// `fallback` predicts where no earlier lap matches; without one the lap
+  /// predictor is ready only where it matches.
+  LapPredictor(const PredictorSettings& s, std::unique_ptr<TrackPredictor> fallback);
+
+  PredictorKind kind() const override { return PredictorKind::Lap; }
+  void observe(const TrackSample& s) override;
+  bool ready() const override;
+  bool predict(double horizon, ModelPrediction& out) const override;
+
+  /// Earlier passages followed now (0: not on a known path).
+  std::size_t passages() const { return followers_.size(); }
+  /// Positions held in memory.
+  std::size_t memory_points() const { return pts_.size(); }
+
+ private:
+  struct Point {
+    double t;
+    Vec2 x;
+    Vec2 dir;     ///< unit heading over the baseline (zero when unknown)
+    double speed; ///< over the baseline [m/s]
+    double arc;   ///< track length up to here [m]
+    std::uint32_t segment;  ///< a reset starts a new one
+  };
+  struct Follower {
+    double f;     ///< fractional global index of the matched place
+    double dist;  ///< of the current position from it [m]
+  };
+
+  const Point& at(std::size_t g) const { return pts_[g - base_]; }
+  std::size_t newest() const { return base_ + pts_.size() - 1; }
+  bool eligible(std::size_t g) const;
+  void add_point(const TrackSample& s);
+  void evict();
+  void index(std::size_t g);
+  void rebuild_index();
+  static std::int64_t cell_key(std::int64_t ix, std::int64_t iy);
+  std::int64_t cell_of(const Vec2& x) const;
+  /// The nearest place to the current position on segments [i, i+1] for i
+  /// in [from, to]; false when none is eligible.
+  bool project(std::size_t from, std::size_t to, double& f, double& dist) const;
+  void follow();
+  void search();
+  double time_at(double f) const;
+  double speed_at(double f) const;
+  Vec2 position_at(double f) const;
+  /// The position at time `t` on the passage from index `g` on (same segment).
+  bool position_at_time(std::size_t g, double t, Vec2& x, Vec2& dir) const;
+
+  PredictorSettings s_;
+  std::unique_ptr<TrackPredictor> fallback_;
+  std::deque<Point> pts_;
+  std::size_t base_ = 0;                 ///< global index of pts_.front()
+  std::size_t back_ = 0;                 ///< global index of the baseline's start
+  std::uint32_t segment_ = 0;
+  std::unordered_map<std::int64_t, std::vector<std::size_t>> grid_;
+  std::size_t indexed_ = 0, stale_ = 0;  ///< grid entries, and those evicted
+  std::vector<Follower> followers_;
+  double last_search_ = -1e300;
+  bool now_ok_ = false;  ///< the latest row is a position with a heading, moving
+  Mat2 P_ = Mat2::Zero();
+  double cos_heading_;
+};
+
+}  // namespace tsp

@@ -1,0 +1,92 @@
+#pragma once
+// The local predictors: each fits the last stretch of the filtered track and
+// carries the fit forward, knowing nothing of earlier laps.
+// - paper: the rotation of successive differences (eq. 4-8) over the
+//   observation window, propagated at constant speed and turn rate (eq. 19-21).
+// - cv: a straight line through the window by least squares, x(H) = x0 + v H.
+// - ct: a quadratic through the window by least squares; its velocity v and
+//   acceleration a at now give the speed |v| and the turn rate
+//   w = (v x a) / |v|^2, propagated as a constant turn (CTRV).
+// The model covariance is the fit's own extrapolation variance (from its
+// residuals) plus the filter's process noise over the horizon, P + Q H.
+
+#include <deque>
+
+#include "prediction/predictor.hpp"
+#include "prediction/track_predictor.hpp"
+
+namespace tsp {
+
+class PaperPredictor : public TrackPredictor {
+ public:
+  explicit PaperPredictor(const PredictorSettings& s) : s_(s), fit_(s.observer) {}
+  PredictorKind kind() const override { return PredictorKind::Paper; }
+  void observe(const TrackSample& s) override;
+  bool ready() const override { return ready_; }
+  bool predict(double horizon, ModelPrediction& m) const override;
+
+ private:
+  PredictorSettings s_;
+  Predictor<double> fit_;
+  MotionInput<double> u_;
+  Mat2 P_ = Mat2::Zero();
+  bool ready_ = false;
+};
+
+/// A least-squares polynomial in time through the window of filtered
+/// positions ending now, of degree 1 (cv) or 2 (ct).
+class WindowFit {
+ public:
+  WindowFit(int degree, double window) : degree_(degree), window_(window) {}
+  void observe(const TrackSample& s);
+  /// Enough positions over enough time for a fit, and the fit made.
+  bool ready() const { return ready_; }
+  Vec2 position() const { return b_[0]; }      ///< at now [m]
+  Vec2 velocity() const { return b_[1]; }      ///< [m/s]
+  Vec2 acceleration() const { return 2 * b_[2]; }  ///< [m/s^2], degree 2
+  /// Variance per axis of the fit extrapolated `h` seconds ahead [m^2].
+  double variance_at(double h) const;
+
+ private:
+  void fit();
+  int degree_;
+  double window_;
+  struct Stamped {
+    double t;
+    Vec2 x;
+  };
+  std::deque<Stamped> pts_;
+  Vec2 b_[3] = {Vec2::Zero(), Vec2::Zero(), Vec2::Zero()};
+  Eigen::Matrix3d cov_ = Eigen::Matrix3d::Zero();  ///< (A^T A)^-1 times the residual variance
+  bool ready_ = false;
+};
+
+class ConstantVelocityPredictor : public TrackPredictor {
+ public:
+  explicit ConstantVelocityPredictor(const PredictorSettings& s) : s_(s), fit_(1, s.window) {}
+  PredictorKind kind() const override { return PredictorKind::ConstantVelocity; }
+  void observe(const TrackSample& s) override;
+  bool ready() const override { return ready_; }
+  bool predict(double horizon, ModelPrediction& m) const override;
+
+ private:
+  PredictorSettings s_;
+  WindowFit fit_;
+  bool ready_ = false;
+};
+
+class ConstantTurnPredictor : public TrackPredictor {
+ public:
+  explicit ConstantTurnPredictor(const PredictorSettings& s) : s_(s), fit_(2, s.window) {}
+  PredictorKind kind() const override { return PredictorKind::ConstantTurn; }
+  void observe(const TrackSample& s) override;
+  bool ready() const override { return ready_; }
+  bool predict(double horizon, ModelPrediction& m) const override;
+
+ private:
+  PredictorSettings s_;
+  WindowFit fit_;
+  bool ready_ = false;
+};
+
+}  // namespace tsp
