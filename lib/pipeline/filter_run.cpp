@@ -78,7 +78,8 @@ FilterRun run_filter(const PositionLog& log, const FilterSettings& settings, Run
     // record of their errors; then predictions at updated and reset rows.
     const bool fix = p.status == TrackStatus::Updated || p.status == TrackStatus::Reset;
     const Mat2 R = m.has_noise ? m.R : s.R;
-    forecaster.observe({p.t, p.status, p.belief.x, p.belief.P}, fix ? &m.z : nullptr, R);
+    forecaster.observe({p.t, p.status, p.belief.x, p.belief.P}, fix ? &m.z : nullptr, R,
+                       m.has_noise);
     if (fix && forecaster.ready() &&
         updates_seen++ % static_cast<std::size_t>(s.predict_every) == 0) {
       predicted.clear();

@@ -1,5 +1,6 @@
 #include "prediction/forecaster.hpp"
 
+#include <algorithm>
 #include <stdexcept>
 
 #include "prediction/lap_predictor.hpp"
@@ -30,8 +31,10 @@ Forecaster::Forecaster(const ForecastSettings& s, std::vector<double> horizons)
       ledger_(horizons_, s.calibration_memory),
       made_(horizons_.size(), std::array<std::size_t, 5>{}) {
   if (s.predictor == PredictorKind::Auto) {
-    for (PredictorKind k :
-         {PredictorKind::Paper, PredictorKind::ConstantVelocity, PredictorKind::ConstantTurn})
+    // Not cv: its record lags the path by the horizon, and on a straight leg
+    // it looked best just before each turn (straight-turn-straight, 3 s:
+    // 4.85 m with it, 4.24 m without; scripts/bench-predict).
+    for (PredictorKind k : {PredictorKind::Paper, PredictorKind::ConstantTurn})
       members_.push_back(make_predictor(k, s.predictors));
     // Inside auto the lap predictor has no fallback: the local ones are there.
     members_.push_back(std::make_unique<LapPredictor>(s.predictors, nullptr));
@@ -40,10 +43,10 @@ Forecaster::Forecaster(const ForecastSettings& s, std::vector<double> horizons)
   }
 }
 
-void Forecaster::observe(const TrackSample& s, const Vec2* z, const Mat2& R) {
+void Forecaster::observe(const TrackSample& s, const Vec2* z, const Mat2& R, bool own_noise) {
   for (auto& m : members_)
     m->observe(s);
-  if (z) ledger_.measure(s.t, *z, R);
+  if (z) ledger_.measure(s.t, *z, R, own_noise);
 }
 
 bool Forecaster::ready() const {
@@ -58,33 +61,59 @@ std::size_t Forecaster::forecast(double t, std::vector<Prediction>& out) {
     candidates_.clear();
     for (const auto& m : members_) {
       ModelPrediction p;
-      if (m->ready() && m->predict(horizons_[k], p)) {
-        ledger_.record(p.source, k, t, p);
-        candidates_.push_back(p);
-      }
+      if (!m->ready() || !m->predict(horizons_[k], p)) continue;
+      const Mat2 P = ledger_.calibrated(p.source, k, p);
+      ledger_.record(p.source, k, t, p, P);
+      p.P = P;
+      candidates_.push_back(p);
     }
     if (candidates_.empty()) continue;
-    // Auto: the least recent mean squared error among those with a record;
-    // before any has one, the first (paper, then cv, ct, lap).
-    const ModelPrediction* best = &candidates_.front();
-    double best_mse = 0;
-    bool scored = false;
-    for (const ModelPrediction& c : candidates_) {
-      if (ledger_.weight(c.source, k) < s_.min_record) continue;
-      const double e = ledger_.mse(c.source, k);
-      if (!scored || e < best_mse) best = &c, best_mse = e, scored = true;
+    Prediction out_k;
+    out_k.t = t;
+    out_k.horizon = horizons_[k];
+    if (s_.predictor != PredictorKind::Auto) {
+      out_k.x = candidates_.front().x;
+      out_k.P = candidates_.front().P;
+      out_k.source = candidates_.front().source;
+    } else {
+      combine(k, t, out_k);
     }
-    Prediction p;
-    p.t = t;
-    p.horizon = horizons_[k];
-    p.x = best->x;
-    p.P = ledger_.calibrated(best->source, k, *best);
-    p.source = best->source;
-    out.push_back(p);
-    ++made_[k][static_cast<std::size_t>(best->source)];
+    out.push_back(out_k);
+    ++made_[k][static_cast<std::size_t>(out_k.source)];
     ++n;
   }
   return n;
+}
+
+void Forecaster::combine(std::size_t k, double t, Prediction& out) {
+  // Weights 1 / E[e^2]^2: a predictor with a tenth of the others' squared
+  // error takes 99% of the weight, two alike share it (and their average
+  // beats either where their errors differ).
+  double wsum = 0, best_w = -1;
+  Vec2 x = Vec2::Zero();
+  ModelPrediction combined;
+  for (const ModelPrediction& c : candidates_) {
+    const double e = std::max(ledger_.expected_mse(c.source, k, c), 1e-12);
+    const double w = 1.0 / (e * e);
+    x += w * c.x;
+    wsum += w;
+    if (w > best_w) best_w = w, out.source = c.source, combined.heading = c.heading;
+  }
+  x /= wsum;
+  Mat2 P = Mat2::Zero();
+  for (const ModelPrediction& c : candidates_) {
+    const double e = std::max(ledger_.expected_mse(c.source, k, c), 1e-12);
+    const Vec2 d = c.x - x;
+    P += (1.0 / (e * e) / wsum) * (c.P + d * d.transpose());
+  }
+  combined.x = x;
+  combined.P = P;
+  combined.source = PredictorKind::Auto;
+  // The combination has a record of its own, for its coverage.
+  const Mat2 Pc = ledger_.calibrated(PredictorKind::Auto, k, combined);
+  ledger_.record(PredictorKind::Auto, k, t, combined, Pc);
+  out.x = x;
+  out.P = Pc;
 }
 
 }  // namespace tsp

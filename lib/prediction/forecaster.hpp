@@ -1,8 +1,10 @@
 #pragma once
 // The predictions of a run: the predictor chosen (`--predictor`), each of
 // its predictions calibrated by its own record of errors (ledger.hpp), and
-// for `auto` the choice per horizon among paper, cv, ct and lap of the one
-// whose recent errors against the later measurements are the least.
+// for `auto` per horizon the predictions of paper, ct and lap weighted
+// by their recent errors against the later measurements (1 / E[e^2]^2: the
+// least by far takes nearly all the weight), the source of each row the one
+// that weighed most.
 //
 //   Forecaster f({PredictorKind::Auto, settings}, {0.5, 1, 2, 3});
 //   for (row : track) {
@@ -24,16 +26,15 @@ struct ForecastSettings {
   PredictorKind predictor = PredictorKind::Auto;
   PredictorSettings predictors;
   double calibration_memory = 200;  ///< scored predictions the ledger remembers, about
-  /// auto takes a predictor's record once it has this many scored predictions
-  double min_record = 5;
 };
 
 class Forecaster {
  public:
   Forecaster(const ForecastSettings& s, std::vector<double> horizons);
 
-  /// The track's next row, and the measurement it used (nullptr: none).
-  void observe(const TrackSample& s, const Vec2* z, const Mat2& R);
+  /// The track's next row, and the measurement it used (nullptr: none) with
+  /// its covariance R, the log's own (`own_noise`) or the filter's setting.
+  void observe(const TrackSample& s, const Vec2* z, const Mat2& R, bool own_noise);
   /// Some predictor can predict from the latest row.
   bool ready() const;
   /// Appends a prediction from the latest row (time t) at every horizon
@@ -53,6 +54,7 @@ class Forecaster {
   PredictionLedger ledger_;
   std::vector<std::array<std::size_t, 5>> made_;
   std::vector<ModelPrediction> candidates_;  // reused per horizon
+  void combine(std::size_t k, double t, Prediction& out);
 };
 
 }  // namespace tsp

@@ -1,5 +1,7 @@
 #include "prediction/lap_predictor.hpp"
 
+#include "prediction/centered_fit.hpp"
+
 #include <algorithm>
 #include <cmath>
 
@@ -19,6 +21,15 @@ constexpr std::size_t kFollowAhead = 12;
 constexpr double kMinRatio = 0.5, kMaxRatio = 2.0;
 // The phase's share of the covariance: 10% of the horizon in time.
 constexpr double kPhaseFraction = 0.1;
+// A passage's phase rate is measured over this long, once at least half of it.
+// (measured on the simulated eight and the UZH-FPV laps, scripts/bench-predict:
+// 1 s and 2 s follow changes of speed sooner but are noisier; 4 s lags).
+constexpr double kRateWindow = 3.0;
+// Positions this old are smoothed by a quadratic through their neighbours
+// this far on either side: a passage is matched and followed long after, and
+// its noise goes into every prediction made along it.
+// Longer cuts the sharp turns of racing laps (0.5 s: 10% worse at 3 s on UZH-FPV).
+constexpr double kSmoothLag = 0.25;
 
 bool observed(TrackStatus s) {
   return s == TrackStatus::Updated || s == TrackStatus::Reset;
@@ -75,10 +86,10 @@ void LapPredictor::observe(const TrackSample& s) {
 }
 
 void LapPredictor::add_point(const TrackSample& s) {
-  Point p{s.t, s.x, Vec2::Zero(), 0.0, 0.0, segment_};
+  Point p{s.t, s.x, s.x, Vec2::Zero(), 0.0, 0.0, segment_};
   if (!pts_.empty()) {
     const Point& prev = pts_.back();
-    p.arc = prev.arc + (prev.segment == segment_ ? (s.x - prev.x).norm() : 0.0);
+    p.arc = prev.arc + (prev.segment == segment_ ? (s.x - prev.raw).norm() : 0.0);
   }
   pts_.push_back(p);
   const std::size_t g = newest();
@@ -89,12 +100,33 @@ void LapPredictor::add_point(const TrackSample& s) {
   const Point& b = at(back_);
   Point& q = pts_.back();
   if (back_ < g && b.segment == segment_ && s.t - b.t >= s_.baseline) {
-    const Vec2 d = q.x - b.x;
+    const Vec2 d = q.raw - b.raw;
     const double n = d.norm();
     q.speed = n / (q.t - b.t);
     if (n > 1e-9) q.dir = d / n;
   }
   if (q.dir.squaredNorm() > 0) index(g);
+  // The point half a window back now has its neighbours on both sides.
+  std::size_t c = g;
+  while (c > base_ && at(c).t > s.t - kSmoothLag) --c;
+  if (c > base_ && c < g && at(c).t <= s.t - kSmoothLag && c != last_smoothed_) {
+    for (std::size_t i = std::max(last_smoothed_ + 1, base_); i <= c; ++i)
+      smooth(i);
+    last_smoothed_ = c;
+  }
+}
+
+void LapPredictor::smooth(std::size_t g) {
+  // Over the points of its own segment within kSmoothLag; the raw position
+  // stays in `raw`.
+  const Point& p = at(g);
+  std::size_t lo = g, hi = g;
+  while (lo > base_ && at(lo - 1).segment == p.segment && at(lo - 1).t >= p.t - kSmoothLag) --lo;
+  while (hi < newest() && at(hi + 1).segment == p.segment && at(hi + 1).t <= p.t + kSmoothLag) ++hi;
+  const CenteredFit f = centered_fit(
+      hi - lo + 1, [&](std::size_t i) { return at(lo + i).t; },
+      [&](std::size_t i) { return at(lo + i).raw; }, p.t, kSmoothLag);
+  if (f.ok) pts_[g - base_].x = f.x;
 }
 
 void LapPredictor::index(std::size_t g) {
@@ -149,11 +181,15 @@ bool LapPredictor::project(std::size_t from, std::size_t to, double& f, double& 
 
 void LapPredictor::follow() {
   std::vector<Follower> kept;
+  const double now = at(newest()).t;
   for (const Follower& fw : followers_) {
     const auto i = static_cast<std::size_t>(fw.f);
     Follower next = fw;
-    if (project(i, i + kFollowAhead, next.f, next.dist) && next.dist <= s_.lap.radius)
-      kept.push_back(next);
+    if (project(i, i + kFollowAhead, next.f, next.dist) && next.dist <= s_.lap.radius) {
+      next.phase.emplace_back(now, time_at(next.f));
+      while (next.phase.front().first < now - kRateWindow) next.phase.pop_front();
+      kept.push_back(std::move(next));
+    }
   }
   // Two cursors on one passage: keep the nearer.
   std::sort(kept.begin(), kept.end(), [](const Follower& a, const Follower& b) { return a.f < b.f; });
@@ -190,7 +226,7 @@ void LapPredictor::search() {
     std::size_t end = k + 1;
     while (end < found.size() && at(found[end - 1]).t - at(found[end]).t < 0.5 * s_.lap.min_age)
       ++end;
-    Follower best{0, 1e300};
+    Follower best{0, 1e300, {}};
     for (std::size_t j = k; j < end; ++j) {
       Follower fw;
       if (project(found[j] > 0 ? found[j] - 1 : 0, found[j], fw.f, fw.dist) && fw.dist < best.dist)
@@ -204,9 +240,27 @@ void LapPredictor::search() {
     bool known = false;
     for (const Follower& fw : followers_)
       known = known || std::abs(time_at(fw.f) - time_at(p.f)) < 0.5 * s_.lap.min_age;
-    if (!known && followers_.size() < static_cast<std::size_t>(s_.lap.passages))
+    if (!known && followers_.size() < static_cast<std::size_t>(s_.lap.passages)) {
       followers_.push_back(p);
+      followers_.back().phase.emplace_back(now.t, time_at(p.f));
+    }
   }
+}
+
+double LapPredictor::ratio(const Follower& fw) const {
+  if (fw.phase.size() >= 3 && fw.phase.back().first - fw.phase.front().first >= 0.5 * kRateWindow) {
+    // Least-squares slope of the passage's time against ours.
+    double st = 0, sp = 0, stt = 0, stp = 0;
+    const double n = static_cast<double>(fw.phase.size());
+    const double t0 = fw.phase.back().first, p0 = fw.phase.back().second;
+    for (const auto& [t, p] : fw.phase) {
+      st += t - t0, sp += p - p0, stt += (t - t0) * (t - t0), stp += (t - t0) * (p - p0);
+    }
+    const double var = stt - st * st / n;
+    if (var > 0) return std::clamp((stp - st * sp / n) / var, kMinRatio, kMaxRatio);
+  }
+  const double v_then = speed_at(fw.f);
+  return std::clamp(at(newest()).speed / v_then, kMinRatio, kMaxRatio);
 }
 
 double LapPredictor::time_at(double f) const {
@@ -256,7 +310,7 @@ bool LapPredictor::predict(double horizon, ModelPrediction& out) const {
   for (const Follower& fw : followers_) {
     const double v_then = speed_at(fw.f);
     if (!(v_then > 0)) continue;
-    const double k = std::clamp(now.speed / v_then, kMinRatio, kMaxRatio);
+    const double k = ratio(fw);
     Vec2 x, dir;
     if (!position_at_time(static_cast<std::size_t>(fw.f), time_at(fw.f) + k * horizon, x, dir))
       continue;  // this passage does not reach that far yet

@@ -64,7 +64,8 @@ class LapPredictor : public TrackPredictor {
  private:
   struct Point {
     double t;
-    Vec2 x;
+    Vec2 x;       ///< filtered position; once `kSmoothLag` old, smoothed over its neighbours
+    Vec2 raw;     ///< the filtered position as it came
     Vec2 dir;     ///< unit heading over the baseline (zero when unknown)
     double speed; ///< over the baseline [m/s]
     double arc;   ///< track length up to here [m]
@@ -73,7 +74,14 @@ class LapPredictor : public TrackPredictor {
   struct Follower {
     double f;     ///< fractional global index of the matched place
     double dist;  ///< of the current position from it [m]
+    /// (now, time of the matched place) over the last seconds: the rate at
+    /// which the passage's time runs against ours is the speed ratio.
+    std::deque<std::pair<double, double>> phase;
   };
+  /// The speed ratio to a passage: the slope of its phase over time, or
+  /// while that is short, the ratio of the speeds.
+  double ratio(const Follower& fw) const;
+  void smooth(std::size_t g);
 
   const Point& at(std::size_t g) const { return pts_[g - base_]; }
   std::size_t newest() const { return base_ + pts_.size() - 1; }
@@ -100,6 +108,7 @@ class LapPredictor : public TrackPredictor {
   std::deque<Point> pts_;
   std::size_t base_ = 0;                 ///< global index of pts_.front()
   std::size_t back_ = 0;                 ///< global index of the baseline's start
+  std::size_t last_smoothed_ = 0;        ///< global index of the newest point smoothed
   std::uint32_t segment_ = 0;
   std::unordered_map<std::int64_t, std::vector<std::size_t>> grid_;
   std::size_t indexed_ = 0, stale_ = 0;  ///< grid entries, and those evicted

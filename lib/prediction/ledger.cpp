@@ -2,12 +2,20 @@
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
+#include <cmath>
 
 #include "core/interpolation.hpp"
+#include "prediction/centered_fit.hpp"
 
 namespace tsp {
 
 namespace {
+
+// Predictions are scored against the measurements smoothed over this much on
+// either side of their time (a quadratic through about 20 of them at 20 Hz):
+// the reference's noise is a tenth of a measurement's, so that the record
+// sees the prediction's error and not the measurement's.
+constexpr double kReferenceHalf = 0.5;
 
 // Columns: along and across the direction of travel `h` (unit).
 Mat2 frame(const Vec2& h) {
@@ -23,6 +31,16 @@ Mat2 at_least(const Mat2& M, double floor) {
   return es.eigenvectors() * d.asDiagonal() * es.eigenvectors().transpose();
 }
 
+// Lower Cholesky factor of a covariance, kept positive definite.
+Mat2 chol(const Mat2& M) {
+  const Mat2 A = at_least(M, 1e-9 + 1e-9 * M.trace());
+  const double l00 = std::sqrt(A(0, 0));
+  const double l10 = A(1, 0) / l00;
+  Mat2 L;
+  L << l00, 0, l10, std::sqrt(std::max(A(1, 1) - l10 * l10, 1e-18));
+  return L;
+}
+
 }  // namespace
 
 PredictionLedger::PredictionLedger(std::vector<double> horizons, double memory)
@@ -34,34 +52,80 @@ PredictionLedger::PredictionLedger(std::vector<double> horizons, double memory)
 }
 
 void PredictionLedger::record(PredictorKind source, std::size_t k, double t,
-                              const ModelPrediction& m) {
-  pending_[static_cast<std::size_t>(source)][k].push_back({t + horizons_[k], m.x, m.heading});
+                              const ModelPrediction& m, const Mat2& P) {
+  pending_[static_cast<std::size_t>(source)][k].push_back({t + horizons_[k], m.x, m.heading, P, m.P});
 }
 
 void PredictionLedger::score(Stats& st, const Pending& p, const Vec2& z, const Mat2& R) {
-  const Mat2 F = frame(p.heading);
-  const Vec2 e = F.transpose() * (p.x - z);
+  const Vec2 d = p.x - z;
   st.w = decay_ * st.w + 1;
-  st.se = decay_ * st.se + e.squaredNorm();
+  st.se = decay_ * st.se + d.squaredNorm();
+  // The error whitened by the model's covariance in the frame of travel:
+  // what is left is how far the model is off, which varies less along the
+  // path than the errors do (the model knows the turns, the phase, the gaps).
+  const Mat2 F = frame(p.heading);
+  const Mat2 L = chol(F.transpose() * p.model * F);
+  const Vec2 e = L.triangularView<Eigen::Lower>().solve(F.transpose() * d);
+  const Mat2 LiR = L.triangularView<Eigen::Lower>().solve(F.transpose() * R * F);
+  const Mat2 r = L.triangularView<Eigen::Lower>().solve(LiR.transpose());  // L^-1 R L^-T
   st.S = decay_ * st.S + e * e.transpose();
-  st.R = decay_ * st.R + F.transpose() * R * F;
+  st.R = decay_ * st.R + 0.5 * (r + r.transpose());
+  // Inside the 95% ellipse of chi2(2) or not: the coverage factor moves so
+  // that 5% fall outside. Where the measurement's noise dominates the test
+  // says little about the covariance: the step is its share of the two.
+  constexpr double kChi2_95 = 5.991464547107979;
+  const Mat2 S = p.P + R;
+  const double det = S(0, 0) * S(1, 1) - S(0, 1) * S(1, 0);
+  if (det > 0) {
+    const double d2 = (S(1, 1) * d.x() * d.x() - 2 * S(0, 1) * d.x() * d.y() +
+                       S(0, 0) * d.y() * d.y()) / det;
+    const double share = p.P.trace() / (p.P.trace() + R.trace());
+    st.log_cover += share * coverage_rate * ((d2 > kChi2_95 ? 1.0 : 0.0) - 0.05);
+  }
 }
 
-void PredictionLedger::measure(double t, const Vec2& z, const Mat2& R) {
+void PredictionLedger::measure(double t, const Vec2& z, const Mat2& R_given, bool own_noise) {
+  noise_.add(t, z);
+  const Mat2 R = own_noise || !noise_.ready() ? R_given : noise_.covariance();
+  trace_R_ = R.trace();
+  raw_.push_back({t, z, R});
+  // The measurements a smoothing half-window old have their neighbours on
+  // both sides now: their smoothed positions join the reference.
+  while (next_smooth_ < raw_.size() && raw_[next_smooth_].t <= t - kReferenceHalf) {
+    const Raw& c = raw_[next_smooth_++];
+    const CenteredFit f = centered_fit(
+        raw_.size(), [&](std::size_t i) { return raw_[i].t; },
+        [&](std::size_t i) { return raw_[i].z; }, c.t, kReferenceHalf);
+    if (f.ok) reference_.push_back({c.t, f.x, c.R * f.variance_factor});
+  }
+  while (!raw_.empty() && raw_.front().t < t - 3 * kReferenceHalf) {
+    raw_.pop_front();
+    --next_smooth_;
+  }
+  while (reference_.size() > 2 && reference_[1].t < t - 3 * kReferenceHalf) reference_.pop_front();
+  if (reference_.size() < 2) return;
+  const Ref& newest = reference_.back();
   for (std::size_t s = 0; s < kSources; ++s)
     for (std::size_t k = 0; k < horizons_.size(); ++k) {
       std::deque<Pending>& q = pending_[s][k];
-      while (!q.empty() && q.front().t_target <= t) {
+      while (!q.empty() && q.front().t_target <= newest.t) {
         const Pending& p = q.front();
-        if (have_last_ && t_last_ <= p.t_target && t - t_last_ <= max_interval)
-          score(stats_[s][k], p, t > t_last_ ? interpolate(t_last_, z_last_, t, z, p.t_target) : z,
-                R);
+        // The reference on either side of the prediction's time.
+        const auto after = std::lower_bound(
+            reference_.begin(), reference_.end(), p.t_target,
+            [](const Ref& r, double time) { return r.t < time; });
+        if (after != reference_.begin() && after != reference_.end()) {
+          const Ref& a = *std::prev(after);
+          const Ref& b = *after;
+          if (b.t - a.t <= max_interval)
+            score(stats_[s][k], p, interpolate(a.t, a.z, b.t, b.z, p.t_target),
+                  interpolate(a.t, a.R, b.t, b.R, p.t_target));
+        } else if (after != reference_.end() && after->t == p.t_target) {
+          score(stats_[s][k], p, after->z, after->R);
+        }
         q.pop_front();
       }
     }
-  have_last_ = true;
-  t_last_ = t;
-  z_last_ = z;
 }
 
 double PredictionLedger::mse(PredictorKind source, std::size_t k) const {
@@ -74,12 +138,20 @@ Mat2 PredictionLedger::calibrated(PredictorKind source, std::size_t k,
   const Stats& st = stats(source, k);
   if (!(st.w > 0)) return m.P;
   const Mat2 F = frame(m.heading);
-  const Mat2 model = F.transpose() * m.P * F;
-  // The errors' covariance less the measurements' share; never below a
-  // hundredth of the model's (a run of lucky predictions is not certainty).
-  const Mat2 errors = at_least((st.S - st.R) / st.w, 1e-2 * model.trace() / 2 + 1e-9);
-  const Mat2 blend = (st.w * errors + prior_weight * model) / (st.w + prior_weight);
-  return F * blend * F.transpose();
+  const Mat2 L = chol(F.transpose() * m.P * F);
+  // How far the model is off, less the measurements' share; never below a
+  // hundredth of it (a run of lucky predictions is not certainty); blended
+  // with "not off at all" as if that were `prior_weight` scored errors.
+  const Mat2 off = at_least((st.S - st.R) / st.w, 1e-2);
+  const Mat2 blend = (st.w * off + prior_weight * Mat2::Identity()) / (st.w + prior_weight);
+  return std::exp(st.log_cover) * (F * L * blend * L.transpose() * F.transpose());
+}
+
+double PredictionLedger::expected_mse(PredictorKind source, std::size_t k,
+                                      const ModelPrediction& m) const {
+  const Stats& st = stats(source, k);
+  const double model = m.P.trace() + trace_R_;
+  return (st.se + prior_weight * model) / (st.w + prior_weight);
 }
 
 }  // namespace tsp
