@@ -7,7 +7,7 @@ namespace tsp {
 
 namespace {
 constexpr std::size_t kMinDifferences = 32;
-constexpr std::size_t kEvery = 32;  // re-estimate after this many new differences
+constexpr std::size_t kEvery = 128;  // re-estimate after this many new differences
 }  // namespace
 
 void RunningNoise::add(double t, const Vec2& z) {
@@ -27,7 +27,10 @@ void RunningNoise::add(double t, const Vec2& z) {
       d_[a][next_] = std::abs(d4(a));
   }
   next_ = (next_ + 1) % window_;
-  if (++added_ % kEvery == 0 && d_[0].size() >= kMinDifferences) estimate();
+  // Often at first (to be ready soon), then every kEvery.
+  if (d_[0].size() >= kMinDifferences &&
+      (++added_ % kEvery == 0 || (!ready_ && added_ % kMinDifferences == 0)))
+    estimate();
 }
 
 void RunningNoise::estimate() {

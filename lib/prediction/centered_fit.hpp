@@ -1,54 +1,110 @@
 #pragma once
-// A position smoothed over its neighbours in time on both sides: the least
-// squares quadratic x(tau) = b0 + b1 tau + b2 tau^2 through the samples
-// within `half` seconds of t, evaluated at t (b0). A quadratic follows a
-// turn where a moving average would cut it. Used where the samples after t
-// are known already: an earlier lap (lap_predictor.cpp), and the reference
-// a prediction is scored against once the measurements around its time are
-// in (ledger.cpp).
+// Least-squares quadratics in time through a sliding window of positions,
+// x(tau) = b0 + b1 tau + b2 tau^2, kept as running sums of the normal
+// equations (O(1) per sample added or removed) about a base time that is
+// moved now and then (resum) so that tau stays small and rounding bounded.
+// - centred: the window on both sides of t, evaluated at t: a position
+//   smoothed over its neighbours (a quadratic follows a turn where a moving
+//   average cuts it) where the samples after t are known already: an
+//   earlier lap (lap_predictor.cpp), the reference a prediction is scored
+//   against (ledger.cpp);
+// - trailing: the window ending now, evaluated and extrapolated from now
+//   (the cv and ct predictors, local_predictors.cpp).
+//
+//   QuadraticSums q;
+//   q.add(t, x);  q.remove(t_old, x_old);
+//   QuadraticFit f = q.solve(t, 2);     // degree 2 about t; f.ok when solvable
 
 #include <Eigen/Cholesky>
+#include <algorithm>
 #include <cstddef>
 
 #include "core/types.hpp"
 
 namespace tsp {
 
-struct CenteredFit {
-  Vec2 x = Vec2::Zero();  ///< the smoothed position at t
-  /// Var(b0) per unit variance of the samples: (A^T A)^-1 (0, 0), about
-  /// 2.25 / n for n samples spread evenly.
-  double variance_factor = 0;
+struct QuadraticFit {
+  Vec2 b[3] = {Vec2::Zero(), Vec2::Zero(), Vec2::Zero()};  ///< about the time asked
+  /// (A^T A)^-1 about the time asked: Var(b) per unit variance of the samples.
+  Eigen::Matrix3d inverse = Eigen::Matrix3d::Zero();
+  double rss = 0;  ///< sum of squared residuals [m^2], both axes
   std::size_t samples = 0;
   bool ok = false;
+  /// Var(b0) per unit variance: about 2.25 / n for n samples spread evenly.
+  double variance_factor() const { return inverse(0, 0); }
 };
 
-/// `n` samples, sample i at time_at(i) with position pos_at(i); those
-/// within `half` of t count; at least `min_samples` of them.
-template <typename TimeAt, typename PosAt>
-CenteredFit centered_fit(std::size_t n, const TimeAt& time_at, const PosAt& pos_at, double t,
-                         double half, std::size_t min_samples = 5) {
-  Eigen::Matrix3d A = Eigen::Matrix3d::Zero();
-  Eigen::Matrix<double, 3, 2> rhs = Eigen::Matrix<double, 3, 2>::Zero();
-  CenteredFit f;
-  for (std::size_t i = 0; i < n; ++i) {
-    const double tau = time_at(i) - t;
-    if (tau < -half || tau > half) continue;
-    const Eigen::Vector3d r(1, tau, tau * tau);
-    A += r * r.transpose();
-    rhs += r * Vec2(pos_at(i)).transpose();
-    ++f.samples;
+class QuadraticSums {
+ public:
+  void add(double t, const Vec2& x) { accumulate(t, x, 1.0); }
+  void remove(double t, const Vec2& x) { accumulate(t, x, -1.0); }
+  void clear() { *this = QuadraticSums{}; }
+  /// Moves the base to `base` (call with the samples re-added after clear()).
+  void rebase(double base) {
+    clear();
+    base_ = base;
   }
-  if (f.samples < min_samples) return f;
-  const Eigen::LDLT<Eigen::Matrix3d> ldlt(A);
-  if (ldlt.info() != Eigen::Success) return f;
-  const Eigen::Matrix<double, 3, 2> b = ldlt.solve(rhs);
-  const Eigen::Vector3d e0 = ldlt.solve(Eigen::Vector3d::UnitX());
-  if (!b.allFinite() || !(e0(0) > 0)) return f;
-  f.x = b.row(0).transpose();
-  f.variance_factor = e0(0);
-  f.ok = true;
-  return f;
-}
+  double base() const { return base_; }
+  std::size_t samples() const { return static_cast<std::size_t>(n_ + 0.5); }
+
+  /// The fit of `degree` (1 or 2) about time t.
+  QuadraticFit solve(double t, int degree) const {
+    QuadraticFit f;
+    f.samples = samples();
+    const int p = degree + 1;
+    if (f.samples < static_cast<std::size_t>(p + 1)) return f;
+    Eigen::Matrix3d A;
+    A << n_, t1_, t2_, t1_, t2_, t3_, t2_, t3_, t4_;
+    Eigen::Matrix<double, 3, 2> rhs;
+    rhs.row(0) = y0_.transpose();
+    rhs.row(1) = y1_.transpose();
+    rhs.row(2) = y2_.transpose();
+    if (p == 2) {  // the unused quadratic term: an identity block
+      A.row(2).setZero();
+      A.col(2).setZero();
+      A(2, 2) = 1;
+      rhs.row(2).setZero();
+    }
+    const Eigen::LDLT<Eigen::Matrix3d> ldlt(A);
+    if (ldlt.info() != Eigen::Success) return f;
+    const Eigen::Matrix<double, 3, 2> c = ldlt.solve(rhs);
+    if (!c.allFinite()) return f;
+    // sum |x - fit|^2 = sum |x|^2 - c . rhs
+    f.rss = std::max(0.0, xx_ - (c.array() * rhs.array()).sum());
+    // The inverse a column at a time: solving for the identity whole went
+    // through Eigen's general blocked path, a tenth of a run.
+    Eigen::Matrix3d inv;
+    for (int i = 0; i < 3; ++i)
+      inv.col(i) = ldlt.solve(Eigen::Vector3d::Unit(i));
+    if (p == 2) inv.row(2).setZero(), inv.col(2).setZero();
+    // About t rather than the base: b = T c with the shift of tau by s.
+    const double s = t - base_;
+    Eigen::Matrix3d T;
+    T << 1, s, s * s, 0, 1, 2 * s, 0, 0, 1;
+    const Eigen::Matrix<double, 3, 2> b = T * c;
+    for (int i = 0; i < 3; ++i)
+      f.b[i] = b.row(i).transpose();
+    f.inverse = T * inv * T.transpose();
+    f.ok = f.inverse(0, 0) > 0;
+    return f;
+  }
+
+ private:
+  void accumulate(double t, const Vec2& x, double sign) {
+    const double tau = t - base_, tau2 = tau * tau;
+    n_ += sign;
+    t1_ += sign * tau;
+    t2_ += sign * tau2;
+    t3_ += sign * tau2 * tau;
+    t4_ += sign * tau2 * tau2;
+    xx_ += sign * x.squaredNorm();
+    y0_ += sign * x;
+    y1_ += (sign * tau) * x;
+    y2_ += (sign * tau2) * x;
+  }
+  double base_ = 0;
+  double n_ = 0, t1_ = 0, t2_ = 0, t3_ = 0, t4_ = 0, xx_ = 0;
+  Vec2 y0_ = Vec2::Zero(), y1_ = Vec2::Zero(), y2_ = Vec2::Zero();
+};
 
 }  // namespace tsp

@@ -30,7 +30,8 @@ Forecaster::Forecaster(const ForecastSettings& s, std::vector<double> horizons)
       horizons_(std::move(horizons)),
       ledger_(horizons_, s.calibration_memory),
       made_(horizons_.size(), std::array<std::size_t, 5>{}) {
-  if (s.predictor == PredictorKind::Auto) {
+  auto_ = s.predictor == PredictorKind::Auto;
+  if (auto_) {
     // Not cv: its record lags the path by the horizon, and on a straight leg
     // it looked best just before each turn (straight-turn-straight, 3 s:
     // 4.85 m with it, 4.24 m without; scripts/bench-predict).
@@ -41,6 +42,7 @@ Forecaster::Forecaster(const ForecastSettings& s, std::vector<double> horizons)
   } else {
     members_.push_back(make_predictor(s.predictor, s.predictors));
   }
+  share_.assign(horizons_.size(), std::vector<double>(members_.size(), 1.0));
 }
 
 void Forecaster::observe(const TrackSample& s, const Vec2* z, const Mat2& R, bool own_noise) {
@@ -59,19 +61,32 @@ std::size_t Forecaster::forecast(double t, std::vector<Prediction>& out) {
   std::size_t n = 0;
   for (std::size_t k = 0; k < horizons_.size(); ++k) {
     candidates_.clear();
-    for (const auto& m : members_) {
+    member_of_.clear();
+    for (std::size_t j = 0; j < members_.size(); ++j) {
+      const auto& m = members_[j];
+      // A member of auto that weighed nothing last time is asked only when
+      // its record is due: another member carries the prediction.
+      if (auto_ && share_[k][j] < 1e-4 && !ledger_.due(m->kind(), k, t) &&
+          !(m->kind() == PredictorKind::Lap))
+        continue;
       ModelPrediction p;
       if (!m->ready() || !m->predict(horizons_[k], p)) continue;
-      const Mat2 P = ledger_.calibrated(p.source, k, p);
-      ledger_.record(p.source, k, t, p, P);
-      p.P = P;
+      if (auto_) {
+        // A member of auto: its record weighs it; the combination is calibrated.
+        ledger_.record(p.source, k, t, p, p.P, false);
+      } else {
+        const Mat2 P = ledger_.calibrated(p.source, k, p);
+        ledger_.record(p.source, k, t, p, P);
+        p.P = P;
+      }
       candidates_.push_back(p);
+      member_of_.push_back(j);
     }
     if (candidates_.empty()) continue;
     Prediction out_k;
     out_k.t = t;
     out_k.horizon = horizons_[k];
-    if (s_.predictor != PredictorKind::Auto) {
+    if (!auto_) {
       out_k.x = candidates_.front().x;
       out_k.P = candidates_.front().P;
       out_k.source = candidates_.front().source;
@@ -92,20 +107,25 @@ void Forecaster::combine(std::size_t k, double t, Prediction& out) {
   double wsum = 0, best_w = -1;
   Vec2 x = Vec2::Zero();
   ModelPrediction combined;
+  weights_.clear();
   for (const ModelPrediction& c : candidates_) {
     const double e = std::max(ledger_.expected_mse(c.source, k, c), 1e-12);
     const double w = 1.0 / (e * e);
+    weights_.push_back(w);
     x += w * c.x;
     wsum += w;
     if (w > best_w) best_w = w, out.source = c.source, combined.heading = c.heading;
   }
   x /= wsum;
   Mat2 P = Mat2::Zero();
-  for (const ModelPrediction& c : candidates_) {
-    const double e = std::max(ledger_.expected_mse(c.source, k, c), 1e-12);
-    const Vec2 d = c.x - x;
-    P += (1.0 / (e * e) / wsum) * (c.P + d * d.transpose());
+  for (std::size_t i = 0; i < candidates_.size(); ++i) {
+    const Vec2 d = candidates_[i].x - x;
+    P += (weights_[i] / wsum) * (candidates_[i].P + d * d.transpose());
   }
+  for (double& w : share_[k])
+    w = 0;
+  for (std::size_t i = 0; i < candidates_.size(); ++i)
+    share_[k][member_of_[i]] = weights_[i] / wsum;
   combined.x = x;
   combined.P = P;
   combined.source = PredictorKind::Auto;

@@ -54,6 +54,10 @@ class Forecaster {
   PredictionLedger ledger_;
   std::vector<std::array<std::size_t, 5>> made_;
   std::vector<ModelPrediction> candidates_;  // reused per horizon
+  std::vector<double> weights_;              // auto's, per candidate
+  std::vector<std::size_t> member_of_;       // per candidate
+  std::vector<std::vector<double>> share_;   // per horizon and member: last weight share
+  bool auto_ = false;
   void combine(std::size_t k, double t, Prediction& out);
 };
 

@@ -1,7 +1,5 @@
 #include "prediction/lap_predictor.hpp"
 
-#include "prediction/centered_fit.hpp"
-
 #include <algorithm>
 #include <cmath>
 
@@ -12,7 +10,7 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 // A cell's newest entries scanned per search: enough for several passages
 // of a dense path, and a bound on the cost however long the memory.
-constexpr std::size_t kScanPerCell = 256;
+constexpr std::size_t kScanPerCell = 64;
 // Places looked at ahead of a follower's cursor per row: at up to 5x the
 // passage's speed, enough for the rates logs come at.
 constexpr std::size_t kFollowAhead = 12;
@@ -38,7 +36,9 @@ bool observed(TrackStatus s) {
 }  // namespace
 
 LapPredictor::LapPredictor(const PredictorSettings& s, std::unique_ptr<TrackPredictor> fallback)
-    : s_(s), fallback_(std::move(fallback)), cos_heading_(std::cos(s.lap.heading_deg * kPi / 180)) {}
+    : s_(s),
+      fallback_(std::move(fallback)),
+      cos_heading_(std::cos(s.lap.heading_deg * kPi / 180)) {}
 
 bool LapPredictor::ready() const {
   if (!followers_.empty()) return true;
@@ -73,15 +73,14 @@ void LapPredictor::observe(const TrackSample& s) {
     return;
   }
   follow();
-  if (s.t - last_search_ >= s_.lap.search_every ||
-      followers_.size() < static_cast<std::size_t>(s_.lap.passages)) {
-    // Searching every row would cost the index's scan each time: every
-    // `search_every` seconds, or sooner while passages are missing, but not
-    // more than every tenth of that.
-    if (s.t - last_search_ >= 0.1 * s_.lap.search_every) {
-      search();
-      last_search_ = s.t;
-    }
+  // Searching every row would cost the index's scan each time: every
+  // `search_every` seconds, or four times as often while no passage is
+  // followed (a lap that begins to repeat is found within a fraction of a
+  // second).
+  const double every = followers_.empty() ? 0.25 * s_.lap.search_every : s_.lap.search_every;
+  if (s.t - last_search_ >= every) {
+    search();
+    last_search_ = s.t;
   }
 }
 
@@ -96,7 +95,8 @@ void LapPredictor::add_point(const TrackSample& s) {
   // The baseline's start: the newest earlier point of this segment at least
   // a baseline ago.
   if (back_ < base_) back_ = base_;
-  while (back_ + 1 < g && at(back_ + 1).t <= s.t - s_.baseline) ++back_;
+  while (back_ + 1 < g && at(back_ + 1).t <= s.t - s_.baseline)
+    ++back_;
   const Point& b = at(back_);
   Point& q = pts_.back();
   if (back_ < g && b.segment == segment_ && s.t - b.t >= s_.baseline) {
@@ -106,27 +106,41 @@ void LapPredictor::add_point(const TrackSample& s) {
     if (n > 1e-9) q.dir = d / n;
   }
   if (q.dir.squaredNorm() > 0) index(g);
-  // The point half a window back now has its neighbours on both sides.
-  std::size_t c = g;
-  while (c > base_ && at(c).t > s.t - kSmoothLag) --c;
-  if (c > base_ && c < g && at(c).t <= s.t - kSmoothLag && c != last_smoothed_) {
-    for (std::size_t i = std::max(last_smoothed_ + 1, base_); i <= c; ++i)
-      smooth(i);
-    last_smoothed_ = c;
-  }
+  // The points half a window back now have their neighbours on both sides.
+  if (last_smoothed_ < base_) last_smoothed_ = base_;
+  while (last_smoothed_ + 1 <= g && at(last_smoothed_ + 1).t <= s.t - kSmoothLag)
+    smooth(++last_smoothed_);
 }
 
 void LapPredictor::smooth(std::size_t g) {
-  // Over the points of its own segment within kSmoothLag; the raw position
-  // stays in `raw`.
+  // A quadratic through the points of its own segment within kSmoothLag, in
+  // sums that slide along with g; the raw position stays in `raw`.
   const Point& p = at(g);
-  std::size_t lo = g, hi = g;
-  while (lo > base_ && at(lo - 1).segment == p.segment && at(lo - 1).t >= p.t - kSmoothLag) --lo;
-  while (hi < newest() && at(hi + 1).segment == p.segment && at(hi + 1).t <= p.t + kSmoothLag) ++hi;
-  const CenteredFit f = centered_fit(
-      hi - lo + 1, [&](std::size_t i) { return at(lo + i).t; },
-      [&](std::size_t i) { return at(lo + i).raw; }, p.t, kSmoothLag);
-  if (f.ok) pts_[g - base_].x = f.x;
+  if (!smooth_open_ || smooth_lo_ < base_ || at(smooth_lo_).segment != p.segment ||
+      ++smooth_steps_ >= 64) {
+    // A new segment, or now and then against rounding: summed afresh.
+    smooth_sums_.rebase(p.t);
+    smooth_lo_ = g;
+    while (smooth_lo_ > base_ && at(smooth_lo_ - 1).segment == p.segment &&
+           at(smooth_lo_ - 1).t >= p.t - kSmoothLag)
+      --smooth_lo_;
+    for (std::size_t i = smooth_lo_; i < g; ++i)
+      smooth_sums_.add(at(i).t, at(i).raw);
+    smooth_hi_ = g - 1;
+    smooth_open_ = true;
+    smooth_steps_ = 0;
+  }
+  while (smooth_hi_ + 1 <= newest() && at(smooth_hi_ + 1).segment == p.segment &&
+         at(smooth_hi_ + 1).t <= p.t + kSmoothLag) {
+    ++smooth_hi_;
+    smooth_sums_.add(at(smooth_hi_).t, at(smooth_hi_).raw);
+  }
+  while (smooth_lo_ < g && at(smooth_lo_).t < p.t - kSmoothLag) {
+    smooth_sums_.remove(at(smooth_lo_).t, at(smooth_lo_).raw);
+    ++smooth_lo_;
+  }
+  const QuadraticFit f = smooth_sums_.solve(p.t, 2);
+  if (f.ok && f.samples >= 5) pts_.at(g).x = f.b[0];
 }
 
 void LapPredictor::index(std::size_t g) {
@@ -139,7 +153,7 @@ void LapPredictor::evict() {
   while (pts_.size() > 1 && pts_.front().t < oldest) {
     if (pts_.front().dir.squaredNorm() > 0) ++stale_;
     pts_.pop_front();
-    ++base_;
+    base_ = pts_.first();
   }
   // Entries of evicted points are skipped by the searches; once they are
   // half of the index it is built again (amortised O(1) a row).
@@ -162,61 +176,99 @@ bool LapPredictor::eligible(std::size_t g) const {
 }
 
 bool LapPredictor::project(std::size_t from, std::size_t to, double& f, double& dist) const {
-  const Vec2& x = at(newest()).x;
+  const Point& now = at(newest());
   bool found = false;
-  for (std::size_t i = std::max(from, base_); i <= to && i + 1 <= newest(); ++i) {
-    if (!eligible(i) || !eligible(i + 1) || at(i).segment != at(i + 1).segment) continue;
-    const Vec2 a = at(i).x, d = at(i + 1).x - a;
+  for (std::size_t i = std::max(from, base_); i <= to && i + 1 < newest(); ++i) {
+    const Point& a = at(i);
+    const Point& b = at(i + 1);
+    // Too recent to be an earlier lap: so are all after it.
+    if (now.t - b.t < s_.lap.min_age || now.arc - b.arc < s_.lap.min_arc) break;
+    if (a.segment != b.segment || a.dir.squaredNorm() == 0 || b.dir.squaredNorm() == 0 ||
+        a.dir.dot(now.dir) < cos_heading_ || b.dir.dot(now.dir) < cos_heading_)
+      continue;
+    const Vec2 d = b.x - a.x;
     const double len2 = d.squaredNorm();
-    const double u = len2 > 0 ? std::clamp((x - a).dot(d) / len2, 0.0, 1.0) : 0.0;
-    const double e = (a + u * d - x).norm();
+    const double u = len2 > 0 ? std::clamp((now.x - a.x).dot(d) / len2, 0.0, 1.0) : 0.0;
+    const double e = (a.x + u * d - now.x).norm();
     if (!found || e < dist) {
       found = true;
       dist = e;
       f = static_cast<double>(i) + u;
+    } else {
+      break;  // moving away along the passage: the nearest place is behind
     }
   }
   return found;
 }
 
+void LapPredictor::Follower::add_phase(double t, double p) {
+  if (phase.empty()) t0 = t, p0 = p, st = sp = stt = stp = 0;
+  phase.emplace_back(t, p);
+  st += t - t0, sp += p - p0, stt += (t - t0) * (t - t0), stp += (t - t0) * (p - p0);
+}
+
+void LapPredictor::Follower::drop_phase() {
+  const auto [t, p] = phase.front();
+  st -= t - t0, sp -= p - p0, stt -= (t - t0) * (t - t0), stp -= (t - t0) * (p - p0);
+  phase.pop_front();
+}
+
 void LapPredictor::follow() {
-  std::vector<Follower> kept;
   const double now = at(newest()).t;
-  for (const Follower& fw : followers_) {
+  std::size_t n = 0;  // followers kept, moved to the front in place
+  for (std::size_t j = 0; j < followers_.size(); ++j) {
+    Follower& fw = followers_[j];
     const auto i = static_cast<std::size_t>(fw.f);
-    Follower next = fw;
-    if (project(i, i + kFollowAhead, next.f, next.dist) && next.dist <= s_.lap.radius) {
-      next.phase.emplace_back(now, time_at(next.f));
-      while (next.phase.front().first < now - kRateWindow) next.phase.pop_front();
-      kept.push_back(std::move(next));
-    }
+    double f = 0, dist = 0;
+    if (!project(i, i + kFollowAhead, f, dist) || dist > s_.lap.radius) continue;
+    fw.f = f;
+    fw.dist = dist;
+    fw.add_phase(now, time_at(f));
+    while (fw.phase.front().first < now - kRateWindow)
+      fw.drop_phase();
+    settle(fw);
+    if (n != j) followers_[n] = std::move(fw);
+    ++n;
   }
+  followers_.resize(n);
   // Two cursors on one passage: keep the nearer.
-  std::sort(kept.begin(), kept.end(), [](const Follower& a, const Follower& b) { return a.f < b.f; });
-  followers_.clear();
-  for (const Follower& fw : kept) {
-    if (!followers_.empty() && time_at(fw.f) - time_at(followers_.back().f) < 0.5 * s_.lap.min_age) {
-      if (fw.dist < followers_.back().dist) followers_.back() = fw;
+  std::sort(followers_.begin(), followers_.end(),
+            [](const Follower& a, const Follower& b) { return a.f < b.f; });
+  std::size_t m = 0;
+  for (std::size_t j = 0; j < followers_.size(); ++j) {
+    if (m > 0 && time_at(followers_[j].f) - time_at(followers_[m - 1].f) < 0.5 * s_.lap.min_age) {
+      if (followers_[j].dist < followers_[m - 1].dist) followers_[m - 1] = std::move(followers_[j]);
       continue;
     }
-    followers_.push_back(fw);
+    if (m != j) followers_[m] = std::move(followers_[j]);
+    ++m;
   }
+  followers_.resize(m);
 }
 
 void LapPredictor::search() {
   const Point& now = at(newest());
   const auto ix = static_cast<std::int64_t>(std::floor(now.x.x() / s_.lap.radius));
   const auto iy = static_cast<std::int64_t>(std::floor(now.x.y() / s_.lap.radius));
-  std::vector<std::size_t> found;
+  std::vector<std::size_t>& found = found_;
+  found.clear();
   for (std::int64_t dx = -1; dx <= 1; ++dx)
     for (std::int64_t dy = -1; dy <= 1; ++dy) {
       const auto it = grid_.find(cell_key(ix + dx, iy + dy));
       if (it == grid_.end()) continue;
       const std::vector<std::size_t>& v = it->second;
-      std::size_t scanned = 0;
+      // Newest first, until a few more passages than are followed.
+      std::size_t scanned = 0, groups = 0;
+      double t_group = 1e300;
       for (auto g = v.rbegin(); g != v.rend() && scanned < kScanPerCell; ++g, ++scanned) {
         if (*g < base_) break;  // older ones were evicted
-        if (eligible(*g) && (at(*g).x - now.x).norm() <= s_.lap.radius) found.push_back(*g);
+        if (!eligible(*g) || (at(*g).x - now.x).squaredNorm() > s_.lap.radius * s_.lap.radius)
+          continue;
+        found.push_back(*g);
+        if (t_group - at(*g).t > 0.5 * s_.lap.min_age &&
+            ++groups > static_cast<std::size_t>(s_.lap.passages))
+          break;
+        t_group = at(*g).t;
       }
     }
   // Passages: runs of places close in time; the nearest of each.
@@ -226,7 +278,8 @@ void LapPredictor::search() {
     std::size_t end = k + 1;
     while (end < found.size() && at(found[end - 1]).t - at(found[end]).t < 0.5 * s_.lap.min_age)
       ++end;
-    Follower best{0, 1e300, {}};
+    Follower best;
+    best.dist = 1e300;
     for (std::size_t j = k; j < end; ++j) {
       Follower fw;
       if (project(found[j] > 0 ? found[j] - 1 : 0, found[j], fw.f, fw.dist) && fw.dist < best.dist)
@@ -242,22 +295,27 @@ void LapPredictor::search() {
       known = known || std::abs(time_at(fw.f) - time_at(p.f)) < 0.5 * s_.lap.min_age;
     if (!known && followers_.size() < static_cast<std::size_t>(s_.lap.passages)) {
       followers_.push_back(p);
-      followers_.back().phase.emplace_back(now.t, time_at(p.f));
+      followers_.back().add_phase(now.t, time_at(p.f));
+      settle(followers_.back());
     }
   }
 }
 
+void LapPredictor::settle(Follower& fw) const {
+  fw.t_then = time_at(fw.f);
+  fw.x_then = position_at(fw.f);
+  fw.v_then = speed_at(fw.f);
+  fw.k = ratio(fw);
+  const double scale = 0.5 * s_.lap.radius;
+  fw.weight = std::exp(-0.5 * (fw.dist * fw.dist) / (scale * scale));
+}
+
 double LapPredictor::ratio(const Follower& fw) const {
+  const double n = static_cast<double>(fw.phase.size());
   if (fw.phase.size() >= 3 && fw.phase.back().first - fw.phase.front().first >= 0.5 * kRateWindow) {
     // Least-squares slope of the passage's time against ours.
-    double st = 0, sp = 0, stt = 0, stp = 0;
-    const double n = static_cast<double>(fw.phase.size());
-    const double t0 = fw.phase.back().first, p0 = fw.phase.back().second;
-    for (const auto& [t, p] : fw.phase) {
-      st += t - t0, sp += p - p0, stt += (t - t0) * (t - t0), stp += (t - t0) * (p - p0);
-    }
-    const double var = stt - st * st / n;
-    if (var > 0) return std::clamp((stp - st * sp / n) / var, kMinRatio, kMaxRatio);
+    const double var = fw.stt - fw.st * fw.st / n;
+    if (var > 0) return std::clamp((fw.stp - fw.st * fw.sp / n) / var, kMinRatio, kMaxRatio);
   }
   const double v_then = speed_at(fw.f);
   return std::clamp(at(newest()).speed / v_then, kMinRatio, kMaxRatio);
@@ -284,13 +342,30 @@ Vec2 LapPredictor::position_at(double f) const {
   return (1 - u) * at(i).x + u * at(i + 1).x;
 }
 
-bool LapPredictor::position_at_time(std::size_t g, double t, Vec2& x, Vec2& dir) const {
-  // Binary search in the deque's times from g to now.
-  auto lo = pts_.begin() + static_cast<std::ptrdiff_t>(g - base_);
-  const auto it = std::upper_bound(lo, pts_.end(), t, [](double v, const Point& p) { return v < p.t; });
-  if (it == pts_.end() || it == pts_.begin()) return false;
-  const Point& b = *it;
-  const Point& a = *std::prev(it);
+bool LapPredictor::position_at_time(std::size_t g, std::size_t& hint, double t, Vec2& x,
+                                    Vec2& dir) const {
+  // The first point after t, walking on from the hint (the target moves on
+  // with the row, a point or two: sequential, where a search from the match
+  // would touch a dozen cache lines far apart), galloping if it is far.
+  std::size_t lo = std::max(hint, g), step = 1;
+  if (lo > newest() || at(lo).t > t) lo = g;
+  std::size_t hi = lo + 1;
+  while (hi <= newest() && at(hi).t <= t) {
+    lo = hi;
+    step *= 2;
+    hi = std::min(hi + step, newest() + 1);
+  }
+  while (lo + 1 < hi) {
+    const std::size_t mid = lo + (hi - lo) / 2;
+    if (at(mid).t <= t)
+      lo = mid;
+    else
+      hi = mid;
+  }
+  hint = lo;
+  if (hi > newest() || hi <= base_ || at(lo).t > t) return false;
+  const Point& b = at(hi);
+  const Point& a = at(lo);
   if (a.segment != b.segment || a.segment != at(g).segment) return false;  // across a gap
   const double u = (t - a.t) / (b.t - a.t);
   x = (1 - u) * a.x + u * b.x;
@@ -299,23 +374,27 @@ bool LapPredictor::position_at_time(std::size_t g, double t, Vec2& x, Vec2& dir)
 }
 
 bool LapPredictor::predict(double horizon, ModelPrediction& out) const {
-  if (followers_.empty()) return fallback_ && fallback_->ready() && fallback_->predict(horizon, out);
+  if (followers_.empty())
+    return fallback_ && fallback_->ready() && fallback_->predict(horizon, out);
   const Point& now = at(newest());
   const double fade = std::exp(-horizon / s_.lap.offset_time);
-  const double w_scale = 0.5 * s_.lap.radius;
   Vec2 sum = Vec2::Zero();
   Mat2 second = Mat2::Zero();
   double wsum = 0, along = 0;
   Vec2 dir_sum = Vec2::Zero();
   for (const Follower& fw : followers_) {
-    const double v_then = speed_at(fw.f);
+    const double v_then = fw.v_then;
     if (!(v_then > 0)) continue;
-    const double k = ratio(fw);
+    const double k = fw.k;
     Vec2 x, dir;
-    if (!position_at_time(static_cast<std::size_t>(fw.f), time_at(fw.f) + k * horizon, x, dir))
+    std::size_t* hint = nullptr;
+    for (auto& [h, g] : fw.ahead)
+      if (h == horizon) hint = &g;
+    if (!hint) hint = &fw.ahead.emplace_back(horizon, static_cast<std::size_t>(fw.f)).second;
+    if (!position_at_time(static_cast<std::size_t>(fw.f), *hint, fw.t_then + k * horizon, x, dir))
       continue;  // this passage does not reach that far yet
-    const Vec2 p = x + fade * (now.x - position_at(fw.f));
-    const double w = std::exp(-0.5 * (fw.dist * fw.dist) / (w_scale * w_scale));
+    const Vec2 p = x + fade * (now.x - fw.x_then);
+    const double w = fw.weight;
     sum += w * p;
     second += w * p * p.transpose();
     dir_sum += w * dir;

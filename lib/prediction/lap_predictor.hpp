@@ -41,6 +41,8 @@
 #include <unordered_map>
 #include <vector>
 
+#include "models/ring.hpp"
+#include "prediction/centered_fit.hpp"
 #include "prediction/track_predictor.hpp"
 
 namespace tsp {
@@ -64,27 +66,40 @@ class LapPredictor : public TrackPredictor {
  private:
   struct Point {
     double t;
-    Vec2 x;       ///< filtered position; once `kSmoothLag` old, smoothed over its neighbours
-    Vec2 raw;     ///< the filtered position as it came
-    Vec2 dir;     ///< unit heading over the baseline (zero when unknown)
-    double speed; ///< over the baseline [m/s]
-    double arc;   ///< track length up to here [m]
+    Vec2 x;        ///< filtered position; once `kSmoothLag` old, smoothed over its neighbours
+    Vec2 raw;      ///< the filtered position as it came
+    Vec2 dir;      ///< unit heading over the baseline (zero when unknown)
+    double speed;  ///< over the baseline [m/s]
+    double arc;    ///< track length up to here [m]
     std::uint32_t segment;  ///< a reset starts a new one
   };
   struct Follower {
-    double f;     ///< fractional global index of the matched place
-    double dist;  ///< of the current position from it [m]
+    double f = 0;     ///< fractional global index of the matched place
+    double dist = 0;  ///< of the current position from it [m]
     /// (now, time of the matched place) over the last seconds: the rate at
     /// which the passage's time runs against ours is the speed ratio.
     std::deque<std::pair<double, double>> phase;
+    /// Running sums of the phase about its first entry, for its slope.
+    double t0 = 0, p0 = 0, st = 0, sp = 0, stt = 0, stp = 0;
+    double k = 1;  ///< the speed ratio, updated each row
+    // At the matched place, updated each row: time, position, speed, weight.
+    double t_then = 0, v_then = 0, weight = 0;
+    Vec2 x_then = Vec2::Zero();
+    /// Per horizon asked, the point at or before where it reached last time:
+    /// the next search starts there (times only move on), not from the match.
+    mutable std::vector<std::pair<double, std::size_t>> ahead;
+    void add_phase(double t, double p);
+    void drop_phase();
   };
   /// The speed ratio to a passage: the slope of its phase over time, or
   /// while that is short, the ratio of the speeds.
   double ratio(const Follower& fw) const;
+  /// Its place's time, position, speed and weight, once the cursor moved.
+  void settle(Follower& fw) const;
   void smooth(std::size_t g);
 
-  const Point& at(std::size_t g) const { return pts_[g - base_]; }
-  std::size_t newest() const { return base_ + pts_.size() - 1; }
+  const Point& at(std::size_t g) const { return pts_.at(g); }
+  std::size_t newest() const { return pts_.last(); }
   bool eligible(std::size_t g) const;
   void add_point(const TrackSample& s);
   void evict();
@@ -100,15 +115,21 @@ class LapPredictor : public TrackPredictor {
   double time_at(double f) const;
   double speed_at(double f) const;
   Vec2 position_at(double f) const;
-  /// The position at time `t` on the passage from index `g` on (same segment).
-  bool position_at_time(std::size_t g, double t, Vec2& x, Vec2& dir) const;
+  /// The position at time `t` on the passage from index `g` on (same
+  /// segment); `hint`, a point at or before it, where the search starts.
+  bool position_at_time(std::size_t g, std::size_t& hint, double t, Vec2& x, Vec2& dir) const;
 
   PredictorSettings s_;
   std::unique_ptr<TrackPredictor> fallback_;
-  std::deque<Point> pts_;
-  std::size_t base_ = 0;                 ///< global index of pts_.front()
-  std::size_t back_ = 0;                 ///< global index of the baseline's start
-  std::size_t last_smoothed_ = 0;        ///< global index of the newest point smoothed
+  IndexedRing<Point> pts_;
+  std::size_t base_ = 0;           ///< global index of the oldest point kept
+  std::size_t back_ = 0;           ///< global index of the baseline's start
+  std::size_t last_smoothed_ = 0;  ///< global index of the newest point smoothed
+  // The smoothing's sliding window [smooth_lo_, smooth_hi_] in running sums.
+  QuadraticSums smooth_sums_;
+  std::size_t smooth_lo_ = 0, smooth_hi_ = 0, smooth_steps_ = 0;
+  bool smooth_open_ = false;
+  std::vector<std::size_t> found_;  // search()'s scratch
   std::uint32_t segment_ = 0;
   std::unordered_map<std::int64_t, std::vector<std::size_t>> grid_;
   std::size_t indexed_ = 0, stale_ = 0;  ///< grid entries, and those evicted

@@ -1,6 +1,5 @@
 #include "prediction/ledger.hpp"
 
-#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 
@@ -24,21 +23,39 @@ Mat2 frame(const Vec2& h) {
   return F;
 }
 
-// The nearest positive semi-definite matrix, eigenvalues at least `floor`.
+// The nearest symmetric matrix with eigenvalues at least `floor`, in
+// closed form (the eigen solver was a seventh of a whole run).
 Mat2 at_least(const Mat2& M, double floor) {
-  const Eigen::SelfAdjointEigenSolver<Mat2> es(0.5 * (M + M.transpose()));
-  const Vec2 d = es.eigenvalues().cwiseMax(floor);
-  return es.eigenvectors() * d.asDiagonal() * es.eigenvectors().transpose();
+  const double a = M(0, 0), b = 0.5 * (M(0, 1) + M(1, 0)), c = M(1, 1);
+  const double mid = 0.5 * (a + c), half = std::hypot(0.5 * (a - c), b);
+  const double l1 = mid + half, l2 = mid - half;
+  Mat2 S;
+  S << a, b, b, c;
+  if (l2 >= floor) return S;
+  // The eigenvector of l1: (b, l1 - a), or an axis when b is 0.
+  Vec2 v = b != 0.0 ? Vec2(b, l1 - a) : (a >= c ? Vec2(1, 0) : Vec2(0, 1));
+  v.normalize();
+  const Mat2 vv = v * v.transpose();
+  return std::max(l1, floor) * vv + std::max(l2, floor) * (Mat2::Identity() - vv);
 }
 
 // Lower Cholesky factor of a covariance, kept positive definite.
 Mat2 chol(const Mat2& M) {
-  const Mat2 A = at_least(M, 1e-9 + 1e-9 * M.trace());
+  const double floor = 1e-9 + 1e-9 * M.trace();
+  const double det = M(0, 0) * M(1, 1) - M(0, 1) * M(1, 0);
+  const Mat2 A = M(0, 0) > floor && det > floor * M.trace() ? M : at_least(M, floor);
   const double l00 = std::sqrt(A(0, 0));
   const double l10 = A(1, 0) / l00;
   Mat2 L;
   L << l00, 0, l10, std::sqrt(std::max(A(1, 1) - l10 * l10, 1e-18));
   return L;
+}
+
+// The inverse of a lower triangular 2x2.
+Mat2 lower_inverse(const Mat2& L) {
+  Mat2 Li;
+  Li << 1 / L(0, 0), 0, -L(1, 0) / (L(0, 0) * L(1, 1)), 1 / L(1, 1);
+  return Li;
 }
 
 }  // namespace
@@ -51,23 +68,29 @@ PredictionLedger::PredictionLedger(std::vector<double> horizons, double memory)
   }
 }
 
-void PredictionLedger::record(PredictorKind source, std::size_t k, double t,
-                              const ModelPrediction& m, const Mat2& P) {
-  pending_[static_cast<std::size_t>(source)][k].push_back({t + horizons_[k], m.x, m.heading, P, m.P});
+bool PredictionLedger::record(PredictorKind source, std::size_t k, double t,
+                              const ModelPrediction& m, const Mat2& P, bool calibrate) {
+  Stats& st = stats_[static_cast<std::size_t>(source)][k];
+  if (t < st.t_recorded + min_spacing) return false;
+  st.t_recorded = t;
+  pending_[static_cast<std::size_t>(source)][k].push_back(
+      {t + horizons_[k], m.x, m.heading, P, m.P, calibrate});
+  return true;
 }
 
 void PredictionLedger::score(Stats& st, const Pending& p, const Vec2& z, const Mat2& R) {
   const Vec2 d = p.x - z;
   st.w = decay_ * st.w + 1;
   st.se = decay_ * st.se + d.squaredNorm();
+  if (!p.calibrate) return;
   // The error whitened by the model's covariance in the frame of travel:
   // what is left is how far the model is off, which varies less along the
   // path than the errors do (the model knows the turns, the phase, the gaps).
   const Mat2 F = frame(p.heading);
   const Mat2 L = chol(F.transpose() * p.model * F);
-  const Vec2 e = L.triangularView<Eigen::Lower>().solve(F.transpose() * d);
-  const Mat2 LiR = L.triangularView<Eigen::Lower>().solve(F.transpose() * R * F);
-  const Mat2 r = L.triangularView<Eigen::Lower>().solve(LiR.transpose());  // L^-1 R L^-T
+  const Mat2 Li = lower_inverse(L);
+  const Vec2 e = Li * (F.transpose() * d);
+  const Mat2 r = Li * (F.transpose() * R * F) * Li.transpose();  // L^-1 R L^-T
   st.S = decay_ * st.S + e * e.transpose();
   st.R = decay_ * st.R + 0.5 * (r + r.transpose());
   // Inside the 95% ellipse of chi2(2) or not: the coverage factor moves so
@@ -77,8 +100,8 @@ void PredictionLedger::score(Stats& st, const Pending& p, const Vec2& z, const M
   const Mat2 S = p.P + R;
   const double det = S(0, 0) * S(1, 1) - S(0, 1) * S(1, 0);
   if (det > 0) {
-    const double d2 = (S(1, 1) * d.x() * d.x() - 2 * S(0, 1) * d.x() * d.y() +
-                       S(0, 0) * d.y() * d.y()) / det;
+    const double d2 =
+        (S(1, 1) * d.x() * d.x() - 2 * S(0, 1) * d.x() * d.y() + S(0, 0) * d.y() * d.y()) / det;
     const double share = p.P.trace() / (p.P.trace() + R.trace());
     st.log_cover += share * coverage_rate * ((d2 > kChi2_95 ? 1.0 : 0.0) - 0.05);
   }
@@ -90,19 +113,32 @@ void PredictionLedger::measure(double t, const Vec2& z, const Mat2& R_given, boo
   trace_R_ = R.trace();
   raw_.push_back({t, z, R});
   // The measurements a smoothing half-window old have their neighbours on
-  // both sides now: their smoothed positions join the reference.
-  while (next_smooth_ < raw_.size() && raw_[next_smooth_].t <= t - kReferenceHalf) {
-    const Raw& c = raw_[next_smooth_++];
-    const CenteredFit f = centered_fit(
-        raw_.size(), [&](std::size_t i) { return raw_[i].t; },
-        [&](std::size_t i) { return raw_[i].z; }, c.t, kReferenceHalf);
-    if (f.ok) reference_.push_back({c.t, f.x, c.R * f.variance_factor});
+  // both sides now: their smoothed positions join the reference. The window
+  // slides along in running sums.
+  while (next_smooth_ <= raw_.last() && raw_.at(next_smooth_).t <= t - kReferenceHalf) {
+    const Raw& c = raw_.at(next_smooth_);
+    if (++ref_steps_ >= 64) {  // now and then summed afresh, against rounding
+      ref_sums_.rebase(c.t);
+      for (std::size_t i = ref_lo_; i < ref_end_; ++i)
+        ref_sums_.add(raw_.at(i).t, raw_.at(i).z);
+      ref_steps_ = 0;
+    }
+    while (ref_end_ <= raw_.last() && raw_.at(ref_end_).t <= c.t + kReferenceHalf) {
+      ref_sums_.add(raw_.at(ref_end_).t, raw_.at(ref_end_).z);
+      ++ref_end_;
+    }
+    while (ref_lo_ < ref_end_ && raw_.at(ref_lo_).t < c.t - kReferenceHalf) {
+      ref_sums_.remove(raw_.at(ref_lo_).t, raw_.at(ref_lo_).z);
+      ++ref_lo_;
+    }
+    const QuadraticFit f = ref_sums_.solve(c.t, 2);
+    if (f.ok && f.samples >= 5) reference_.push_back({c.t, f.b[0], c.R * f.variance_factor()});
+    ++next_smooth_;
   }
-  while (!raw_.empty() && raw_.front().t < t - 3 * kReferenceHalf) {
+  while (raw_.size() > 1 && raw_.first() < ref_lo_)
     raw_.pop_front();
-    --next_smooth_;
-  }
-  while (reference_.size() > 2 && reference_[1].t < t - 3 * kReferenceHalf) reference_.pop_front();
+  while (reference_.size() > 2 && reference_[1].t < t - 3 * kReferenceHalf)
+    reference_.pop_front();
   if (reference_.size() < 2) return;
   const Ref& newest = reference_.back();
   for (std::size_t s = 0; s < kSources; ++s)
@@ -111,9 +147,8 @@ void PredictionLedger::measure(double t, const Vec2& z, const Mat2& R_given, boo
       while (!q.empty() && q.front().t_target <= newest.t) {
         const Pending& p = q.front();
         // The reference on either side of the prediction's time.
-        const auto after = std::lower_bound(
-            reference_.begin(), reference_.end(), p.t_target,
-            [](const Ref& r, double time) { return r.t < time; });
+        const auto after = std::lower_bound(reference_.begin(), reference_.end(), p.t_target,
+                                            [](const Ref& r, double time) { return r.t < time; });
         if (after != reference_.begin() && after != reference_.end()) {
           const Ref& a = *std::prev(after);
           const Ref& b = *after;

@@ -39,6 +39,8 @@
 #include <vector>
 
 #include "filter/measurement_noise.hpp"
+#include "models/ring.hpp"
+#include "prediction/centered_fit.hpp"
 #include "prediction/track_predictor.hpp"
 
 namespace tsp {
@@ -48,9 +50,13 @@ class PredictionLedger {
   explicit PredictionLedger(std::vector<double> horizons, double memory = 200.0);
 
   /// The prediction `m` made at `t` for t + horizons[k], with the
-  /// covariance it was given (calibrated()).
-  void record(PredictorKind source, std::size_t k, double t, const ModelPrediction& m,
-              const Mat2& P);
+  /// covariance it was given (calibrated()); `calibrate` false keeps only
+  /// its squared error (what auto weighs a member by). Predictions closer
+  /// than `min_spacing` to the last one recorded are not: neighbours' errors
+  /// are nearly the same, and scoring every row of a 100 Hz log would cost
+  /// more than predicting. Returns whether it was recorded.
+  bool record(PredictorKind source, std::size_t k, double t, const ModelPrediction& m,
+              const Mat2& P, bool calibrate = true);
   /// A measurement z at t: scores the predictions whose time the smoothed
   /// reference has reached (interpolated there, between two reference
   /// points at most `max_interval` apart). Its covariance is
@@ -60,6 +66,10 @@ class PredictionLedger {
   /// calibrated covariance by the measurement's share it takes away.
   void measure(double t, const Vec2& z, const Mat2& R, bool own_noise = false);
 
+  /// Whether a prediction of `source` at horizons[k] made at t would be recorded.
+  bool due(PredictorKind source, std::size_t k, double t) const {
+    return t >= stats(source, k).t_recorded + min_spacing;
+  }
   /// Effective number of scored predictions of `source` at horizons[k].
   double weight(PredictorKind source, std::size_t k) const { return stats(source, k).w; }
   /// Their recent mean squared error against the measurements [m^2] (it
@@ -72,9 +82,10 @@ class PredictionLedger {
   /// as calibrated() blends covariances, so that a new predictor has one.
   double expected_mse(PredictorKind source, std::size_t k, const ModelPrediction& m) const;
 
-  double max_interval = 1.0;  ///< [s] between two measurements to interpolate across
-  double prior_weight = 10;   ///< the model covariance counts as this many scored errors
+  double max_interval = 1.0;    ///< [s] between two measurements to interpolate across
+  double prior_weight = 10;     ///< the model covariance counts as this many scored errors
   double coverage_rate = 0.05;  ///< step of the coverage factor's log per scored error
+  double min_spacing = 0.1;     ///< [s] between predictions recorded, per source and horizon
 
  private:
   static constexpr std::size_t kSources = 5;  // every PredictorKind, Auto's combination too
@@ -83,12 +94,14 @@ class PredictionLedger {
     Vec2 x, heading;
     Mat2 P;      // the covariance it was given
     Mat2 model;  // its model's
+    bool calibrate;
   };
   struct Stats {
     double w = 0, se = 0;   // weight, weighted sum of |e|^2
     Mat2 S = Mat2::Zero();  // weighted sum of e e^T, e whitened by the model in the frame of travel
     Mat2 R = Mat2::Zero();  // weighted sum of R whitened alike
     double log_cover = 0;   // log of the coverage factor
+    double t_recorded = -1e300;  // of the last prediction recorded
   };
   const Stats& stats(PredictorKind source, std::size_t k) const {
     return stats_[static_cast<std::size_t>(source)][k];
@@ -109,8 +122,10 @@ class PredictionLedger {
     Vec2 z;  // the measurements smoothed about t
     Mat2 R;  // its covariance
   };
-  std::deque<Raw> raw_;        // the last measurements
-  std::size_t next_smooth_ = 0;  // index in raw_ of the next to smooth
+  IndexedRing<Raw> raw_;         // the last measurements, by global index
+  std::size_t next_smooth_ = 0;  // the next to smooth
+  QuadraticSums ref_sums_;       // over raw_ [ref_lo_, ref_end_)
+  std::size_t ref_lo_ = 0, ref_end_ = 0, ref_steps_ = 0;
   std::deque<Ref> reference_;
   double trace_R_ = 0;  // of the latest measurement
   RunningNoise noise_;

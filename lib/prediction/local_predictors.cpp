@@ -1,6 +1,5 @@
 #include "prediction/local_predictors.hpp"
 
-#include <Eigen/Cholesky>
 #include <algorithm>
 #include <cmath>
 
@@ -36,57 +35,48 @@ bool PaperPredictor::predict(double horizon, ModelPrediction& m) const {
 
 // ------------------------------------------------------------------ window fit
 
-void WindowFit::observe(const TrackSample& s) {
-  if (s.status == TrackStatus::Reset) pts_.clear();
-  if (!observed(s.status)) {
-    ready_ = false;
-    return;
-  }
-  pts_.push_back({s.t, s.x});
-  while (pts_.front().t < s.t - window_)
-    pts_.pop_front();
-  fit();
+void WindowFit::resum() {
+  sums_.rebase(pts_.empty() ? 0.0 : pts_.back().t);
+  for (const Stamped& q : pts_)
+    sums_.add(q.t, q.x);
+  since_resum_ = 0;
 }
 
-void WindowFit::fit() {
+void WindowFit::observe(const TrackSample& s) {
+  if (s.status == TrackStatus::Reset) {
+    pts_.clear();
+    resum();
+  }
   ready_ = false;
-  const std::size_t n = pts_.size();
-  const int p = degree_ + 1;
+  if (!observed(s.status)) return;
+  pts_.push_back({s.t, s.x});
+  sums_.add(s.t, s.x);
+  while (pts_.front().t < s.t - window_) {
+    sums_.remove(pts_.front().t, pts_.front().x);
+    pts_.pop_front();
+  }
+  constexpr std::size_t kResum = 64;
+  if (++since_resum_ >= kResum) resum();
   // A line needs a few points, a quadratic more, and both a span of time.
-  if (n < static_cast<std::size_t>(2 * p) || pts_.back().t - pts_.front().t < 0.25 * window_)
-    return;
-  const double now = pts_.back().t;
-  Eigen::Matrix3d A = Eigen::Matrix3d::Zero();
-  Eigen::Matrix<double, 3, 2> rhs = Eigen::Matrix<double, 3, 2>::Zero();
-  for (const Stamped& q : pts_) {
-    const double tau = q.t - now;
-    const Eigen::Vector3d row(1, tau, tau * tau);
-    for (int i = 0; i < p; ++i) {
-      for (int j = 0; j < p; ++j)
-        A(i, j) += row(i) * row(j);
-      rhs.row(i) += row(i) * q.x.transpose();
-    }
-  }
-  if (p == 2) A(2, 2) = 1;  // the unused quadratic term: an identity block
-  const Eigen::LDLT<Eigen::Matrix3d> ldlt(A);
-  if (ldlt.info() != Eigen::Success) return;
-  const Eigen::Matrix<double, 3, 2> b = ldlt.solve(rhs);
-  for (int i = 0; i < 3; ++i)
-    b_[i] = i < p ? Vec2(b.row(i).transpose()) : Vec2(Vec2::Zero());
-  double rss = 0;
-  for (const Stamped& q : pts_) {
-    const double tau = q.t - now;
-    rss += (q.x - (b_[0] + tau * b_[1] + tau * tau * b_[2])).squaredNorm();
-  }
-  const double sigma2 = rss / (2.0 * static_cast<double>(n - static_cast<std::size_t>(p)));
-  cov_ = sigma2 * ldlt.solve(Eigen::Matrix3d::Identity());
-  if (p == 2) cov_.row(2).setZero(), cov_.col(2).setZero();
-  ready_ = b.allFinite();
+  const std::size_t p = static_cast<std::size_t>(degree_ + 1);
+  t_ = s.t;
+  solved_ = false;
+  ready_ = pts_.size() >= 2 * p && pts_.back().t - pts_.front().t >= 0.25 * window_;
+}
+
+bool WindowFit::solve() const {
+  if (solved_) return solvable_;
+  solved_ = true;
+  fit_ = sums_.solve(t_, degree_);
+  solvable_ = fit_.ok;
+  const std::size_t p = static_cast<std::size_t>(degree_ + 1);
+  if (solvable_) sigma2_ = fit_.rss / (2.0 * static_cast<double>(pts_.size() - p));
+  return solvable_;
 }
 
 double WindowFit::variance_at(double h) const {
-  const Eigen::Vector3d g(1, h, h * h);
-  return g.dot(cov_ * g);
+  const Eigen::Vector3d g(1, h, degree_ == 2 ? h * h : 0.0);
+  return sigma2_ * g.dot(fit_.inverse * g);
 }
 
 // ------------------------------------------------------------------ cv
@@ -97,6 +87,7 @@ void ConstantVelocityPredictor::observe(const TrackSample& s) {
 }
 
 bool ConstantVelocityPredictor::predict(double horizon, ModelPrediction& m) const {
+  if (!fit_.solve()) return false;
   m.x = fit_.position() + horizon * fit_.velocity();
   m.P = Mat2::Identity() * fit_.variance_at(horizon) + s_.Q * horizon;
   m.source = PredictorKind::ConstantVelocity;
@@ -112,6 +103,7 @@ void ConstantTurnPredictor::observe(const TrackSample& s) {
 }
 
 bool ConstantTurnPredictor::predict(double horizon, ModelPrediction& m) const {
+  if (!fit_.solve()) return false;
   const Vec2 v = fit_.velocity(), a = fit_.acceleration();
   const double speed = v.norm();
   m.heading = unit_or_x(v);

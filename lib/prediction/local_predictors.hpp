@@ -12,6 +12,7 @@
 
 #include <deque>
 
+#include "prediction/centered_fit.hpp"
 #include "prediction/predictor.hpp"
 #include "prediction/track_predictor.hpp"
 
@@ -34,30 +35,37 @@ class PaperPredictor : public TrackPredictor {
 };
 
 /// A least-squares polynomial in time through the window of filtered
-/// positions ending now, of degree 1 (cv) or 2 (ct).
+/// positions ending now, of degree 1 (cv) or 2 (ct), in running sums.
 class WindowFit {
  public:
   WindowFit(int degree, double window) : degree_(degree), window_(window) {}
   void observe(const TrackSample& s);
-  /// Enough positions over enough time for a fit, and the fit made.
+  /// Enough positions over enough time for a fit.
   bool ready() const { return ready_; }
-  Vec2 position() const { return b_[0]; }      ///< at now [m]
-  Vec2 velocity() const { return b_[1]; }      ///< [m/s]
-  Vec2 acceleration() const { return 2 * b_[2]; }  ///< [m/s^2], degree 2
+  /// The fit at the latest row, solved on first use after each row (a row
+  /// not predicted from costs no solve); false when it cannot be solved.
+  bool solve() const;
+  Vec2 position() const { return fit_.b[0]; }          ///< at now [m]
+  Vec2 velocity() const { return fit_.b[1]; }          ///< [m/s]
+  Vec2 acceleration() const { return 2 * fit_.b[2]; }  ///< [m/s^2], degree 2
   /// Variance per axis of the fit extrapolated `h` seconds ahead [m^2].
   double variance_at(double h) const;
 
  private:
-  void fit();
-  int degree_;
-  double window_;
   struct Stamped {
     double t;
     Vec2 x;
   };
+  void resum();
+  int degree_;
+  double window_;
   std::deque<Stamped> pts_;
-  Vec2 b_[3] = {Vec2::Zero(), Vec2::Zero(), Vec2::Zero()};
-  Eigen::Matrix3d cov_ = Eigen::Matrix3d::Zero();  ///< (A^T A)^-1 times the residual variance
+  QuadraticSums sums_;
+  std::size_t since_resum_ = 0;
+  mutable QuadraticFit fit_;
+  mutable double sigma2_ = 0;  ///< residual variance per axis [m^2]
+  mutable bool solved_ = false, solvable_ = false;
+  double t_ = 0;  ///< of the latest row
   bool ready_ = false;
 };
 

@@ -244,33 +244,43 @@ void prediction_keys(std::vector<SettingKey>& k) {
        [](FilterConfig& c, const Values& v) {
          c.settings.predict_every = integer(v, "predict-every");
        }});
-  k.push_back({"predictor", kPredict,
-               "paper (eq. 19-21), cv, ct, lap (along earlier laps) or auto (per horizon, the "
-               "least recent error)",
-               Kind::Choice, {"paper", "cv", "ct", "lap", "auto"},
-               [](const FilterConfig& c) -> Values { return {c.settings.predictor}; },
-               [](FilterConfig& c, const Values& v) {
-                 c.settings.predictor =
-                     choice(v, "predictor", {"paper", "cv", "ct", "lap", "auto"});
-               }});
-  k.push_back({"lap-radius", kPredict, "an earlier lap matches within this [m]", Kind::Real, {},
-               [](const FilterConfig& c) -> Values { return {exact(c.settings.lap_radius)}; },
-               [](FilterConfig& c, const Values& v) {
-                 c.settings.lap_radius = real(v, "lap-radius");
-               }});
-  k.push_back({"lap-passages", kPredict, "earlier laps combined", Kind::Integer, {},
-               [](const FilterConfig& c) -> Values {
-                 return {std::to_string(c.settings.lap_passages)};
-               },
-               [](FilterConfig& c, const Values& v) {
-                 c.settings.lap_passages = integer(v, "lap-passages");
-               }});
-  k.push_back({"lap-memory", kPredict, "seconds of track the lap predictor keeps", Kind::Real,
-               {},
-               [](const FilterConfig& c) -> Values { return {exact(c.settings.lap_memory)}; },
-               [](FilterConfig& c, const Values& v) {
-                 c.settings.lap_memory = real(v, "lap-memory");
-               }});
+  k.push_back(
+      {"predictor",
+       kPredict,
+       "paper (eq. 19-21), cv, ct, lap (along earlier laps) or auto (per horizon, the "
+       "least recent error)",
+       Kind::Choice,
+       {"paper", "cv", "ct", "lap", "auto"},
+       [](const FilterConfig& c) -> Values { return {c.settings.predictor}; },
+       [](FilterConfig& c, const Values& v) {
+         c.settings.predictor = choice(v, "predictor", {"paper", "cv", "ct", "lap", "auto"});
+       }});
+  k.push_back(
+      {"lap-radius",
+       kPredict,
+       "an earlier lap matches within this [m]",
+       Kind::Real,
+       {},
+       [](const FilterConfig& c) -> Values { return {exact(c.settings.lap_radius)}; },
+       [](FilterConfig& c, const Values& v) { c.settings.lap_radius = real(v, "lap-radius"); }});
+  k.push_back(
+      {"lap-passages",
+       kPredict,
+       "earlier laps combined",
+       Kind::Integer,
+       {},
+       [](const FilterConfig& c) -> Values { return {std::to_string(c.settings.lap_passages)}; },
+       [](FilterConfig& c, const Values& v) {
+         c.settings.lap_passages = integer(v, "lap-passages");
+       }});
+  k.push_back(
+      {"lap-memory",
+       kPredict,
+       "seconds of track the lap predictor keeps",
+       Kind::Real,
+       {},
+       [](const FilterConfig& c) -> Values { return {exact(c.settings.lap_memory)}; },
+       [](FilterConfig& c, const Values& v) { c.settings.lap_memory = real(v, "lap-memory"); }});
 }
 
 void robustness_keys(std::vector<SettingKey>& k) {

@@ -11,9 +11,9 @@ void write_prediction_row(CsvWriter& w, const PredictionRow& p) {
   w.exact(p.horizon);
   w.fixed(p.x.x(), 6);
   w.fixed(p.x.y(), 6);
-  w.exact(p.P(0, 0));
-  w.exact(p.P(0, 1));
-  w.exact(p.P(1, 1));
+  w.fixed(p.P(0, 0), 6);
+  w.fixed(p.P(0, 1), 6);
+  w.fixed(p.P(1, 1), 6);
   w.text(to_string(p.source));
   w.end_row();
 }

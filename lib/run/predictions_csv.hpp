@@ -1,8 +1,8 @@
 #pragma once
 // predictions.csv of a tsp-filter run folder, written and read in one
 // place: long form `t,horizon,pe,pn,p_ee,p_en,p_nn,source`, at time t the
-// position predicted for t + horizon, its covariance (calibrated, written
-// exactly) and the predictor that made it (README, "tsp-filter").
+// position predicted for t + horizon, its covariance (calibrated) and the
+// predictor that made it (README, "tsp-filter").
 
 #include <string>
 #include <string_view>
@@ -20,8 +20,9 @@ extern const char* const kPredictionColumns;
 /// One row of predictions.csv: at time t, the position predicted for t + horizon.
 using PredictionRow = Prediction;
 
-/// Appends `p` to `w`: t and the position with 6 decimals, the horizon and
-/// the covariance exactly.
+/// Appends `p` to `w`: t, the position and the covariance with 6 decimals
+/// (1 um, and 1e-6 m^2: below a thousandth of any prediction's), the
+/// horizon exactly.
 void write_prediction_row(CsvWriter& w, const PredictionRow& p);
 
 /// Parses the text of predictions.csv; t, horizon, pe, pn must be numbers,

@@ -2,6 +2,7 @@
 
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <utility>
 
 #include "run/predictions_csv.hpp"
 #include "run/track_csv.hpp"
@@ -10,6 +11,7 @@ namespace tsp {
 
 namespace {
 constexpr std::size_t kChunk = 1 << 20;
+constexpr std::size_t kBatch = 1 << 13;  // rows handed over at a time
 }  // namespace
 
 RunCsvWriter::RunCsvWriter(Sink track, Sink predictions)
@@ -19,29 +21,87 @@ RunCsvWriter::RunCsvWriter(Sink track, Sink predictions)
       predictions_(kChunk + 4096) {
   track_.header(kTrackColumns);
   predictions_.header(kPredictionColumns);
+  filling_.track.reserve(kBatch);
+  filling_.predictions.reserve(4 * kBatch);
+  worker_ = std::thread([this] { work(); });
+}
+
+RunCsvWriter::~RunCsvWriter() {
+  {
+    std::unique_lock<std::mutex> lock(mutex_);
+    stop_ = true;
+  }
+  cv_.notify_all();
+  worker_.join();
 }
 
 void RunCsvWriter::track(const TrackPoint<double>& p) {
-  write_track_row(track_, p);
-  if (track_.size() > kChunk) {
-    track_sink_(track_.str());
-    track_.clear();
-  }
+  filling_.track.push_back(p);
+  if (filling_.track.size() >= kBatch) hand_over(false);
 }
 
 void RunCsvWriter::prediction(const Prediction& p) {
-  write_prediction_row(predictions_, p);
-  if (predictions_.size() > kChunk) {
-    predictions_sink_(predictions_.str());
-    predictions_.clear();
-  }
+  filling_.predictions.push_back(p);
+}
+
+void RunCsvWriter::hand_over(bool last) {
+  std::unique_lock<std::mutex> lock(mutex_);
+  cv_.wait(lock, [this] { return !busy_; });
+  if (error_) std::rethrow_exception(std::exchange(error_, nullptr));
+  std::swap(filling_, working_);
+  filling_.track.clear();
+  filling_.predictions.clear();
+  busy_ = true;
+  last_ = last;
+  lock.unlock();
+  cv_.notify_all();
 }
 
 void RunCsvWriter::finish() {
-  track_sink_(track_.str());
-  predictions_sink_(predictions_.str());
-  track_.clear();
-  predictions_.clear();
+  hand_over(true);
+  std::unique_lock<std::mutex> lock(mutex_);
+  cv_.wait(lock, [this] { return !busy_; });
+  if (error_) std::rethrow_exception(std::exchange(error_, nullptr));
+}
+
+void RunCsvWriter::work() {
+  for (;;) {
+    std::unique_lock<std::mutex> lock(mutex_);
+    cv_.wait(lock, [this] { return busy_ || stop_; });
+    if (!busy_) return;  // stopped
+    const bool last = last_;
+    lock.unlock();
+    try {
+      for (const TrackPoint<double>& p : working_.track) {
+        write_track_row(track_, p);
+        if (track_.size() > kChunk) {
+          track_sink_(track_.str());
+          track_.clear();
+        }
+      }
+      for (const Prediction& p : working_.predictions) {
+        write_prediction_row(predictions_, p);
+        if (predictions_.size() > kChunk) {
+          predictions_sink_(predictions_.str());
+          predictions_.clear();
+        }
+      }
+      if (last) {
+        track_sink_(track_.str());
+        predictions_sink_(predictions_.str());
+        track_.clear();
+        predictions_.clear();
+      }
+    } catch (...) {
+      lock.lock();
+      error_ = std::current_exception();
+      lock.unlock();
+    }
+    lock.lock();
+    busy_ = false;
+    lock.unlock();
+    cv_.notify_all();
+  }
 }
 
 RunText run_filter_text(const PositionLog& log, const FilterSettings& settings) {

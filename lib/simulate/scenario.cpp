@@ -416,7 +416,8 @@ std::string describe(const Scenario& s) {
   std::string d = "shape=" + std::string(shape_name(s.shape));
   d += " speed=" + shortest(s.speed) + " size=" + shortest(s.size);
   if (s.speed_wobble != 0.0)
-    d += " speed_wobble=" + shortest(s.speed_wobble) + " wobble_period=" + shortest(s.wobble_period);
+    d +=
+        " speed_wobble=" + shortest(s.speed_wobble) + " wobble_period=" + shortest(s.wobble_period);
   if (s.shape == Shape::StraightTurnStraight)
     d += " leg=" + shortest(s.leg) + " turn_deg=" + shortest(s.turn_deg);
   d += std::string(" clockwise=") + (s.clockwise ? "true" : "false");

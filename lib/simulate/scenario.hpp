@@ -21,7 +21,7 @@ enum class Shape {
 
 struct Scenario {
   Shape shape = Shape::Gerono;
-  double speed = 4.5;           ///< along the path [m/s], the mean with a wobble
+  double speed = 4.5;  ///< along the path [m/s], the mean with a wobble
   /// The speed swings by this fraction, v (1 + w sin(2 pi t / period)), so
   /// that laps take longer and shorter in turn (0: constant speed).
   double speed_wobble = 0.0;
