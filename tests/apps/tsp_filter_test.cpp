@@ -231,15 +231,21 @@ TEST_F(FilterTool, RunsOnEveryBundledLog) {
     // predictions.csv: groups of the four default horizons, in order, each
     // from a row that had a fix.
     const std::string pred_text = slurp(dir / "predictions.csv");
-    EXPECT_EQ(pred_text.rfind("t,horizon,pe,pn\n", 0), 0u) << pred_text.substr(0, 40);
+    EXPECT_EQ(pred_text.rfind("t,horizon,pe,pn,p_ee,p_en,p_nn,source\n", 0), 0u)
+        << pred_text.substr(0, 40);
     const Csv pred = parse_csv(pred_text);
-    EXPECT_EQ(pred.header, (std::vector<std::string>{"t", "horizon", "pe", "pn"}));
+    EXPECT_EQ(pred.header, (std::vector<std::string>{"t", "horizon", "pe", "pn", "p_ee", "p_en",
+                                                     "p_nn", "source"}));
     ASSERT_GT(pred.rows.size(), 0u);
     ASSERT_EQ(pred.rows.size() % kDefaultHorizons.size(), 0u);
     std::set<double> horizons;
     for (std::size_t i = 0; i < pred.rows.size(); ++i) {
       const auto& row = pred.rows[i];
-      ASSERT_EQ(row.size(), 4u) << "prediction row " << i;
+      ASSERT_EQ(row.size(), 8u) << "prediction row " << i;
+      // A covariance (positive definite) and the predictor that made the row.
+      const double pee = num(row[4]), pen = num(row[5]), pnn = num(row[6]);
+      EXPECT_TRUE(pee > 0 && pnn > 0 && pee * pnn - pen * pen > 0) << "row " << i;
+      EXPECT_TRUE(row[7] == "paper" || row[7] == "ct" || row[7] == "lap") << row[7];
       horizons.insert(num(row[1]));
       EXPECT_EQ(num(row[1]), kDefaultHorizons[i % kDefaultHorizons.size()]) << "row " << i;
       EXPECT_EQ(row[0], pred.rows[i - i % kDefaultHorizons.size()][0]) << "row " << i;

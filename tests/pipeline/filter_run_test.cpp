@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <sstream>
+#include <string>
 
 #include "../filter/test_logs.hpp"
 
@@ -21,11 +22,14 @@ std::vector<PredictionRow> parse_predictions(const std::string& text) {
   std::istringstream in(text);
   std::string line;
   std::getline(in, line);
-  EXPECT_EQ(line, "t,horizon,pe,pn");
+  EXPECT_EQ(line, "t,horizon,pe,pn,p_ee,p_en,p_nn,source");
   std::vector<PredictionRow> rows;
   char comma;
+  double p;
+  std::string source;
   PredictionRow r;
-  while (in >> r.t >> comma >> r.horizon >> comma >> r.pe >> comma >> r.pn)
+  while (in >> r.t >> comma >> r.horizon >> comma >> r.pe >> comma >> r.pn >> comma >> p >>
+         comma >> p >> comma >> p >> comma && std::getline(in, source))
     rows.push_back(r);
   return rows;
 }

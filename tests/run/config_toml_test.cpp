@@ -32,6 +32,10 @@ FilterConfig unusual() {
   s.predictor_baseline = {7, false};
   s.horizons = {0.4, 0.8, 1.2, 4};
   s.predict_every = 3;
+  s.predictor = "lap";
+  s.lap_radius = 3.5;
+  s.lap_passages = 2;
+  s.lap_memory = 120;
   ColumnMap& m = c.columns;
   m.t = "time [s]";
   m.pe = "east";
@@ -65,6 +69,10 @@ void expect_same(const FilterConfig& a, const FilterConfig& b) {
   EXPECT_EQ(s.max_gated, t.max_gated);
   EXPECT_EQ(s.horizons, t.horizons);
   EXPECT_EQ(s.predict_every, t.predict_every);
+  EXPECT_EQ(s.predictor, t.predictor);
+  EXPECT_EQ(s.lap_radius, t.lap_radius);
+  EXPECT_EQ(s.lap_passages, t.lap_passages);
+  EXPECT_EQ(s.lap_memory, t.lap_memory);
   const ColumnMap &m = a.columns, &n = b.columns;
   EXPECT_EQ(m.t, n.t);
   EXPECT_EQ(m.pe, n.pe);
@@ -110,7 +118,7 @@ TEST(ConfigToml, EveryKeyIsInTheTableOnce) {
   std::set<std::string> keys;
   for (const SettingKey& k : setting_keys())
     EXPECT_TRUE(keys.insert(k.key).second) << k.key;
-  EXPECT_EQ(keys.size(), 36u);  // 9 noise, 7 fit, 4 prediction, 3 robustness, 13 columns
+  EXPECT_EQ(keys.size(), 40u);  // 9 noise, 7 fit, 8 prediction, 3 robustness, 13 columns
 }
 
 TEST(ConfigToml, ABadEntryNamesTheFileLineAndKey) {

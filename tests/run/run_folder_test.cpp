@@ -56,16 +56,30 @@ TEST(RunFolder, TrackRowsReadBackAsWritten) {
 TEST(RunFolder, PredictionsReadBackAsWritten) {
   std::string text;
   RunCsvWriter files([](std::string_view) {}, [&](std::string_view t) { text += t; });
-  files.prediction({1.5, 0.5, Vec2(10, -2)});
-  files.prediction({1.5, 1.0 / 3, Vec2(10.125, -2.5)});
+  Prediction a{1.5, 0.5, Vec2(10, -2)};
+  a.P << 0.25, 0.0625, 0.0625, 1.5;
+  a.source = PredictorKind::Lap;
+  Prediction b{1.5, 1.0 / 3, Vec2(10.125, -2.5)};
+  b.P << 2, -0.5, -0.5, 3;
+  b.source = PredictorKind::ConstantTurn;
+  files.prediction(a);
+  files.prediction(b);
   files.finish();
   EXPECT_EQ(text,
-            "t,horizon,pe,pn\n1.500000,0.5,10.000000,-2.000000\n"
-            "1.500000,0.3333333333333333,10.125000,-2.500000\n");
+            "t,horizon,pe,pn,p_ee,p_en,p_nn,source\n"
+            "1.500000,0.5,10.000000,-2.000000,0.250000,0.062500,1.500000,lap\n"
+            "1.500000,0.3333333333333333,10.125000,-2.500000,2.000000,-0.500000,3.000000,ct\n");
   const std::vector<PredictionRow> rows = parse_predictions_csv(text, "predictions.csv");
   ASSERT_EQ(rows.size(), 2u);
   EXPECT_EQ(rows[1].horizon, 1.0 / 3);
   EXPECT_EQ(rows[1].x, Vec2(10.125, -2.5));
+  EXPECT_EQ(rows[0].P, a.P);
+  EXPECT_EQ(rows[1].source, PredictorKind::ConstantTurn);
+  // A file from before covariances and sources: NaN, and the paper's.
+  const std::vector<PredictionRow> old =
+      parse_predictions_csv("t,horizon,pe,pn\n1,0.5,2,3\n", "old.csv");
+  EXPECT_TRUE(std::isnan(old[0].P(0, 0)));
+  EXPECT_EQ(old[0].source, PredictorKind::Paper);
 }
 
 TEST(RunFolder, FilesThatAreNotARunsSayWhy) {

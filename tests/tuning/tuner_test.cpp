@@ -113,6 +113,7 @@ TEST(TuningProblem, TruthObjectivesAreTheFiltersErrorsAgainstTruth) {
   FilterSettings s;
   s.Q = Mat2{{0.5, 0}, {0, 0.8}};
   s.horizons = {1.5};
+  s.predictor = "paper";  // the one tsp-tune's prediction objective runs on Jets
   const TruthErrors e = run_filter(log, s).truth;
   const NoiseParameters q_only = NoiseParameters::for_matrices(true, false, false);
   const TuningProblem rmse({&log}, s, Objective::TruthRmse, q_only);
