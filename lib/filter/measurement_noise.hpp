@@ -18,7 +18,7 @@ namespace tsp {
 
 class RunningNoise {
  public:
-  explicit RunningNoise(std::size_t window = 512) : window_(window) {}
+  explicit RunningNoise(std::size_t window = 2048) : window_(window) {}
   /// The next measurement; a gap longer than twice the last interval starts
   /// a new run of consecutive positions.
   void add(double t, const Vec2& z);

@@ -177,28 +177,60 @@ bool LapPredictor::eligible(std::size_t g) const {
 
 bool LapPredictor::project(std::size_t from, std::size_t to, double& f, double& dist) const {
   const Point& now = at(newest());
-  bool found = false;
-  for (std::size_t i = std::max(from, base_); i <= to && i + 1 < newest(); ++i) {
+  // Whether segment [i, i+1] belongs to an earlier passage the current point
+  // can be matched on: both ends with a heading like ours, one segment, old enough.
+  const auto usable = [&](std::size_t i) {
+    if (i < base_ || i + 1 >= newest()) return false;
     const Point& a = at(i);
     const Point& b = at(i + 1);
+    return now.t - b.t >= s_.lap.min_age && now.arc - b.arc >= s_.lap.min_arc &&
+           a.segment == b.segment && a.dir.squaredNorm() > 0 && b.dir.squaredNorm() > 0 &&
+           a.dir.dot(now.dir) >= cos_heading_ && b.dir.dot(now.dir) >= cos_heading_;
+  };
+  bool found = false;
+  double best_u = 0;
+  std::size_t best_i = 0;
+  for (std::size_t i = std::max(from, base_); i <= to && i + 1 < newest(); ++i) {
     // Too recent to be an earlier lap: so are all after it.
-    if (now.t - b.t < s_.lap.min_age || now.arc - b.arc < s_.lap.min_arc) break;
-    if (a.segment != b.segment || a.dir.squaredNorm() == 0 || b.dir.squaredNorm() == 0 ||
-        a.dir.dot(now.dir) < cos_heading_ || b.dir.dot(now.dir) < cos_heading_)
-      continue;
-    const Vec2 d = b.x - a.x;
+    if (now.t - at(i + 1).t < s_.lap.min_age || now.arc - at(i + 1).arc < s_.lap.min_arc) break;
+    if (!usable(i)) continue;
+    const Point& a = at(i);
+    const Vec2 d = at(i + 1).x - a.x;
     const double len2 = d.squaredNorm();
     const double u = len2 > 0 ? std::clamp((now.x - a.x).dot(d) / len2, 0.0, 1.0) : 0.0;
     const double e = (a.x + u * d - now.x).norm();
     if (!found || e < dist) {
       found = true;
       dist = e;
-      f = static_cast<double>(i) + u;
+      best_u = u;
+      best_i = i;
     } else {
       break;  // moving away along the passage: the nearest place is behind
     }
   }
-  return found;
+  if (!found) return false;
+  // Nearest at the start of the range: it may lie further back.
+  while (best_u == 0.0 && best_i > base_ && usable(best_i - 1)) {
+    const Point& a = at(best_i - 1);
+    const Vec2 d = at(best_i).x - a.x;
+    const double len2 = d.squaredNorm();
+    const double u = len2 > 0 ? std::clamp((now.x - a.x).dot(d) / len2, 0.0, 1.0) : 0.0;
+    const double e = (a.x + u * d - now.x).norm();
+    if (!(e < dist)) break;
+    dist = e;
+    best_u = u;
+    --best_i;
+  }
+  // Nearest at the very start of the passage's track (a restart, or where
+  // its heading began to be known): the current point lies before it, not
+  // on it. (A heading a little off at the next segment is noise, not an end.)
+  const auto begun = [&](std::size_t i) {
+    return i >= base_ && i + 1 <= newest() && at(i).segment == at(i + 1).segment &&
+           at(i).dir.squaredNorm() > 0;
+  };
+  if (best_u == 0.0 && (best_i == 0 || !begun(best_i - 1))) return false;
+  f = static_cast<double>(best_i) + best_u;
+  return true;
 }
 
 void LapPredictor::Follower::add_phase(double t, double p) {
@@ -220,7 +252,9 @@ void LapPredictor::follow() {
     Follower& fw = followers_[j];
     const auto i = static_cast<std::size_t>(fw.f);
     double f = 0, dist = 0;
-    if (!project(i, i + kFollowAhead, f, dist) || dist > s_.lap.radius) continue;
+    // From a segment back: a target behind the cursor (slower, or before the
+    // passage began) shows as such, not as a place stuck at the cursor.
+    if (!project(i > 0 ? i - 1 : 0, i + kFollowAhead, f, dist) || dist > s_.lap.radius) continue;
     fw.f = f;
     fw.dist = dist;
     fw.add_phase(now, time_at(f));

@@ -3,6 +3,7 @@
 #include <ceres/autodiff_first_order_function.h>
 #include <ceres/gradient_problem.h>
 #include <ceres/gradient_problem_solver.h>
+#include <ceres/numeric_diff_first_order_function.h>
 
 #include <algorithm>
 #include <atomic>
@@ -15,6 +16,7 @@
 #include <thread>
 
 #include "core/error.hpp"
+#include "pipeline/filter_run.hpp"
 
 namespace tsp::tuning {
 
@@ -110,9 +112,39 @@ struct RunObjective {
   }
 };
 
+// The prediction objective of `which` through tsp-filter's own run (the
+// pooled RMSE at the one horizon), for predictors not written for Jets.
+struct WholeRunObjective {
+  const TuningProblem::Data* data;
+  std::vector<std::size_t> which;
+  int threads = 1;
+
+  bool operator()(const double* theta, double* cost) const {
+    const NoiseModel<double> noise = noise_model(data->parameters, data->fixed, theta);
+    FilterSettings s = data->settings;
+    s.Q = noise.Q;
+    s.R = noise.R;
+    std::vector<TruthErrors> runs(which.size());
+    parallel_for(which.size(), threads,
+                 [&](std::size_t k) { runs[k] = run_filter(*data->logs[which[k]], s).truth; });
+    double sum = 0;
+    std::size_t terms = 0;
+    for (const TruthErrors& e : runs) {
+      sum += e.prediction_rmse[0] * e.prediction_rmse[0] * double(e.prediction_count[0]);
+      terms += e.prediction_count[0];
+    }
+    if (terms == 0) return false;
+    *cost = std::sqrt(sum / double(terms));
+    return std::isfinite(*cost);
+  }
+};
+
 template <int N>
 ceres::FirstOrderFunction* make(const TuningProblem::Data* data, std::vector<std::size_t> which,
                                 int threads) {
+  if (data->whole_run)
+    return new ceres::NumericDiffFirstOrderFunction<WholeRunObjective, ceres::CENTRAL, N>(
+        new WholeRunObjective{data, std::move(which), threads});
   return new ceres::AutoDiffFirstOrderFunction<RunObjective<N>, N>(
       new RunObjective<N>{data, std::move(which), threads});
 }
@@ -188,10 +220,17 @@ TuningProblem::TuningProblem(const std::vector<const PositionLog*>& logs,
     if (objective == Objective::Prediction)
       data_.targets.push_back(prediction_target(*log, rs, horizon));
   }
+  if (objective == Objective::Prediction && settings_.predictor != "paper") {
+    data_.whole_run = true;
+    data_.settings = settings_;
+    data_.settings.horizons = {horizon};
+  }
   // The terms do not depend on Q and R: count them once, at the start.
   NoiseModel<double> start = NoiseModel<double>::from(settings_);
   for (std::size_t i = 0; i < logs_.size(); ++i)
-    data_.terms.push_back(term_count(objective, run_scores(data_, i, start)));
+    data_.terms.push_back(data_.whole_run
+                              ? run_filter(*logs_[i], data_.settings).truth.prediction_count[0]
+                              : term_count(objective, run_scores(data_, i, start)));
 }
 
 std::vector<double> TuningProblem::initial() const {

@@ -16,8 +16,12 @@
 //   The filter's gain depends on Q relative to R only (scaling Q, R and P0
 //   together scales P and S and leaves x unchanged), so against truth R
 //   stays as given and Q is tuned.
-// - prediction: the RMSE of the predictor (eq. 19-21, on the filtered
-//   states) at one horizon against the truth then [m]; Q tuned as above.
+// - prediction: the RMSE of the predictor at one horizon against the truth
+//   then [m]; Q tuned as above. For the paper's predictor (eq. 19-21, on the
+//   filtered states) by automatic differentiation through the replay; for
+//   the others (cv, ct, lap, auto) through tsp-filter's whole run, with
+//   derivatives by central differences (the lap predictor's matching and
+//   auto's weights are not written for Jets).
 //
 // While tuning, the rotation fit uses measurements and the gate is off
 // (METHOD.md item 4): the decisions of the run then do not depend on Q and
@@ -101,6 +105,11 @@ class TuningProblem {
     Mat2 P0 = Mat2::Zero();
     std::vector<PredictionTarget> targets;  ///< per log, for Objective::Prediction
     std::vector<std::size_t> terms;         ///< per log
+    /// The prediction objective of a predictor other than the paper's (its
+    /// lap matching and choices are not smooth in Q): tsp-filter's whole run
+    /// at the settings, derivatives by central differences.
+    bool whole_run = false;
+    FilterSettings settings;  ///< for whole_run: the run's, one horizon
   };
 
  private:
