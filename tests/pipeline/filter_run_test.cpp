@@ -66,5 +66,51 @@ TEST(RunFilter, SummaryErrorsMatchAnIndependentComputationFromTheFiles) {
   EXPECT_LT(run.truth.prediction_rmse[0], run.truth.prediction_rmse[3]);
 }
 
+// Causal: a log cut at time t gives the very same predictions up to t (no
+// predictor, no calibration, no choice of auto sees a row after its time).
+TEST(RunFilter, PredictionsUpToATimeDoNotDependOnLaterRows) {
+  sim::Scenario sc;
+  sc.duration = 120;  // five laps of the eight, the lap predictor at work
+  sc.seed = 4;
+  const PositionLog log = testing::simulated_log(sc);
+  PositionLog cut = log;
+  const std::size_t keep = 1700;  // 85 s
+  cut.rows.resize(keep);
+  cut.truth.resize(keep);
+  cut.line.resize(keep);
+  const RunText full = run_filter_text(log, FilterSettings{});
+  const RunText part = run_filter_text(cut, FilterSettings{});
+  ASSERT_GT(part.predictions_csv.size(), 1000u);
+  // Every line of the cut run's predictions is the full run's, in order.
+  EXPECT_EQ(full.predictions_csv.compare(0, part.predictions_csv.size(), part.predictions_csv), 0);
+  EXPECT_EQ(full.track_csv.compare(0, part.track_csv.size(), part.track_csv), 0);
+  // And the lap predictor did make some of them.
+  EXPECT_NE(part.predictions_csv.find(",lap\n"), std::string::npos);
+}
+
+// On a repeated path auto takes the lap predictor once a lap is behind it.
+TEST(RunFilter, AutoTakesTheLapPredictorOnARepeatedPath) {
+  sim::Scenario sc;
+  sc.duration = 150;
+  sc.seed = 6;
+  const PositionLog log = testing::simulated_log(sc);
+  const FilterRun run = run_filter(log, FilterSettings{});
+  ASSERT_EQ(run.predictions_by_source.size(), 4u);
+  for (std::size_t k = 0; k < 4; ++k) {
+    const auto& n = run.predictions_by_source[k];
+    const double lap = static_cast<double>(n[static_cast<std::size_t>(PredictorKind::Lap)]);
+    double all = 0;
+    for (std::size_t c : n) all += static_cast<double>(c);
+    // The first lap (of about 21 s in 150) has no earlier one.
+    EXPECT_GT(lap / all, 0.7) << "horizon " << k;
+  }
+  // And it predicts better than the paper's predictor 2 and 3 s ahead.
+  FilterSettings paper;
+  paper.predictor = "paper";
+  const FilterRun p = run_filter(log, paper);
+  for (std::size_t k : {2u, 3u})
+    EXPECT_LT(run.truth.prediction_rmse[k], 0.5 * p.truth.prediction_rmse[k]) << k;
+}
+
 }  // namespace
 }  // namespace tsp

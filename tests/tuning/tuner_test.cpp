@@ -123,6 +123,22 @@ TEST(TuningProblem, TruthObjectivesAreTheFiltersErrorsAgainstTruth) {
   EXPECT_EQ(prediction.terms(0), e.prediction_count[0]);
 }
 
+// For predictors other than the paper's the prediction objective is
+// tsp-filter's own run: its figure at the start is the summary's.
+TEST(TuningProblem, PredictionObjectiveOfOtherPredictorsIsTheWholeRunsError) {
+  const PositionLog log = simulated_log(eight(60));
+  for (const char* predictor : {"cv", "lap", "auto"}) {
+    FilterSettings s;
+    s.predictor = predictor;
+    s.horizons = {2.0};
+    const TruthErrors e = run_filter(log, s).truth;
+    const TuningProblem p({&log}, s, Objective::Prediction,
+                          NoiseParameters::for_matrices(true, false, false), 2.0);
+    EXPECT_NEAR(p.evaluate(p.initial()), e.prediction_rmse[0], 1e-12) << predictor;
+    EXPECT_EQ(p.terms(0), e.prediction_count[0]) << predictor;
+  }
+}
+
 TEST(TuningProblem, ObjectiveAtTheStartIsTheTrackersLikelihood) {
   const PositionLog log = simulated_log(eight(20));
   FilterSettings s;
