@@ -7,7 +7,7 @@ namespace tsp {
 
 namespace {
 constexpr std::size_t kMinDifferences = 32;
-constexpr std::size_t kEvery = 128;  // re-estimate after this many new differences
+constexpr std::size_t kEvery = 512;  // re-estimate after this many new differences
 }  // namespace
 
 void RunningNoise::add(double t, const Vec2& z) {

@@ -47,8 +47,13 @@ class QuadraticSums {
   double base() const { return base_; }
   std::size_t samples() const { return static_cast<std::size_t>(n_ + 0.5); }
 
-  /// The fit of `degree` (1 or 2) about time t.
-  QuadraticFit solve(double t, int degree) const {
+  /// What solve() works out besides the coefficients.
+  enum class Inverse : unsigned char { None, First, All };
+
+  /// The fit of `degree` (1 or 2) about time t; `inverse` says how much of
+  /// (A^T A)^-1 it needs (None: inverse stays zero and ok only says solved;
+  /// First: its first column, for variance_factor()).
+  QuadraticFit solve(double t, int degree, Inverse inverse = Inverse::All) const {
     QuadraticFit f;
     f.samples = samples();
     const int p = degree + 1;
@@ -73,19 +78,26 @@ class QuadraticSums {
     f.rss = std::max(0.0, xx_ - (c.array() * rhs.array()).sum());
     // The inverse a column at a time: solving for the identity whole went
     // through Eigen's general blocked path, a tenth of a run.
-    Eigen::Matrix3d inv;
-    for (int i = 0; i < 3; ++i)
-      inv.col(i) = ldlt.solve(Eigen::Vector3d::Unit(i));
+    const double s = t - base_;
+    Eigen::Matrix3d inv = Eigen::Matrix3d::Zero();
+    if (inverse == Inverse::All)
+      for (int i = 0; i < 3; ++i)
+        inv.col(i) = ldlt.solve(Eigen::Vector3d::Unit(i));
     if (p == 2) inv.row(2).setZero(), inv.col(2).setZero();
     // About t rather than the base: b = T c with the shift of tau by s.
-    const double s = t - base_;
     Eigen::Matrix3d T;
     T << 1, s, s * s, 0, 1, 2 * s, 0, 0, 1;
     const Eigen::Matrix<double, 3, 2> b = T * c;
     for (int i = 0; i < 3; ++i)
       f.b[i] = b.row(i).transpose();
-    f.inverse = T * inv * T.transpose();
-    f.ok = f.inverse(0, 0) > 0;
+    if (inverse == Inverse::All) {
+      f.inverse = T * inv * T.transpose();
+    } else if (inverse == Inverse::First) {
+      // Var(b0 about t) = g^T (A^T A)^-1 g, g the first row of T: one solve.
+      const Eigen::Vector3d g(1, s, p == 3 ? s * s : 0.0);
+      f.inverse(0, 0) = g.dot(ldlt.solve(g));
+    }
+    f.ok = inverse == Inverse::None || f.inverse(0, 0) > 0;
     return f;
   }
 

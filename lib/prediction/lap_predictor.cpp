@@ -139,7 +139,7 @@ void LapPredictor::smooth(std::size_t g) {
     smooth_sums_.remove(at(smooth_lo_).t, at(smooth_lo_).raw);
     ++smooth_lo_;
   }
-  const QuadraticFit f = smooth_sums_.solve(p.t, 2);
+  const QuadraticFit f = smooth_sums_.solve(p.t, 2, QuadraticSums::Inverse::None);
   if (f.ok && f.samples >= 5) pts_.at(g).x = f.b[0];
 }
 

@@ -131,7 +131,7 @@ void PredictionLedger::measure(double t, const Vec2& z, const Mat2& R_given, boo
       ref_sums_.remove(raw_.at(ref_lo_).t, raw_.at(ref_lo_).z);
       ++ref_lo_;
     }
-    const QuadraticFit f = ref_sums_.solve(c.t, 2);
+    const QuadraticFit f = ref_sums_.solve(c.t, 2, QuadraticSums::Inverse::First);
     if (f.ok && f.samples >= 5) reference_.push_back({c.t, f.b[0], c.R * f.variance_factor()});
     ++next_smooth_;
   }

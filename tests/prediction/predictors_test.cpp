@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "filter/measurement_noise.hpp"
+#include "prediction/centered_fit.hpp"
 #include "prediction/forecaster.hpp"
 #include "prediction/lap_predictor.hpp"
 #include "prediction/ledger.hpp"
@@ -268,6 +269,39 @@ TEST(PredictionLedger, CalibratesAWrongModelToTheErrorsCovariance) {
   const double coverage = double(inside) / double(scored);
   EXPECT_GT(coverage, 0.92);
   EXPECT_LT(coverage, 0.975);
+}
+
+// The running sums' quadratic against the normal equations built here from
+// the samples, about a time away from the sums' base.
+TEST(QuadraticSums, FitAndVarianceAreTheNormalEquations) {
+  QuadraticSums q;
+  q.rebase(100.0);
+  std::vector<double> t;
+  std::vector<Vec2> x;
+  for (int k = 0; k < 15; ++k) {
+    t.push_back(100.3 + 0.07 * k + 0.01 * (k % 3));
+    x.emplace_back(std::sin(t.back()), 0.5 * t.back() * t.back() - 3);
+    q.add(t.back(), x.back());
+  }
+  q.remove(t.front(), x.front());  // one out again: the sums must follow
+  const double at = 101.0;
+  Eigen::Matrix3d A = Eigen::Matrix3d::Zero();
+  Eigen::Matrix<double, 3, 2> rhs = Eigen::Matrix<double, 3, 2>::Zero();
+  for (std::size_t i = 1; i < t.size(); ++i) {
+    const Eigen::Vector3d r(1, t[i] - at, (t[i] - at) * (t[i] - at));
+    A += r * r.transpose();
+    rhs += r * x[i].transpose();
+  }
+  const Eigen::Matrix<double, 3, 2> b = A.inverse() * rhs;
+  const Eigen::Matrix3d inv = A.inverse();
+  for (auto how : {QuadraticSums::Inverse::All, QuadraticSums::Inverse::First}) {
+    const QuadraticFit f = q.solve(at, 2, how);
+    ASSERT_TRUE(f.ok);
+    EXPECT_NEAR((f.b[0] - Vec2(b.row(0).transpose())).norm(), 0, 1e-9);
+    EXPECT_NEAR((f.b[1] - Vec2(b.row(1).transpose())).norm(), 0, 1e-8);
+    EXPECT_NEAR(f.variance_factor(), inv(0, 0), 1e-9 * inv(0, 0));
+  }
+  EXPECT_NEAR((q.solve(at, 2).inverse - inv).norm(), 0, 1e-8 * inv.norm());
 }
 
 TEST(RunningNoise, FindsTheNoiseUnderMotionAndOutliers) {
