@@ -139,6 +139,18 @@ ChiSquareTest chi_square_test(const std::vector<double>& values, double dof, dou
   return c;
 }
 
+PredictionCoverage prediction_coverage(const std::vector<double>& nees_values, double confidence) {
+  require_values(nees_values.size(), "prediction_coverage");
+  PredictionCoverage c;
+  c.count = nees_values.size();
+  c.ellipse = chi_square_quantile(confidence, 2);
+  c.inside = static_cast<double>(std::count_if(nees_values.begin(), nees_values.end(),
+                                               [&](double v) { return v <= c.ellipse; })) /
+             static_cast<double>(c.count);
+  c.nees = chi_square_test(nees_values, 2, confidence);
+  return c;
+}
+
 Autocorrelation autocorrelation(const std::vector<double>& x, std::size_t max_lag) {
   if (x.size() < max_lag + 2)
     throw std::invalid_argument("autocorrelation: fewer values than lags + 2");

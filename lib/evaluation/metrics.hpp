@@ -1,8 +1,9 @@
 #pragma once
 // The metrics of a run, each a pure function returning a result struct:
 // position errors against truth, prediction errors per horizon, the
-// chi-square consistency tests (NEES, NIS), innovation whiteness, and the
-// counts of what the filter did on each row.
+// chi-square consistency tests (NEES, NIS) and the coverage of predicted
+// covariances, innovation whiteness, and the counts of what the filter did
+// on each row.
 //
 //   const Association a = associate(track_times, truth);
 //   const PositionErrors e = position_errors(estimates_at(a), a.truth);
@@ -80,6 +81,21 @@ struct ChiSquareTest {
 };
 ChiSquareTest chi_square_test(const std::vector<double>& values, double dof = 2,
                               double confidence = 0.95);
+
+/// How well predicted covariances describe the prediction errors, from the
+/// NEES e^T P^-1 e of each prediction against truth (2 dof): the fraction
+/// of truths inside the prediction's `confidence` ellipse (NEES <=
+/// chi2inv(confidence, 2); 5.991 at 95%), which should be about
+/// `confidence`, and the mean NEES with its two-sided interval for the mean
+/// of `count` values (chi_square_test's mean_lower, mean_upper).
+struct PredictionCoverage {
+  std::size_t count = 0;  ///< predictions scored
+  double ellipse = 0;     ///< chi2inv(confidence, 2)
+  double inside = 0;      ///< fraction of NEES <= ellipse
+  ChiSquareTest nees;     ///< the mean and its interval
+};
+PredictionCoverage prediction_coverage(const std::vector<double>& nees_values,
+                                       double confidence = 0.95);
 
 /// Sample autocorrelation of a sequence at lags 1..max_lag, against the
 /// band +-2/sqrt(n) inside which about 95% of lags of white noise fall.

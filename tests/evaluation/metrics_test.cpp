@@ -94,6 +94,24 @@ TEST(ChiSquareTest, FractionInsideAndTheRunsInterval) {
   EXPECT_THROW(chi_square_test({}, 2), std::invalid_argument);
 }
 
+TEST(PredictionCoverage, FractionInsideTheEllipseAndTheMeansInterval) {
+  // 2 dof: chi2inv(p, 2) = -2 ln(1 - p), 5.991 at 95%. 1 and 5.99 lie
+  // inside, 6 and 10 outside.
+  const PredictionCoverage c = prediction_coverage({1, 5.99, 6, 10});
+  EXPECT_EQ(c.count, 4u);
+  EXPECT_NEAR(c.ellipse, -2 * std::log(0.05), 1e-9);
+  EXPECT_DOUBLE_EQ(c.inside, 0.5);
+  EXPECT_DOUBLE_EQ(c.nees.mean, 22.99 / 4);
+  // The mean of 4 values of 2 dof: chi2(8) quantiles 2.179731 and 17.534546, over 4.
+  EXPECT_NEAR(c.nees.mean_lower, 2.179731 / 4, 1e-6);
+  EXPECT_NEAR(c.nees.mean_upper, 17.534546 / 4, 1e-6);
+  // At 90%: the ellipse -2 ln 0.1 = 4.605 holds 1 only.
+  const PredictionCoverage c90 = prediction_coverage({1, 5.99, 6, 10}, 0.90);
+  EXPECT_NEAR(c90.ellipse, -2 * std::log(0.1), 1e-9);
+  EXPECT_DOUBLE_EQ(c90.inside, 0.25);
+  EXPECT_THROW(prediction_coverage({}), std::invalid_argument);
+}
+
 TEST(Autocorrelation, OfAnAlternatingSequence) {
   std::vector<double> x;
   for (int i = 0; i < 12; ++i)
