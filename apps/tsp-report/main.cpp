@@ -33,8 +33,10 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "tsp-report: error: %s (see --help)\n", e.what());
     return 2;
   }
-  if (!std::isfinite(cmd.settings.association.time_offset)) {
-    std::fprintf(stderr, "tsp-report: error: --time-offset: expected a finite number\n");
+  try {
+    tsp::cli::resolve_report_options(app, cmd);
+  } catch (const tsp::ConfigError& e) {
+    std::fprintf(stderr, "tsp-report: error: %s\n", e.what());
     return 2;
   }
 
@@ -46,6 +48,7 @@ int main(int argc, char** argv) {
            {tsp::kTrackFile, tsp::kPredictionsFile, tsp::kSummaryFile, tsp::kConfigFile})
         inputs.push_back(fs::path(d) / f);
     if (!cmd.truth_path.empty()) inputs.emplace_back(cmd.truth_path);
+    if (!cmd.interceptor_log.empty()) inputs.emplace_back(cmd.interceptor_log);
     if (auto* c = app.get_config_ptr(); c && c->count() > 0)
       inputs.emplace_back(c->as<std::string>());
     std::vector<tsp::eval::RunSource> sources;
@@ -58,6 +61,8 @@ int main(int argc, char** argv) {
 
     std::optional<tsp::eval::TimedPath> truth_file;
     if (!cmd.truth_path.empty()) truth_file = tsp::eval::read_truth_file(cmd.truth_path);
+    if (!cmd.interceptor_log.empty())
+      cmd.settings.interceptor->log = tsp::eval::read_interceptor_log(cmd.interceptor_log);
 
     std::vector<tsp::eval::RunReport> reports;
     std::set<std::string> names;
@@ -74,7 +79,13 @@ int main(int argc, char** argv) {
         {"errors.csv", tsp::eval::errors_csv(reports)},
         {"consistency.csv", tsp::eval::consistency_csv(reports)},
         {"autocorrelation.csv", tsp::eval::autocorrelation_csv(reports)},
+        {"horizons_by_source.csv", tsp::eval::horizons_by_source_csv(reports)},
     };
+    if (cmd.settings.interceptor) {
+      files.emplace_back("interception.csv", tsp::eval::interception_csv(reports));
+      files.emplace_back("interception_by_source.csv",
+                         tsp::eval::interception_by_source_csv(reports));
+    }
     if (!cmd.no_plots) {
       std::vector<tsp::eval::NamedFile> plot_inputs = files;
       plot_inputs.emplace_back("paths.csv", tsp::eval::paths_csv(reports));

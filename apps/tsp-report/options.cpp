@@ -1,6 +1,11 @@
 #include "options.hpp"
 
+#include <cmath>
+#include <cstdio>
+
 #include "config_format.hpp"
+#include "core/error.hpp"
+#include "number_list.hpp"
 
 namespace tsp::cli {
 
@@ -13,9 +18,12 @@ const char* kDescription =
     "--truth file, matches estimate and truth in time, and writes into OUTDIR:\n"
     "summary.csv (one row per run), horizons.csv (prediction error per horizon),\n"
     "errors.csv (per step), consistency.csv (NEES, NIS chi-square tests),\n"
-    "autocorrelation.csv (innovations), report.json, PNG plots and report.html.\n"
+    "autocorrelation.csv (innovations), horizons_by_source.csv (per predictor),\n"
+    "report.json, PNG plots and report.html; with an interceptor, the aim point and\n"
+    "miss distance per decision (interception.csv, interception_by_source.csv).\n"
     "\n"
-    "Example: tsp-report out/eight out/eight-gated -o out/report\n";
+    "Example: tsp-report out/eight out/eight-gated -o out/report\n"
+    "         tsp-report out/eight --interceptor 0,-30 --interceptor-speed 10 -o out/r\n";
 }  // namespace
 
 void add_report_options(CLI::App& app, ReportCommand& o) {
@@ -48,9 +56,58 @@ void add_report_options(CLI::App& app, ReportCommand& o) {
                  "(default: each run's longest)")
       ->check(CLI::PositiveNumber)
       ->group("Metrics");
+  app.add_option("--from-t", o.from_t,
+                 "score from this time on: track rows and predictions made at t >= T [s]")
+      ->type_name("T")
+      ->group("Metrics");
+  auto* at = app.add_option("--interceptor", o.interceptor,
+                            "a fixed interceptor position east,north [m]: the aim point and miss "
+                            "distance at each decision (interception.csv)")
+                 ->type_name("E,N")
+                 ->group("Interception");
+  app.add_option("--interceptor-log", o.interceptor_log,
+                 "the interceptor's positions over time instead (any log tsp reads), "
+                 "interpolated to each decision time; must cover them all")
+      ->type_name("FILE")
+      ->excludes(at)
+      ->group("Interception");
+  app.add_option("--interceptor-speed", o.interceptor_speed,
+                 "the interceptor's speed [m/s], with --interceptor or --interceptor-log")
+      ->type_name("V")
+      ->group("Interception");
   app.set_config("--config", "", "read options from a TOML file (key=value, keys as the flags)");
   use_tsp_config_format(app);
   app.allow_config_extras(false);  // a misspelt key is an error, not a silent default
+}
+
+void resolve_report_options(const CLI::App& app, ReportCommand& o) {
+  if (!std::isfinite(o.settings.association.time_offset))
+    throw ConfigError("--time-offset: expected a finite number");
+  if (app.count("--from-t") > 0) {
+    if (!std::isfinite(o.from_t)) throw ConfigError("--from-t: expected a finite time [s]");
+    o.settings.from_t = o.from_t;
+  }
+  const bool where = !o.interceptor.empty() || !o.interceptor_log.empty();
+  const bool speed = app.count("--interceptor-speed") > 0;
+  if (!where && !speed) return;
+  if (!where)
+    throw ConfigError("--interceptor-speed: needs --interceptor E,N or --interceptor-log FILE");
+  if (!speed)
+    throw ConfigError(std::string(o.interceptor.empty() ? "--interceptor-log" : "--interceptor") +
+                      ": needs --interceptor-speed V [m/s]");
+  if (!(o.interceptor_speed > 0) || !std::isfinite(o.interceptor_speed)) {
+    char got[32];
+    std::snprintf(got, sizeof got, "%g", o.interceptor_speed);
+    throw ConfigError(
+        std::string("--interceptor-speed: expected a positive finite speed [m/s], got ") + got);
+  }
+  eval::Interceptor& i = o.settings.interceptor.emplace();
+  i.speed = o.interceptor_speed;
+  if (!o.interceptor.empty()) {
+    const std::vector<double> p = number_list("--interceptor", o.interceptor, 2);
+    i.fixed = {p[0], p[1]};
+  }
+  i.log_name = o.interceptor_log;
 }
 
 }  // namespace tsp::cli

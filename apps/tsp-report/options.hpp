@@ -22,10 +22,20 @@ struct ReportCommand {
   std::string truth_path;             ///< --truth; empty: the logs' truth columns
   bool quiet = false, no_plots = false;
   eval::ReportSettings settings;
+  double from_t = 0;             ///< --from-t, when given
+  std::string interceptor;       ///< --interceptor "E,N"
+  std::string interceptor_log;   ///< --interceptor-log FILE
+  double interceptor_speed = 0;  ///< --interceptor-speed, when given
 };
 
 /// Registers tsp-report's description, its options and --config on `app`,
 /// to fill `o` when `app` parses.
 void add_report_options(CLI::App& app, ReportCommand& o);
+
+/// After `app` parsed: checks what CLI11 cannot (finite numbers, the
+/// interceptor's flags given together) and completes o.settings from them;
+/// the interceptor's log is an input, for main to read into
+/// o.settings.interceptor->log. Throws ConfigError naming the flag.
+void resolve_report_options(const CLI::App& app, ReportCommand& o);
 
 }  // namespace tsp::cli

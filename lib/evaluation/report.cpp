@@ -83,53 +83,92 @@ void evaluate_track(const RunInput& in, const ReportSettings& settings, RunRepor
   if (!nees_values.empty()) r.nees = chi_square_test(nees_values, 2);
 }
 
-void evaluate_predictions(const RunInput& in, const ReportSettings& settings, RunReport& r) {
-  // Without truth, the later measurements stand in for it.
-  TimedPath reference = in.truth;
-  std::vector<double> noise_of;  // trace(R) per reference sample
-  r.horizons_against_truth = !in.truth.t.empty();
-  if (!r.horizons_against_truth)
+// What predictions are scored against: truth, or without it the later
+// measurements, with the trace of their R.
+struct Reference {
+  TimedPath path;
+  std::vector<double> noise;  // trace(R) per sample, against measurements
+  bool truth = true;
+};
+
+Reference prediction_reference(const RunInput& in) {
+  Reference ref{in.truth, {}, !in.truth.t.empty()};
+  if (!ref.truth)
     for (const Measurement& m : in.measurements)
       if (m.has_position) {
-        reference.t.push_back(m.t);
-        reference.p.push_back(m.z);
-        noise_of.push_back(m.R.trace());
+        ref.path.t.push_back(m.t);
+        ref.path.p.push_back(m.z);
+        ref.noise.push_back(m.R.trace());
       }
-  std::map<double, std::vector<const PredictionRow*>> by_horizon;
-  for (const PredictionRow& p : in.files.predictions)
-    by_horizon[p.horizon].push_back(&p);
-  for (const auto& [h, rows] : by_horizon) {
-    std::vector<double> times;
-    for (const PredictionRow* p : rows)
-      times.push_back(p->t + h);
-    const Association a = associate(times, reference, settings.association);
-    if (a.matched() == 0) continue;
-    std::vector<Vec2> predicted;
-    for (std::size_t i : a.index)
-      predicted.push_back(rows[i]->x);
-    std::vector<Vec2> direction = a.direction;
-    if (!r.horizons_against_truth) {
-      std::fill(direction.begin(), direction.end(), Vec2::Zero());
-      // Interpolation between two measurements averages their noise too;
-      // trace(R) of the nearer one is a close enough (upper) figure.
-      double noise = 0;
-      for (std::size_t i : a.index) {
-        const double t = times[i];
-        const auto it = std::lower_bound(reference.t.begin(), reference.t.end(), t);
-        std::size_t k = static_cast<std::size_t>(it - reference.t.begin());
-        if (k == reference.t.size() || (k > 0 && t - reference.t[k - 1] < reference.t[k] - t)) --k;
-        noise += noise_of[k];
-      }
-      r.horizon_noise.push_back(noise / static_cast<double>(a.matched()));
-    }
-    r.horizons.push_back(horizon_errors(h, predicted, a.truth, direction));
-    r.horizon_unmatched.push_back(a.unmatched);
+  return ref;
+}
+
+// Mean trace(R) of the measurements matched at `times`. Interpolation
+// between two measurements averages their noise too; trace(R) of the nearer
+// one is a close enough (upper) figure.
+double matched_noise(const Association& a, const std::vector<double>& times, const Reference& ref) {
+  const std::vector<double>& rt = ref.path.t;
+  double noise = 0;
+  for (std::size_t i : a.index) {
+    const double t = times[i];
+    std::size_t k =
+        static_cast<std::size_t>(std::lower_bound(rt.begin(), rt.end(), t) - rt.begin());
+    if (k == rt.size() || (k > 0 && t - rt[k - 1] < rt[k] - t)) --k;
+    noise += ref.noise[k];
   }
+  return noise / static_cast<double>(a.matched());
+}
+
+// The predictions `rows` at horizon h against the reference; none when no
+// prediction matches it.
+std::optional<HorizonScore> score_horizon(double h, const std::vector<const PredictionRow*>& rows,
+                                          const Reference& ref,
+                                          const AssociationSettings& association) {
+  std::vector<double> times;
+  for (const PredictionRow* p : rows)
+    times.push_back(p->t + h);
+  const Association a = associate(times, ref.path, association);
+  if (a.matched() == 0) return std::nullopt;
+  HorizonScore score;
+  std::vector<Vec2> predicted;
+  std::vector<double> nees_values;
+  for (std::size_t k = 0; k < a.matched(); ++k) {
+    const PredictionRow& p = *rows[a.index[k]];
+    predicted.push_back(p.x);
+    if (const double v = nees(p.x - a.truth[k], p.P); ref.truth && std::isfinite(v))
+      nees_values.push_back(v);
+  }
+  std::vector<Vec2> direction = a.direction;
+  if (!ref.truth) {
+    std::fill(direction.begin(), direction.end(), Vec2::Zero());
+    score.noise = matched_noise(a, times, ref);
+  }
+  score.errors = horizon_errors(h, predicted, a.truth, direction);
+  score.unmatched = a.unmatched;
+  if (!nees_values.empty()) score.coverage = prediction_coverage(nees_values);
+  return score;
+}
+
+void evaluate_predictions(const RunInput& in, const ReportSettings& settings, RunReport& r) {
+  const Reference ref = prediction_reference(in);
+  r.horizons_against_truth = ref.truth;
+  std::map<double, std::vector<const PredictionRow*>> by_horizon;
+  std::map<std::pair<PredictorKind, double>, std::vector<const PredictionRow*>> by_source;
+  for (const PredictionRow& p : in.files.predictions) {
+    by_horizon[p.horizon].push_back(&p);
+    by_source[{p.source, p.horizon}].push_back(&p);
+  }
+  for (const auto& [h, rows] : by_horizon)
+    if (auto score = score_horizon(h, rows, ref, settings.association))
+      r.horizons.push_back(std::move(*score));
+  for (const auto& [key, rows] : by_source)
+    if (auto score = score_horizon(key.second, rows, ref, settings.association))
+      r.horizons_by_source.push_back({key.first, std::move(*score)});
   if (in.files.predictions.empty()) return;
   double want = settings.intercept_horizon;
   if (std::isnan(want)) want = by_horizon.rbegin()->first;
-  for (const HorizonErrors& h : r.horizons)
-    if (std::abs(h.horizon - want) < 1e-9) r.intercept = h;
+  for (const HorizonScore& h : r.horizons)
+    if (std::abs(h.errors.horizon - want) < 1e-9) r.intercept = h.errors;
   if (!r.intercept && !by_horizon.count(want)) {
     std::string have;
     for (const auto& [h, rows] : by_horizon)
@@ -158,6 +197,30 @@ void evaluate_consistency(const RunInput& in, const ReportSettings& settings, Ru
   }
 }
 
+// The run from time `from` on: its track and log rows at t >= from and the
+// predictions made then. Truth stays whole: truth at a time just after
+// `from` is interpolated from the sample before it.
+RunInput rows_from(const RunInput& in, double from) {
+  RunInput out;
+  out.name = in.name;
+  out.truth = in.truth;
+  out.files.dir = in.files.dir;
+  const auto& track = in.files.track;
+  const std::size_t first = static_cast<std::size_t>(
+      std::find_if(track.begin(), track.end(), [&](const TrackRow& row) { return row.t >= from; }) -
+      track.begin());
+  if (first == track.size())
+    throw InputError(track_name(in), 0, 0,
+                     "--from-t " + seconds(from) + " s leaves no row to score (the track ends at " +
+                         seconds(track.back().t) + " s)");
+  out.files.track.assign(track.begin() + static_cast<std::ptrdiff_t>(first), track.end());
+  out.measurements.assign(in.measurements.begin() + static_cast<std::ptrdiff_t>(first),
+                          in.measurements.end());
+  for (const PredictionRow& p : in.files.predictions)
+    if (p.t >= from) out.files.predictions.push_back(p);
+  return out;
+}
+
 void pick_paths(const RunInput& in, const ReportSettings& settings, RunReport& r) {
   std::vector<double> instants;
   for (const PredictionRow& p : in.files.predictions)
@@ -175,10 +238,16 @@ void pick_paths(const RunInput& in, const ReportSettings& settings, RunReport& r
 
 }  // namespace
 
-RunReport evaluate_run(const RunInput& in, const ReportSettings& settings) {
-  check_track_matches_log(in);
+RunReport evaluate_run(const RunInput& whole, const ReportSettings& settings) {
+  check_track_matches_log(whole);
+  std::optional<RunInput> later;
+  if (settings.from_t > -std::numeric_limits<double>::infinity())
+    later = rows_from(whole, settings.from_t);
+  const RunInput& in = later ? *later : whole;
   RunReport r;
   r.name = in.name;
+  r.scored_from = settings.from_t;
+  r.rows_before_from = whole.files.track.size() - in.files.track.size();
   std::vector<TrackStatus> status;
   std::vector<ResetCause> reset;
   for (const TrackRow& row : in.files.track) {
@@ -207,6 +276,8 @@ RunReport evaluate_run(const RunInput& in, const ReportSettings& settings) {
   evaluate_predictions(in, settings, r);
   evaluate_consistency(in, settings, r);
   pick_paths(in, settings, r);
+  if (settings.interceptor)
+    r.interception = evaluate_interception(in, *settings.interceptor, settings.association);
   return r;
 }
 
@@ -240,6 +311,34 @@ void number_or_empty(CsvWriter& w, const std::optional<double>& v) {
   w.fixed(v ? *v : kNaN, kDecimals);
 }
 
+void coverage_cells(CsvWriter& w, const std::optional<PredictionCoverage>& c) {
+  for (double v : {c ? c->inside : kNaN, c ? c->nees.mean : kNaN, c ? c->nees.mean_lower : kNaN,
+                   c ? c->nees.mean_upper : kNaN})
+    w.fixed(v, kDecimals);
+}
+
+const char* against(const RunReport& r) {
+  return r.horizons_against_truth ? "truth" : "measurements";
+}
+
+// reachable, miss_count, miss_mean, miss_median, miss_p95; empty without
+// an interception.
+void miss_cells(CsvWriter& w, const std::optional<MissStats>& m) {
+  if (m)
+    w.integer(static_cast<std::int64_t>(m->reachable));
+  else
+    w.exact(kNaN);
+  const std::optional<ErrorStats> s = m ? m->miss : std::nullopt;
+  if (s)
+    w.integer(static_cast<std::int64_t>(s->count));
+  else if (m)
+    w.integer(0);
+  else
+    w.exact(kNaN);
+  for (double v : {s ? s->mean : kNaN, s ? s->median : kNaN, s ? s->p95 : kNaN})
+    w.fixed(v, kDecimals);
+}
+
 }  // namespace
 
 std::string summary_csv(const std::vector<RunReport>& runs) {
@@ -253,6 +352,7 @@ std::string summary_csv(const std::vector<RunReport>& runs) {
   h += ",acf_e_outside,acf_n_outside,intercept_horizon,intercept_count";
   stats_header(h, "intercept_");
   h += ",updated,predicted,gated,reset,lost";
+  h += ",intercept_decisions,intercept_reachable,miss_count,miss_mean,miss_median,miss_p95";
   CsvWriter w;
   w.header(h);
   for (const RunReport& r : runs) {
@@ -294,6 +394,11 @@ std::string summary_csv(const std::vector<RunReport>& runs) {
     for (std::size_t c :
          {r.counts.updated, r.counts.predicted, r.counts.gated, r.counts.reset, r.counts.lost})
       w.integer(static_cast<std::int64_t>(c));
+    if (r.interception)
+      w.integer(static_cast<std::int64_t>(r.interception->decisions.size()));
+    else
+      w.exact(kNaN);
+    miss_cells(w, r.interception ? std::optional(r.interception->all) : std::nullopt);
     w.end_row();
   }
   return w.str();
@@ -303,15 +408,16 @@ std::string horizons_csv(const std::vector<RunReport>& runs) {
   CsvWriter w;
   w.header(
       "run,against,horizon,count,unmatched,rmse,mean,median,p5,p95,max,along_rmse,along_median,"
-      "along_p95,along_bias,cross_rmse,cross_median,cross_p95,noise_ms,rmse_noise_removed");
+      "along_p95,along_bias,cross_rmse,cross_median,cross_p95,noise_ms,rmse_noise_removed,"
+      "inside95,nees_mean,nees_lower,nees_upper");
   for (const RunReport& r : runs)
-    for (std::size_t k = 0; k < r.horizons.size(); ++k) {
-      const HorizonErrors& h = r.horizons[k];
+    for (const HorizonScore& score : r.horizons) {
+      const HorizonErrors& h = score.errors;
       w.text(r.name);
-      w.text(r.horizons_against_truth ? "truth" : "measurements");
+      w.text(against(r));
       w.exact(h.horizon);
       w.integer(static_cast<std::int64_t>(h.norm.count));
-      w.integer(static_cast<std::int64_t>(r.horizon_unmatched[k]));
+      w.integer(static_cast<std::int64_t>(score.unmatched));
       for (double v : {h.norm.rmse, h.norm.mean, h.norm.median, h.norm.p5, h.norm.p95, h.norm.max})
         w.fixed(v, kDecimals);
       const bool split = h.along.count > 0;
@@ -322,12 +428,68 @@ std::string horizons_csv(const std::vector<RunReport>& runs) {
         w.exact(kNaN);
         w.exact(kNaN);
       } else {
-        const double noise = r.horizon_noise[k];
-        w.fixed(noise, kDecimals);
-        w.fixed(std::sqrt(std::max(0.0, h.norm.rmse * h.norm.rmse - noise)), kDecimals);
+        w.fixed(score.noise, kDecimals);
+        w.fixed(std::sqrt(std::max(0.0, h.norm.rmse * h.norm.rmse - score.noise)), kDecimals);
       }
+      coverage_cells(w, score.coverage);
       w.end_row();
     }
+  return w.str();
+}
+
+std::string horizons_by_source_csv(const std::vector<RunReport>& runs) {
+  CsvWriter w;
+  w.header(
+      "run,against,source,horizon,count,unmatched,rmse,median,p95,inside95,nees_mean,nees_lower,"
+      "nees_upper");
+  for (const RunReport& r : runs)
+    for (const auto& [source, score] : r.horizons_by_source) {
+      const ErrorStats& e = score.errors.norm;
+      w.text(r.name);
+      w.text(against(r));
+      w.text(to_string(source));
+      w.exact(score.errors.horizon);
+      w.integer(static_cast<std::int64_t>(e.count));
+      w.integer(static_cast<std::int64_t>(score.unmatched));
+      for (double v : {e.rmse, e.median, e.p95})
+        w.fixed(v, kDecimals);
+      coverage_cells(w, score.coverage);
+      w.end_row();
+    }
+  return w.str();
+}
+
+std::string interception_csv(const std::vector<RunReport>& runs) {
+  CsvWriter w;
+  w.header("run,t,h_star,aim_e,aim_n,miss,reachable,source");
+  for (const RunReport& r : runs) {
+    if (!r.interception) continue;
+    for (const InterceptDecision& d : r.interception->decisions) {
+      w.text(r.name);
+      w.fixed(d.t, 6);
+      for (double v : {d.hit ? d.hit->h : kNaN, d.hit ? d.hit->aim.x() : kNaN,
+                       d.hit ? d.hit->aim.y() : kNaN, d.miss})
+        w.fixed(v, kDecimals);
+      w.integer(d.hit ? 1 : 0);
+      w.text(d.hit ? to_string(d.source) : "");
+      w.end_row();
+    }
+  }
+  return w.str();
+}
+
+std::string interception_by_source_csv(const std::vector<RunReport>& runs) {
+  CsvWriter w;
+  w.header("run,source,reachable,miss_count,miss_mean,miss_median,miss_p95");
+  for (const RunReport& r : runs) {
+    if (!r.interception) continue;
+    for (const auto& [source, m] : r.interception->by_source) {
+      w.text(r.name);
+      w.text(to_string(source));
+      miss_cells(w, m);
+      w.end_row();
+    }
+  }
   return w.str();
 }
 
@@ -399,6 +561,37 @@ void appendf(std::string& s, const char* format, Args... args) {
   std::snprintf(buf, sizeof buf, format, args...);
   s += buf;
 }
+
+// The predicted covariances against truth, a line per horizon.
+void coverage_lines(std::string& s, const RunReport& r) {
+  bool any = false;
+  for (const HorizonScore& h : r.horizons)
+    any = any || h.coverage;
+  if (!any) return;
+  s += "  predictions against truth: horizon, RMSE, truths inside the 95% ellipse, mean NEES (its "
+       "95% interval; 2 expected)\n";
+  for (const HorizonScore& h : r.horizons) {
+    if (!h.coverage) continue;
+    const PredictionCoverage& c = *h.coverage;
+    appendf(s, "    %5g s  %7.3f m  %5.1f%%  %6.2f (%.2f..%.2f)\n", h.errors.horizon,
+            h.errors.norm.rmse, 100 * c.inside, c.nees.mean, c.nees.mean_lower, c.nees.mean_upper);
+  }
+}
+
+void interception_lines(std::string& s, const InterceptionReport& i) {
+  const MissStats& m = i.all;
+  appendf(s,
+          "  interception (interceptor %s, %g m/s): %zu decisions, %zu reachable within the "
+          "longest horizon\n",
+          i.interceptor.c_str(), i.speed, i.decisions.size(), m.reachable);
+  if (m.miss)
+    appendf(s,
+            "  miss at the aim point: %.3f m median, %.3f m p95, %.3f m mean (%zu against truth)\n",
+            m.miss->median, m.miss->p95, m.miss->mean, m.miss->count);
+  else if (m.reachable > 0)
+    s += "  miss at the aim point: no truth at the meeting times\n";
+}
+
 }  // namespace
 
 std::string console_summary(const std::vector<RunReport>& runs) {
@@ -409,6 +602,9 @@ std::string console_summary(const std::vector<RunReport>& runs) {
         "tsp-report: %s: %zu rows (%zu updated, %zu predicted, %zu gated, %zu reset, %zu lost)\n",
         r.name.c_str(), r.counts.rows, r.counts.updated, r.counts.predicted, r.counts.gated,
         r.counts.reset, r.counts.lost);
+    if (std::isfinite(r.scored_from))
+      appendf(s, "  scored from t = %g s: the %zu rows before it left out\n", r.scored_from,
+              r.rows_before_from);
     if (r.track) {
       appendf(s, "  matched %zu estimates to truth, %zu unmatched\n", r.matched, r.unmatched);
       appendf(s, "  error: filtered %.3f m RMSE, raw %.3f m (filtered/raw %.2f)\n",
@@ -425,6 +621,8 @@ std::string console_summary(const std::vector<RunReport>& runs) {
         appendf(s, "  %s mean %.2f (run interval %.2f..%.2f), %.1f%% inside %.3f..%.2f\n", name,
                 (*c)->mean, (*c)->mean_lower, (*c)->mean_upper, 100 * (*c)->fraction_inside,
                 (*c)->lower, (*c)->upper);
+    coverage_lines(s, r);
+    if (r.interception) interception_lines(s, *r.interception);
   }
   return s;
 }

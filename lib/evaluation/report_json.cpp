@@ -39,6 +39,54 @@ json acf_json(const std::optional<Autocorrelation>& a) {
   return {{"n", a->n}, {"band", a->band}, {"rho", a->rho}, {"outside", a->outside}};
 }
 
+json coverage_json(const std::optional<PredictionCoverage>& c) {
+  if (!c) return nullptr;
+  return {{"count", c->count},
+          {"ellipse_nees", c->ellipse},
+          {"inside", c->inside},
+          {"nees", chi_square_json(c->nees)}};
+}
+
+json horizon_json(const HorizonScore& score, bool against_truth) {
+  const HorizonErrors& h = score.errors;
+  json hj = {{"horizon", h.horizon},
+             {"against", against_truth ? "truth" : "measurements"},
+             {"count", h.norm.count},
+             {"unmatched", score.unmatched},
+             {"error", stats_json(h.norm)}};
+  if (h.along.count) {
+    hj["along_track"] = stats_json(h.along);
+    hj["along_track_bias"] = h.along_bias;
+    hj["cross_track"] = stats_json(h.cross);
+  }
+  if (!against_truth) {
+    // A measurement's noise adds trace(R) to the mean squared error.
+    hj["measurement_noise_ms"] = score.noise;
+    hj["rmse_noise_removed"] = std::sqrt(std::max(0.0, h.norm.rmse * h.norm.rmse - score.noise));
+  }
+  hj["coverage"] = coverage_json(score.coverage);
+  return hj;
+}
+
+json miss_json(const MissStats& m) {
+  return {{"reachable", m.reachable}, {"miss", m.miss ? stats_json(*m.miss) : json(nullptr)}};
+}
+
+json interception_json(const InterceptionReport& i) {
+  json j = miss_json(i.all);
+  j["interceptor"] = i.interceptor;
+  j["speed"] = i.speed;
+  j["decisions"] = i.decisions.size();
+  json by_source = json::array();
+  for (const auto& [source, m] : i.by_source) {
+    json sj = miss_json(m);
+    sj["source"] = to_string(source);
+    by_source.push_back(sj);
+  }
+  j["by_source"] = by_source;
+  return j;
+}
+
 json run_json(const RunReport& r, const std::filesystem::path& dir, const std::string& log,
               const std::string& truth_source) {
   const StatusCounts& c = r.counts;
@@ -64,27 +112,16 @@ json run_json(const RunReport& r, const std::filesystem::path& dir, const std::s
     j["ratio"] = std::isfinite(r.track->ratio) ? json(r.track->ratio) : json(nullptr);
   }
   json horizons = json::array();
-  for (std::size_t k = 0; k < r.horizons.size(); ++k) {
-    const HorizonErrors& h = r.horizons[k];
-    json hj = {{"horizon", h.horizon},
-               {"against", r.horizons_against_truth ? "truth" : "measurements"},
-               {"count", h.norm.count},
-               {"unmatched", r.horizon_unmatched[k]},
-               {"error", stats_json(h.norm)}};
-    if (h.along.count) {
-      hj["along_track"] = stats_json(h.along);
-      hj["along_track_bias"] = h.along_bias;
-      hj["cross_track"] = stats_json(h.cross);
-    }
-    if (!r.horizons_against_truth) {
-      // A measurement's noise adds trace(R) to the mean squared error.
-      hj["measurement_noise_ms"] = r.horizon_noise[k];
-      hj["rmse_noise_removed"] =
-          std::sqrt(std::max(0.0, h.norm.rmse * h.norm.rmse - r.horizon_noise[k]));
-    }
-    horizons.push_back(hj);
-  }
+  for (const HorizonScore& h : r.horizons)
+    horizons.push_back(horizon_json(h, r.horizons_against_truth));
   j["horizons"] = horizons;
+  json by_source = json::array();
+  for (const auto& [source, h] : r.horizons_by_source) {
+    json hj = horizon_json(h, r.horizons_against_truth);
+    hj["source"] = to_string(source);
+    by_source.push_back(hj);
+  }
+  j["horizons_by_source"] = by_source;
   if (r.intercept && r.horizons_against_truth)
     j["intercept"] = {{"horizon", r.intercept->horizon}, {"error", stats_json(r.intercept->norm)}};
   else
@@ -93,6 +130,9 @@ json run_json(const RunReport& r, const std::filesystem::path& dir, const std::s
   j["nis"] = chi_square_json(r.nis);
   j["innovation_autocorrelation"] = {{"east", acf_json(r.innovation_east)},
                                      {"north", acf_json(r.innovation_north)}};
+  j["scored_from_t"] = std::isfinite(r.scored_from) ? json(r.scored_from) : json(nullptr);
+  j["rows_before_from_t"] = r.rows_before_from;
+  j["interception"] = r.interception ? interception_json(*r.interception) : json(nullptr);
   return j;
 }
 
@@ -106,6 +146,7 @@ std::string report_json(const std::vector<RunReport>& runs, const std::vector<Ru
   json report = {{"tool", "tsp-report"},
                  {"time_offset", settings.association.time_offset},
                  {"max_dt", settings.association.max_dt},
+                 {"from_t", std::isfinite(settings.from_t) ? json(settings.from_t) : json(nullptr)},
                  {"runs", list}};
   if (!outputs.empty()) report["outputs"] = outputs;
   return report.dump(2) + "\n";

@@ -1,7 +1,8 @@
 #pragma once
 // report.json, tsp-report's machine-readable result: per run the counts,
 // the errors against truth, per horizon the prediction errors, the
-// consistency tests and the innovations' whiteness.
+// consistency tests and the innovations' whiteness, the coverage of the
+// predicted covariances (pooled and per predictor) and the interception.
 
 #include <filesystem>
 #include <string>

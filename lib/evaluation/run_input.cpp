@@ -36,6 +36,19 @@ RunInput load_run(const fs::path& dir, const std::string& log_path,
   return in;
 }
 
+TimedPath read_interceptor_log(const std::string& path) {
+  const PositionLog log = read_log(path);
+  TimedPath positions;
+  for (const Measurement& m : log.rows)
+    if (m.has_position) {
+      positions.t.push_back(m.t);
+      positions.p.push_back(m.z);
+    }
+  if (positions.t.empty())
+    throw InputError(path, 0, 0, "no interceptor position (every row is a gap)");
+  return positions;
+}
+
 std::string run_name(const fs::path& dir, std::set<std::string>& taken) {
   std::string base = fs::absolute(dir).lexically_normal().filename().string();
   if (base.empty()) base = fs::absolute(dir).lexically_normal().parent_path().filename().string();

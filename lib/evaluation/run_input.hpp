@@ -21,6 +21,11 @@ RunInput load_run(const std::filesystem::path& dir, const std::string& log_path,
                   const std::optional<TimedPath>& truth_file, const std::string& truth_path,
                   const std::string& name, std::string& truth_source);
 
+/// An interceptor's positions over time from any log tsp reads (the CSV
+/// contract, TUM): its rows with a position (pe, pn), gaps left out.
+/// Throws InputError naming the file when it has none.
+TimedPath read_interceptor_log(const std::string& path);
+
 /// A name for the run in tables: its folder's name, made unique among
 /// `taken` (which it joins) and CSV-safe.
 std::string run_name(const std::filesystem::path& dir, std::set<std::string>& taken);
