@@ -72,7 +72,7 @@ void run_plot_script(const fs::path& dir, const PlotScript& script) {
 
 const std::vector<std::string>& plot_names() {
   static const std::vector<std::string> names = {"path.png", "error_time.png", "horizons.png",
-                                                 "consistency.png"};
+                                                 "coverage.png", "consistency.png"};
   return names;
 }
 

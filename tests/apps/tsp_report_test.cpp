@@ -285,6 +285,7 @@ TEST_F(ReportTool, PlotsAreImagesOfTheirSizeAndThePageEmbedsThem) {
       {"path.png", {800, 800}},
       {"error_time.png", {1000, 500}},
       {"horizons.png", {800, 500}},
+      {"coverage.png", {1000, 450}},
       {"consistency.png", {1000, 700}}};
   for (const auto& [name, size] : sizes) {
     const Png png = decode_png(slurp(work_ / "rep" / name));
@@ -305,7 +306,7 @@ TEST_F(ReportTool, PlotsAreImagesOfTheirSizeAndThePageEmbedsThem) {
       if (value.rfind("\"data:image/png;base64,", 0) == 0) ++images;
     }
   }
-  EXPECT_EQ(images, 4u);
+  EXPECT_EQ(images, 5u);
   EXPECT_NE(html.find("<table>"), std::string::npos);
   // Two runs: one comparison table, best values marked.
   EXPECT_NE(html.find("<td class=\"best\">"), std::string::npos);
@@ -440,6 +441,329 @@ TEST_F(ReportTool, ReadsTheLogWithTheRunsColumnNames) {
   ASSERT_EQ(summary.rows.size(), 2u);
   EXPECT_EQ(summary.num(0, "matched"), 400);
   EXPECT_EQ(summary.cell(0, "filtered_rmse"), summary.cell(1, "filtered_rmse"));
+}
+
+// ------------------------------------------------------------------ predictions, worked here
+
+// The 95% ellipse of 2 dof: chi2inv(0.95, 2) = -2 ln 0.05.
+const double kEllipse95 = -2 * std::log(0.05);
+
+double percentile_here(std::vector<double> v, double q) {
+  std::sort(v.begin(), v.end());
+  const double rank = q / 100 * double(v.size() - 1);
+  const std::size_t lo = std::size_t(rank), hi = std::min(lo + 1, v.size() - 1);
+  return v[lo] + (rank - double(lo)) * (v[hi] - v[lo]);
+}
+
+struct LogTruth {
+  std::vector<double> t, e, n;
+  explicit LogTruth(const Csv& log) {
+    for (std::size_t i = 0; i < log.rows.size(); ++i) {
+      t.push_back(log.num(i, "t"));
+      e.push_back(log.num(i, "truth_pe"));
+      n.push_back(log.num(i, "truth_pn"));
+    }
+  }
+  bool at(double when, double& oe, double& on) const { return interpolate(t, e, n, when, oe, on); }
+};
+
+// Per prediction of predictions.csv: its error against the log's truth and
+// its NEES with the 2x2 inverse written out; NaN where truth is missing.
+struct Scored {
+  double t, horizon, err_sq, nees;
+  std::string source;
+};
+std::vector<Scored> score_here(const Csv& pred, const LogTruth& truth) {
+  std::vector<Scored> out;
+  for (std::size_t i = 0; i < pred.rows.size(); ++i) {
+    const double t = pred.num(i, "t"), h = pred.num(i, "horizon");
+    double e = 0, n = 0;
+    if (!truth.at(t + h, e, n)) continue;
+    const double de = pred.num(i, "pe") - e, dn = pred.num(i, "pn") - n;
+    const double a = pred.num(i, "p_ee"), b = pred.num(i, "p_en"), d = pred.num(i, "p_nn");
+    out.push_back({t, h, de * de + dn * dn,
+                   (d * de * de - 2 * b * de * dn + a * dn * dn) / (a * d - b * b),
+                   pred.cell(i, "source")});
+  }
+  return out;
+}
+
+TEST_F(ReportTool, PredictionCoveragePooledAndPerPredictor) {
+  const std::string run_dir = simulate_and_filter("eight", kEight);
+  const Result r = run(kReport, {run_dir, "-o", "rep", "--no-plots"});
+  ASSERT_EQ(r.code, 0) << r;
+  EXPECT_NE(r.out.find("inside the 95% ellipse"), std::string::npos) << r;
+  const LogTruth truth(parse_csv(slurp(work_ / "eight.csv")));
+  const std::vector<Scored> scored =
+      score_here(parse_csv(slurp(work_ / run_dir / "predictions.csv")), truth);
+
+  const Csv horizons = parse_csv(slurp(work_ / "rep/horizons.csv"));
+  const std::vector<std::string> tail(horizons.header.end() - 4, horizons.header.end());
+  EXPECT_EQ(tail, (std::vector<std::string>{"inside95", "nees_mean", "nees_lower", "nees_upper"}));
+  ASSERT_EQ(horizons.rows.size(), 4u);
+  for (std::size_t i = 0; i < horizons.rows.size(); ++i) {
+    const double h = horizons.num(i, "horizon");
+    double inside = 0, sum = 0, n = 0;
+    for (const Scored& p : scored)
+      if (p.horizon == h) {
+        inside += p.nees <= kEllipse95;
+        sum += p.nees;
+        ++n;
+      }
+    ASSERT_EQ(horizons.num(i, "count"), n) << h;
+    EXPECT_NEAR(horizons.num(i, "inside95"), inside / n, 1.01 / n) << h;  // one on the edge
+    EXPECT_NEAR(horizons.num(i, "nees_mean"), sum / n, 1e-3 * sum / n) << h;
+    EXPECT_LT(horizons.num(i, "nees_lower"), 2) << h;
+    EXPECT_GT(horizons.num(i, "nees_upper"), 2) << h;
+  }
+
+  // Per predictor: the rows of predictions.csv with that source.
+  const Csv by_source = parse_csv(slurp(work_ / "rep/horizons_by_source.csv"));
+  ASSERT_FALSE(by_source.rows.empty());
+  std::map<double, double> counted;
+  for (std::size_t i = 0; i < by_source.rows.size(); ++i) {
+    const double h = by_source.num(i, "horizon");
+    const std::string source = by_source.cell(i, "source");
+    double sq = 0, sum = 0, n = 0;
+    for (const Scored& p : scored)
+      if (p.horizon == h && p.source == source) {
+        sq += p.err_sq;
+        sum += p.nees;
+        ++n;
+      }
+    ASSERT_GT(n, 0) << source << " " << h;
+    EXPECT_EQ(by_source.num(i, "count"), n) << source << " " << h;
+    EXPECT_NEAR(by_source.num(i, "rmse"), std::sqrt(sq / n), 2e-6) << source << " " << h;
+    EXPECT_NEAR(by_source.num(i, "nees_mean"), sum / n, 1e-3 * sum / n) << source << " " << h;
+    counted[h] += n;
+  }
+  for (std::size_t i = 0; i < horizons.rows.size(); ++i)
+    EXPECT_EQ(counted[horizons.num(i, "horizon")], horizons.num(i, "count"));
+}
+
+TEST_F(ReportTool, FromTimeScoresOnlyTheRowsAfterIt) {
+  const std::string run_dir = simulate_and_filter("eight", kEight);
+  const Result r = run(kReport, {run_dir, "-o", "rep", "--no-plots", "--from-t", "8"});
+  ASSERT_EQ(r.code, 0) << r;
+  const Csv log = parse_csv(slurp(work_ / "eight.csv"));
+  const Csv track = parse_csv(slurp(work_ / run_dir / "track.csv"));
+  double sq = 0, nis = 0, rows = 0, nis_n = 0, before = 0;
+  for (std::size_t i = 0; i < track.rows.size(); ++i) {
+    if (track.num(i, "t") < 8) {
+      ++before;
+      continue;
+    }
+    const double de = track.num(i, "pe") - log.num(i, "truth_pe");
+    const double dn = track.num(i, "pn") - log.num(i, "truth_pn");
+    sq += de * de + dn * dn;
+    ++rows;
+    if (!track.cell(i, "nis").empty()) {
+      nis += track.num(i, "nis");
+      ++nis_n;
+    }
+  }
+  ASSERT_GT(before, 100);
+  EXPECT_NE(r.out.find("scored from t = 8 s: the " + std::to_string(int(before)) +
+                       " rows before it left out"),
+            std::string::npos)
+      << r;
+  const Csv summary = parse_csv(slurp(work_ / "rep/summary.csv"));
+  EXPECT_EQ(summary.num(0, "rows"), rows);
+  EXPECT_EQ(summary.num(0, "matched"), rows);
+  EXPECT_NEAR(summary.num(0, "filtered_rmse"), std::sqrt(sq / rows), 2e-6);
+  EXPECT_NEAR(summary.num(0, "nis_mean"), nis / nis_n, 2e-6);
+
+  const LogTruth truth(log);
+  const std::vector<Scored> scored =
+      score_here(parse_csv(slurp(work_ / run_dir / "predictions.csv")), truth);
+  const Csv horizons = parse_csv(slurp(work_ / "rep/horizons.csv"));
+  ASSERT_EQ(horizons.rows.size(), 4u);
+  for (std::size_t i = 0; i < horizons.rows.size(); ++i) {
+    const double h = horizons.num(i, "horizon");
+    double hsq = 0, n = 0;
+    for (const Scored& p : scored)
+      if (p.horizon == h && p.t >= 8) {
+        hsq += p.err_sq;
+        ++n;
+      }
+    EXPECT_EQ(horizons.num(i, "count"), n) << h;
+    EXPECT_NEAR(horizons.num(i, "rmse"), std::sqrt(hsq / n), 2e-6) << h;
+  }
+  const std::string json = slurp(work_ / "rep/report.json");
+  EXPECT_NE(json.find("\"from_t\": 8"), std::string::npos);
+  EXPECT_NE(json.find("\"rows_before_from_t\": " + std::to_string(int(before))), std::string::npos);
+}
+
+// The predicted path of each decision from the run's files: the filtered
+// position at h = 0, then the predictions.
+struct PathHere {
+  double t = 0;
+  std::vector<double> h, e, n;
+  void at(double when, double& oe, double& on) const {
+    std::size_t k = 1;
+    while (k + 1 < h.size() && h[k] < when)
+      ++k;
+    const double f = (when - h[k - 1]) / (h[k] - h[k - 1]);
+    oe = e[k - 1] + f * (e[k] - e[k - 1]);
+    on = n[k - 1] + f * (n[k] - n[k - 1]);
+  }
+};
+
+std::vector<PathHere> paths_here(const Csv& track, const Csv& pred) {
+  std::map<std::string, std::size_t> row_at;  // t as written, in both files
+  for (std::size_t i = 0; i < track.rows.size(); ++i)
+    row_at[track.cell(i, "t")] = i;
+  std::vector<PathHere> out;
+  std::string last;
+  for (std::size_t i = 0; i < pred.rows.size(); ++i) {
+    if (out.empty() || pred.cell(i, "t") != last) {
+      last = pred.cell(i, "t");
+      const std::size_t r = row_at.at(last);
+      out.push_back({pred.num(i, "t"), {0}, {track.num(r, "pe")}, {track.num(r, "pn")}});
+    }
+    out.back().h.push_back(pred.num(i, "horizon"));
+    out.back().e.push_back(pred.num(i, "pe"));
+    out.back().n.push_back(pred.num(i, "pn"));
+  }
+  return out;
+}
+
+// The least |P(h) - I| - V h over a fine scan of the path (<= 0: reachable),
+// and the first h where it is <= 0.
+double scan_reach(const PathHere& p, double ie, double in, double v, double& first) {
+  double least = 1e300;
+  first = kNaN;
+  for (double h = 0; h <= p.h.back() + 1e-12; h += 1e-4) {
+    double e = 0, n = 0;
+    p.at(h, e, n);
+    const double g = std::hypot(e - ie, n - in) - v * h;
+    least = std::min(least, g);
+    if (g <= 0 && std::isnan(first)) first = h;
+  }
+  return least;
+}
+
+TEST_F(ReportTool, InterceptionAgreesWithAScanMadeHere) {
+  const std::string run_dir = simulate_and_filter("eight", kEight);
+  const Result r =
+      run(kReport, {run_dir, "-o", "rep", "--interceptor", "0,-30", "--interceptor-speed", "10"});
+  ASSERT_EQ(r.code, 0) << r;
+  EXPECT_NE(r.out.find("interception (interceptor at (0, -30) m, 10 m/s)"), std::string::npos) << r;
+  for (const char* f : {"interception.csv", "interception_by_source.csv", "horizons_by_source.csv",
+                        "coverage.png", "report.html"})
+    EXPECT_TRUE(fs::exists(work_ / "rep" / f)) << f;
+  const Csv decisions = parse_csv(slurp(work_ / "rep/interception.csv"));
+  EXPECT_EQ(decisions.header, (std::vector<std::string>{"run", "t", "h_star", "aim_e", "aim_n",
+                                                        "miss", "reachable", "source"}));
+  const std::vector<PathHere> paths =
+      paths_here(parse_csv(slurp(work_ / run_dir / "track.csv")),
+                 parse_csv(slurp(work_ / run_dir / "predictions.csv")));
+  const LogTruth truth(parse_csv(slurp(work_ / "eight.csv")));
+  ASSERT_EQ(decisions.rows.size(), paths.size());
+  std::size_t reachable = 0, reachable_here = 0, edge = 0;
+  std::vector<double> misses;
+  std::map<std::string, double> per_source;
+  for (std::size_t i = 0; i < paths.size(); ++i) {
+    const PathHere& p = paths[i];
+    ASSERT_EQ(decisions.num(i, "t"), p.t);
+    double first = 0;
+    const double least = scan_reach(p, 0, -30, 10, first);
+    const bool hit = decisions.num(i, "reachable") == 1;
+    reachable += hit;
+    if (std::abs(least) < 1e-3) {
+      ++edge;  // grazing: too close to call by a scan
+    } else {
+      reachable_here += least < 0;
+      ASSERT_EQ(hit, least < 0) << "t = " << p.t << ", least " << least;
+    }
+    if (!hit) {
+      EXPECT_EQ(decisions.cell(i, "h_star"), "");
+      EXPECT_EQ(decisions.cell(i, "miss"), "");
+      continue;
+    }
+    const double h = decisions.num(i, "h_star");
+    const double ae = decisions.num(i, "aim_e"), an = decisions.num(i, "aim_n");
+    if (std::abs(least) >= 1e-3) {
+      EXPECT_NEAR(h, first, 2e-4) << "t = " << p.t;
+    }
+    double pe = 0, pn = 0;
+    p.at(h, pe, pn);
+    EXPECT_NEAR(ae, pe, 2e-5) << "the aim lies on the path, t = " << p.t;
+    EXPECT_NEAR(an, pn, 2e-5) << "the aim lies on the path, t = " << p.t;
+    EXPECT_NEAR(std::hypot(ae, an + 30), 10 * h, 1e-4) << "reached just in time, t = " << p.t;
+    double te = 0, tn = 0;
+    if (truth.at(p.t + h, te, tn)) {
+      EXPECT_NEAR(decisions.num(i, "miss"), std::hypot(te - ae, tn - an), 2e-5) << p.t;
+      misses.push_back(decisions.num(i, "miss"));
+    } else {
+      EXPECT_EQ(decisions.cell(i, "miss"), "") << "no truth after the log, t = " << p.t;
+    }
+    ++per_source[decisions.cell(i, "source")];
+  }
+  EXPECT_LT(edge, paths.size() / 50);
+  ASSERT_GT(reachable_here, 10u);
+  ASSERT_LT(reachable_here + edge, paths.size());  // both kinds of decision occur
+
+  const Csv summary = parse_csv(slurp(work_ / "rep/summary.csv"));
+  const std::vector<std::string> tail(summary.header.end() - 6, summary.header.end());
+  EXPECT_EQ(tail, (std::vector<std::string>{"intercept_decisions", "intercept_reachable",
+                                            "miss_count", "miss_mean", "miss_median", "miss_p95"}));
+  EXPECT_EQ(summary.num(0, "intercept_decisions"), double(paths.size()));
+  EXPECT_EQ(summary.num(0, "intercept_reachable"), double(reachable));
+  EXPECT_EQ(summary.num(0, "miss_count"), double(misses.size()));
+  EXPECT_NEAR(summary.num(0, "miss_median"), percentile_here(misses, 50), 2e-6);
+  EXPECT_NEAR(summary.num(0, "miss_p95"), percentile_here(misses, 95), 2e-6);
+  for (double m : misses)
+    ASSERT_TRUE(std::isfinite(m));
+
+  const Csv by_source = parse_csv(slurp(work_ / "rep/interception_by_source.csv"));
+  double total = 0;
+  for (std::size_t i = 0; i < by_source.rows.size(); ++i) {
+    EXPECT_EQ(by_source.num(i, "reachable"), per_source[by_source.cell(i, "source")]);
+    total += by_source.num(i, "reachable");
+  }
+  EXPECT_EQ(total, double(reachable));
+
+  // The same interceptor standing still in a log of its own: the same aims.
+  spit(work_ / "still.csv", "t,pe,pn\n0,0,-30\n100,0,-30\n");
+  const Result logged = run(kReport, {run_dir, "-o", "logged", "--no-plots", "--interceptor-log",
+                                      "still.csv", "--interceptor-speed", "10"});
+  ASSERT_EQ(logged.code, 0) << logged;
+  EXPECT_EQ(slurp(work_ / "logged/interception.csv"), slurp(work_ / "rep/interception.csv"));
+}
+
+TEST_F(ReportTool, BadInterceptorSettingsAreOneLineAndLeaveNothing) {
+  const std::string run_dir = simulate_and_filter("eight", kEight);
+  const auto settings_error = [&](const std::vector<std::string>& extra, const std::string& piece) {
+    std::vector<std::string> args = {run_dir, "-o", "rep"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    const Result r = run(kReport, args);
+    EXPECT_EQ(r.code, 2) << r;
+    EXPECT_EQ(r.err.rfind("tsp-report: error: ", 0), 0u) << r;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r;
+    EXPECT_NE(r.err.find(piece), std::string::npos) << r;
+    EXPECT_FALSE(fs::exists(work_ / "rep")) << "output left behind";
+  };
+  settings_error({"--interceptor", "1", "--interceptor-speed", "10"},
+                 "--interceptor: expected 2 comma-separated numbers, got '1'");
+  settings_error({"--interceptor", "0,x", "--interceptor-speed", "10"}, "'x' is not a number");
+  settings_error({"--interceptor", "0,-30", "--interceptor-speed", "-1"},
+                 "--interceptor-speed: expected a positive finite speed [m/s], got -1");
+  settings_error({"--interceptor", "0,-30", "--interceptor-speed", "0"}, "got 0");
+  settings_error({"--interceptor", "0,-30"}, "needs --interceptor-speed");
+  settings_error({"--interceptor-speed", "10"}, "needs --interceptor E,N or --interceptor-log");
+  settings_error({"--from-t", "nan"}, "--from-t: expected a finite time");
+
+  // The run's decisions span 0.5..20 s; a log from 5 s on does not cover them.
+  spit(work_ / "late.csv", "t,pe,pn\n5,0,-30\n100,0,-30\n");
+  expect_error(run(kReport, {run_dir, "-o", "rep", "--interceptor-log", "late.csv",
+                             "--interceptor-speed", "10"}),
+               "late.csv: covers 5..100 s, but run 'eight' decides from", "rep");
+  expect_error(run(kReport, {run_dir, "-o", "rep", "--interceptor-log", "gone.csv",
+                             "--interceptor-speed", "10"}),
+               "gone.csv", "rep");
+  expect_error(run(kReport, {run_dir, "-o", "rep", "--from-t", "500"}),
+               "--from-t 500 s leaves no row to score", "rep");
 }
 
 TEST_F(ReportTool, BadInputsAreOneLineAndLeaveNothing) {
