@@ -28,6 +28,8 @@ constexpr double kRateWindow = 3.0;
 // its noise goes into every prediction made along it.
 // Longer cuts the sharp turns of racing laps (0.5 s: 10% worse at 3 s on UZH-FPV).
 constexpr double kSmoothLag = 0.25;
+// The memory keeps a point at most this often [s].
+constexpr double kStoreSpacing = 0.04;
 
 bool observed(TrackStatus s) {
   return s == TrackStatus::Updated || s == TrackStatus::Reset;
@@ -66,8 +68,7 @@ void LapPredictor::observe(const TrackSample& s) {
   P_ = s.P;
   add_point(s);
   evict();
-  const Point& now = at(newest());
-  now_ok_ = now.speed >= s_.lap.min_speed && now.dir.squaredNorm() > 0;
+  now_ok_ = now_.speed >= s_.lap.min_speed && now_.dir.squaredNorm() > 0;
   if (!now_ok_) {
     followers_.clear();
     return;
@@ -85,27 +86,31 @@ void LapPredictor::observe(const TrackSample& s) {
 }
 
 void LapPredictor::add_point(const TrackSample& s) {
+  // The current point: its arc from the previous row, its heading and speed
+  // from the stored point a baseline back in its own segment.
   Point p{s.t, s.x, s.x, Vec2::Zero(), 0.0, 0.0, segment_};
+  if (have_now_) p.arc = now_.arc + (now_.segment == segment_ ? (s.x - now_.raw).norm() : 0.0);
   if (!pts_.empty()) {
-    const Point& prev = pts_.back();
-    p.arc = prev.arc + (prev.segment == segment_ ? (s.x - prev.raw).norm() : 0.0);
+    if (back_ < base_) back_ = base_;
+    while (back_ + 1 <= newest() && at(back_ + 1).t <= s.t - s_.baseline)
+      ++back_;
+    const Point& b = at(back_);
+    if (b.segment == segment_ && s.t - b.t >= s_.baseline) {
+      const Vec2 d = p.raw - b.raw;
+      const double n = d.norm();
+      p.speed = n / (p.t - b.t);
+      if (n > 1e-9) p.dir = d / n;
+    }
   }
+  now_ = p;
+  have_now_ = true;
+  // Stored at most every kStoreSpacing: a 100 Hz log keeps the memory (and
+  // the cache lines each follower walks) of a 25 Hz one.
+  if (!pts_.empty() && pts_.back().segment == segment_ && s.t - pts_.back().t < kStoreSpacing)
+    return;
   pts_.push_back(p);
   const std::size_t g = newest();
-  // The baseline's start: the newest earlier point of this segment at least
-  // a baseline ago.
-  if (back_ < base_) back_ = base_;
-  while (back_ + 1 < g && at(back_ + 1).t <= s.t - s_.baseline)
-    ++back_;
-  const Point& b = at(back_);
-  Point& q = pts_.back();
-  if (back_ < g && b.segment == segment_ && s.t - b.t >= s_.baseline) {
-    const Vec2 d = q.raw - b.raw;
-    const double n = d.norm();
-    q.speed = n / (q.t - b.t);
-    if (n > 1e-9) q.dir = d / n;
-  }
-  if (q.dir.squaredNorm() > 0) index(g);
+  if (p.dir.squaredNorm() > 0) index(g);
   // The points half a window back now have their neighbours on both sides.
   if (last_smoothed_ < base_) last_smoothed_ = base_;
   while (last_smoothed_ + 1 <= g && at(last_smoothed_ + 1).t <= s.t - kSmoothLag)
@@ -168,19 +173,19 @@ void LapPredictor::rebuild_index() {
 }
 
 bool LapPredictor::eligible(std::size_t g) const {
-  if (g < base_ || g >= newest()) return false;
+  if (g < base_ || g > newest()) return false;
   const Point& p = at(g);
-  const Point& now = at(newest());
+  const Point& now = now_;
   return p.dir.squaredNorm() > 0 && now.t - p.t >= s_.lap.min_age &&
          now.arc - p.arc >= s_.lap.min_arc && p.dir.dot(now.dir) >= cos_heading_;
 }
 
 bool LapPredictor::project(std::size_t from, std::size_t to, double& f, double& dist) const {
-  const Point& now = at(newest());
+  const Point& now = now_;
   // Whether segment [i, i+1] belongs to an earlier passage the current point
   // can be matched on: both ends with a heading like ours, one segment, old enough.
   const auto usable = [&](std::size_t i) {
-    if (i < base_ || i + 1 >= newest()) return false;
+    if (i < base_ || i + 1 > newest()) return false;
     const Point& a = at(i);
     const Point& b = at(i + 1);
     return now.t - b.t >= s_.lap.min_age && now.arc - b.arc >= s_.lap.min_arc &&
@@ -190,7 +195,7 @@ bool LapPredictor::project(std::size_t from, std::size_t to, double& f, double& 
   bool found = false;
   double best_u = 0;
   std::size_t best_i = 0;
-  for (std::size_t i = std::max(from, base_); i <= to && i + 1 < newest(); ++i) {
+  for (std::size_t i = std::max(from, base_); i <= to && i + 1 <= newest(); ++i) {
     // Too recent to be an earlier lap: so are all after it.
     if (now.t - at(i + 1).t < s_.lap.min_age || now.arc - at(i + 1).arc < s_.lap.min_arc) break;
     if (!usable(i)) continue;
@@ -246,7 +251,7 @@ void LapPredictor::Follower::drop_phase() {
 }
 
 void LapPredictor::follow() {
-  const double now = at(newest()).t;
+  const double now = now_.t;
   std::size_t n = 0;  // followers kept, moved to the front in place
   for (std::size_t j = 0; j < followers_.size(); ++j) {
     Follower& fw = followers_[j];
@@ -281,7 +286,7 @@ void LapPredictor::follow() {
 }
 
 void LapPredictor::search() {
-  const Point& now = at(newest());
+  const Point& now = now_;
   const auto ix = static_cast<std::int64_t>(std::floor(now.x.x() / s_.lap.radius));
   const auto iy = static_cast<std::int64_t>(std::floor(now.x.y() / s_.lap.radius));
   std::vector<std::size_t>& found = found_;
@@ -352,7 +357,7 @@ double LapPredictor::ratio(const Follower& fw) const {
     if (var > 0) return std::clamp((fw.stp - fw.st * fw.sp / n) / var, kMinRatio, kMaxRatio);
   }
   const double v_then = speed_at(fw.f);
-  return std::clamp(at(newest()).speed / v_then, kMinRatio, kMaxRatio);
+  return std::clamp(now_.speed / v_then, kMinRatio, kMaxRatio);
 }
 
 double LapPredictor::time_at(double f) const {
@@ -410,7 +415,7 @@ bool LapPredictor::position_at_time(std::size_t g, std::size_t& hint, double t, 
 bool LapPredictor::predict(double horizon, ModelPrediction& out) const {
   if (followers_.empty())
     return fallback_ && fallback_->ready() && fallback_->predict(horizon, out);
-  const Point& now = at(newest());
+  const Point& now = now_;
   const double fade = std::exp(-horizon / s_.lap.offset_time);
   Vec2 sum = Vec2::Zero();
   Mat2 second = Mat2::Zero();

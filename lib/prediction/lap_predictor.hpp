@@ -135,6 +135,8 @@ class LapPredictor : public TrackPredictor {
   std::size_t indexed_ = 0, stale_ = 0;  ///< grid entries, and those evicted
   std::vector<Follower> followers_;
   double last_search_ = -1e300;
+  Point now_{};  ///< the latest row's point (stored or not)
+  bool have_now_ = false;
   bool now_ok_ = false;  ///< the latest row is a position with a heading, moving
   Mat2 P_ = Mat2::Zero();
   double cos_heading_;
