@@ -96,6 +96,16 @@ inline Innovation<T> innovation(const Belief<T>& b, const Vec2T<T>& y, const Mat
   return in;
 }
 
+/// -log N(v; 0, S) of an innovation without the constant log 2 pi:
+/// 1/2 (v^T S^-1 v + log det S), the term of tsp-tune's likelihood.
+template <typename T>
+T neg_log_likelihood(const Innovation<T>& in) {
+  using std::log;
+  const Mat2T<T>& S = in.S;
+  const T det = S(0, 0) * S(1, 1) - S(0, 1) * S(1, 0);
+  return T(0.5) * (in.nis + log(det));
+}
+
 /// The update (eq. 16-18): L = P S^-1, x += L v, and the Joseph form
 /// P = (I - L) P (I - L)^T + L R L^T, which stays symmetric positive
 /// definite under rounding where eq. 18 as written need not.
@@ -151,6 +161,28 @@ struct StepOutcome {
   Innovation<T> innovation;  ///< of the measurement (Updated, Gated)
 };
 
+/// The verdict on a position measurement `z` of covariance `R` against the
+/// prior `b` (any belief with an `innovation` overload: this file's, or the
+/// model bank's GaussianBelief): its innovation (eq. 17), Failed when S is
+/// not positive definite or anything is not finite, Gated when its NIS
+/// exceeds `gate` (0: no gate), else Updated: the caller applies the update.
+template <typename B, typename T>
+inline StepOutcome<T> screen(const B& b, const Vec2T<T>& z, const Mat2T<T>& R, double gate) {
+  using std::isfinite;  // ceres::isfinite for Jets, by ADL
+  StepOutcome<T> out;
+  out.innovation = innovation(b, z, R);
+  if (!out.innovation.ok || !isfinite(out.innovation.nis) || !b.x.allFinite()) {
+    out.result = StepResult::Failed;  // item 8: data, not a crash
+    return out;
+  }
+  if (gate > 0 && out.innovation.nis > T(gate)) {
+    out.result = StepResult::Gated;
+    return out;
+  }
+  out.result = StepResult::Updated;
+  return out;
+}
+
 /// One step of the continuous-discrete EKF, the one the tracker and tuning's
 /// replay both run: propagate `b` over `dt` with the input `u` and process
 /// noise PSD `Q` (eq. 11, 13); with a measurement `z` (nullptr: none) of
@@ -161,21 +193,10 @@ template <typename T>
 inline StepOutcome<T> ekf_step(Belief<T>& b, const MotionInput<T>& u, const T& dt,
                                const Mat2T<T>& Q, const Vec2T<T>* z, const Mat2T<T>& R,
                                double gate = 0) {
-  using std::isfinite;  // ceres::isfinite for Jets, by ADL
-  StepOutcome<T> out;
   propagate(b, u, dt, Q);
-  if (!z) return out;
-  out.innovation = innovation(b, *z, R);
-  if (!out.innovation.ok || !isfinite(out.innovation.nis) || !b.x.allFinite()) {
-    out.result = StepResult::Failed;  // item 8: data, not a crash
-    return out;
-  }
-  if (gate > 0 && out.innovation.nis > T(gate)) {
-    out.result = StepResult::Gated;
-    return out;
-  }
-  update(b, out.innovation, R);
-  out.result = StepResult::Updated;
+  if (!z) return {};
+  StepOutcome<T> out = screen(b, *z, R, gate);
+  if (out.result == StepResult::Updated) update(b, out.innovation, R);
   return out;
 }
 

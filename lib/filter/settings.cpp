@@ -7,6 +7,26 @@
 
 namespace tsp {
 
+const char* to_string(FilterModel m) {
+  switch (m) {
+    case FilterModel::Circle:
+      return "circle";
+    case FilterModel::Cv:
+      return "cv";
+    case FilterModel::Ctrv:
+      return "ctrv";
+    case FilterModel::Imm:
+      return "imm";
+  }
+  return "?";
+}
+
+FilterModel parse_filter_model(const std::string& name) {
+  for (FilterModel m : {FilterModel::Circle, FilterModel::Cv, FilterModel::Ctrv, FilterModel::Imm})
+    if (name == to_string(m)) return m;
+  throw ConfigError("model: expected circle, cv, ctrv or imm, got '" + name + "'");
+}
+
 int SampleSpan::samples(double dt, int min) const {
   const double n = seconds ? value / dt : value;
   const long r = std::lround(n);
@@ -54,6 +74,12 @@ void FilterSettings::validate() const {
   if (!P0.isZero() && !positive_definite(P0))
     throw ConfigError(
         "p0_ee, p0_en, p0_nn: initial covariance must be positive definite (or all 0)");
+  if (!(q_accel >= 0) || !std::isfinite(q_accel))
+    throw ConfigError("q-accel must be a finite number >= 0 m^2/s^3");
+  if (!(q_turn >= 0) || !std::isfinite(q_turn))
+    throw ConfigError("q-turn must be a finite number >= 0 rad^2/s^3");
+  if (!(imm_stay > 0.5 && imm_stay < 1))
+    throw ConfigError("imm-stay must be a probability between 0.5 and 1 (both excluded)");
   if (min_pairs < 0) throw ConfigError("min-pairs must be >= 0");
   if (!(min_turn_rate >= 0) || !std::isfinite(min_turn_rate))
     throw ConfigError("min-turn-rate must be a finite number >= 0 rad/s");

@@ -23,6 +23,20 @@ enum class SpeedSource : unsigned char {
   Column,  ///< the log's speed column (an error without one)
 };
 
+/// The state model the filter runs: the paper's (circular motion about a
+/// fitted centre) or one of the model bank (lib/filter/models).
+enum class FilterModel : unsigned char {
+  Circle,  ///< the paper: x = [pe, pn], input from the rotation fit (eq. 3-18)
+  Cv,      ///< constant velocity, linear KF on [pe, pn, ve, vn]
+  Ctrv,    ///< constant turn rate and velocity, EKF on [pe, pn, v, psi, omega]
+  Imm,     ///< interacting multiple model over CV and a coordinated turn
+};
+
+/// "circle", "cv", "ctrv", "imm".
+const char* to_string(FilterModel m);
+/// The inverse of to_string; throws ConfigError naming `model` otherwise.
+FilterModel parse_filter_model(const std::string& name);
+
 /// A length given either in samples or in seconds ("10" or "0.5s"); the
 /// run turns seconds into samples with the log's median sample interval.
 struct SampleSpan {
@@ -36,10 +50,21 @@ struct SampleSpan {
 };
 
 struct FilterSettings {
+  // The state model; circle is the paper's filter, the others the model bank.
+  FilterModel model = FilterModel::Circle;
+  /// imm: probability of staying in a mode over one second (Markov chain in
+  /// continuous time, scaled to each step's dt); in (0.5, 1).
+  double imm_stay = 0.95;
+
   // Noise (the quantities tsp-tune estimates).
   Mat2 Q = Mat2::Identity() * 1.0;   ///< process noise PSD of xi (eq. 9) [m^2/s]
   Mat2 R = Mat2::Identity() * 0.25;  ///< measurement noise when a row has none [m^2]
   Mat2 P0 = Mat2::Zero();            ///< initial covariance; zero: the first fix's R
+  /// cv, ctrv, imm: PSD of the white acceleration noise [m^2/s^3] (per axis
+  /// for cv and imm, along the track for ctrv).
+  double q_accel = 1.0;
+  /// ctrv, imm: PSD of the white noise on the turn rate's derivative [rad^2/s^3].
+  double q_turn = 0.1;
 
   // Motion input fit (eq. 4-8).
   SampleSpan fit_window{2.0, true};  ///< positions the fit spans (>= 2 baselines + 1)
