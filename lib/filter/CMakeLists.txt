@@ -1,3 +1,4 @@
-add_library(tsp_filter settings.cpp track_status.cpp tracker.cpp measurement_noise.cpp)
+add_library(tsp_filter settings.cpp track_status.cpp tracker.cpp model_bank.cpp
+            measurement_noise.cpp)
 target_link_libraries(tsp_filter PUBLIC tsp::core tsp::models PRIVATE tsp_warnings)
 add_library(tsp::filter ALIAS tsp_filter)
