@@ -20,7 +20,9 @@ const char* kDescription =
     "tsp-filter: the target's filtered track and predicted path from a position log.\n"
     "\n"
     "Runs the paper's EKF (circular motion about a centre fitted from the rotation of\n"
-    "position differences) over every row of LOG, and the predictor at each horizon.\n"
+    "position differences) over every row of LOG, and the predictor at each horizon;\n"
+    "--model cv, ctrv or imm runs one of the model bank instead (constant velocity,\n"
+    "constant turn rate and velocity, the IMM over CV and a coordinated turn).\n"
     "Writes into OUTDIR: track.csv (one row per log row), predictions.csv (t, horizon,\n"
     "pe, pn), summary.json (counts, errors against truth when the log has it) and\n"
     "config.toml (every setting, so `tsp-filter LOG -o OUT2 --config OUTDIR/config.toml`\n"
@@ -68,7 +70,8 @@ int main(int argc, char** argv) {
     const bool show_progress = !quiet && ::isatty(STDERR_FILENO) && log.rows.size() > 200000;
     tsp::RunCsvWriter files(
         [&](std::string_view text) { out.append(tsp::kTrackFile, text); },
-        [&](std::string_view text) { out.append(tsp::kPredictionsFile, text); });
+        [&](std::string_view text) { out.append(tsp::kPredictionsFile, text); },
+        config.settings.model);
     const tsp::FilterRun run =
         tsp::run_filter(log, config.settings, &files, [&](std::size_t done, std::size_t all) {
           if (show_progress)
@@ -98,6 +101,11 @@ int main(int argc, char** argv) {
       std::printf("  track: %zu updated, %zu predicted, %zu gated, %zu lost, %zu resets\n",
                   st.updated, st.predicted, st.gated, st.lost,
                   st.resets_first + st.resets_gap + st.resets_gated + st.resets_numerical);
+      if (config.settings.model == tsp::FilterModel::Imm)
+        std::printf("  model: imm; the CV mode the more probable after %zu steps, CT after %zu\n",
+                    st.cv, st.ct);
+      else if (config.settings.model != tsp::FilterModel::Circle)
+        std::printf("  model: %s\n", tsp::to_string(config.settings.model));
       if (run.has_truth) {
         std::printf("  error vs truth: filtered %.3f m RMSE, raw %.3f m (filtered/raw %.2f)\n",
                     run.truth.filtered_rmse, run.truth.raw_rmse, run.truth.ratio());

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "core/interpolation.hpp"
+#include "filter/model_bank.hpp"
 #include "prediction/forecaster.hpp"
 
 namespace tsp {
@@ -57,7 +58,6 @@ FilterRun run_filter(const PositionLog& log, const FilterSettings& settings, Run
   const FilterSettings& s = run.resolved.settings;
   count_gaps(log, run.resolved.median_dt, run);
 
-  Tracker<double> tracker(run.resolved, NoiseModel<double>::from(s));
   Forecaster forecaster(forecast_settings(run.resolved), s.horizons);
   const std::size_t n = log.rows.size();
 
@@ -69,9 +69,9 @@ FilterRun run_filter(const PositionLog& log, const FilterSettings& settings, Run
   run.truth.prediction_count.assign(nh, 0);
   std::size_t updates_seen = 0;
   std::vector<Prediction> predicted;
-  for (std::size_t i = 0; i < n; ++i) {
+  // What a row of the track gives the outputs and the scores, whatever the model.
+  const auto take = [&](std::size_t i, const TrackPoint<double>& p) {
     const Measurement& m = log.rows[i];
-    const TrackPoint<double>& p = tracker.step(m);
     if (rows) rows->track(p);
 
     // The measurement the row used (updated, reset), for the predictors'
@@ -107,8 +107,14 @@ FilterRun run_filter(const PositionLog& log, const FilterSettings& settings, Run
         ++run.truth.raw_count;
       }
     }
-    if (progress && (i & 0xFFFF) == 0) progress(i, n);
-  }
+  };
+  with_tracker(run.resolved, NoiseModel<double>::from(s), [&](auto& tracker) {
+    for (std::size_t i = 0; i < n; ++i) {
+      take(i, tracker.step(log.rows[i]));
+      if (progress && (i & 0xFFFF) == 0) progress(i, n);
+    }
+    run.stats = tracker.stats();
+  });
   if (progress) progress(n, n);
   if (run.truth.filtered_count)
     run.truth.filtered_rmse = std::sqrt(se_filtered / run.truth.filtered_count);
@@ -117,7 +123,6 @@ FilterRun run_filter(const PositionLog& log, const FilterSettings& settings, Run
     const std::size_t c = run.truth.prediction_count[k];
     run.truth.prediction_rmse.push_back(c ? std::sqrt(se_predicted[k] / c) : 0.0);
   }
-  run.stats = tracker.stats();
   for (std::size_t k = 0; k < nh; ++k) {
     run.predictions_by_source.emplace_back();
     for (std::size_t j = 0; j < 5; ++j)

@@ -15,6 +15,7 @@ namespace {
 using Kind = SettingKey::Kind;
 using Values = std::vector<std::string>;
 
+const char* kModel = "Model (circle: the paper's; cv, ctrv, imm: the model bank)";
 const char* kNoise = "Noise (what tsp-tune estimates)";
 const char* kFit = "Motion fit (eq. 4-8)";
 const char* kPredict = "Prediction (eq. 19-21)";
@@ -119,6 +120,35 @@ SettingKey column_entry(const char* key, const char* help) {
           [](FilterConfig& c, const Values& v) { c.columns.*F = v.empty() ? "" : v.back(); }};
 }
 
+bool bank(const FilterConfig& c) {
+  return c.settings.model != FilterModel::Circle;
+}
+bool turns(const FilterConfig& c) {
+  return c.settings.model == FilterModel::Ctrv || c.settings.model == FilterModel::Imm;
+}
+
+void model_keys(std::vector<SettingKey>& k) {
+  k.push_back({"model",
+               kModel,
+               "the filter's state model: circle (the paper), cv, ctrv or imm (CV and CT)",
+               Kind::Choice,
+               {"circle", "cv", "ctrv", "imm"},
+               [](const FilterConfig& c) -> Values { return {to_string(c.settings.model)}; },
+               [](FilterConfig& c, const Values& v) {
+                 c.settings.model = parse_filter_model(one(v, "model"));
+               },
+               bank});
+  k.push_back(
+      {"imm-stay",
+       kModel,
+       "imm: probability of staying in a mode over one second (0.5..1)",
+       Kind::Real,
+       {},
+       [](const FilterConfig& c) -> Values { return {exact(c.settings.imm_stay)}; },
+       [](FilterConfig& c, const Values& v) { c.settings.imm_stay = real(v, "imm-stay"); },
+       [](const FilterConfig& c) { return c.settings.model == FilterModel::Imm; }});
+}
+
 void noise_keys(std::vector<SettingKey>& k) {
   k.push_back(matrix_entry<&FilterSettings::Q, 0, 0>("q-ee", "process noise PSD, east [m^2/s]"));
   k.push_back(
@@ -134,6 +164,22 @@ void noise_keys(std::vector<SettingKey>& k) {
   k.push_back(
       matrix_entry<&FilterSettings::P0, 0, 1>("p0-en", "initial covariance, east-north [m^2]"));
   k.push_back(matrix_entry<&FilterSettings::P0, 1, 1>("p0-nn", "initial covariance, north [m^2]"));
+  k.push_back({"q-accel",
+               kNoise,
+               "cv, ctrv, imm: white acceleration noise PSD [m^2/s^3]",
+               Kind::Real,
+               {},
+               [](const FilterConfig& c) -> Values { return {exact(c.settings.q_accel)}; },
+               [](FilterConfig& c, const Values& v) { c.settings.q_accel = real(v, "q-accel"); },
+               bank});
+  k.push_back({"q-turn",
+               kNoise,
+               "ctrv, imm: turn-rate noise PSD [rad^2/s^3]",
+               Kind::Real,
+               {},
+               [](const FilterConfig& c) -> Values { return {exact(c.settings.q_turn)}; },
+               [](FilterConfig& c, const Values& v) { c.settings.q_turn = real(v, "q-turn"); },
+               turns});
 }
 
 void fit_keys(std::vector<SettingKey>& k) {
@@ -349,6 +395,7 @@ void column_keys(std::vector<SettingKey>& k) {
 
 std::vector<SettingKey> make_keys() {
   std::vector<SettingKey> k;
+  model_keys(k);
   noise_keys(k);
   fit_keys(k);
   prediction_keys(k);
@@ -376,7 +423,7 @@ std::string config_toml(const FilterConfig& c, const std::string& header_comment
   std::string group;
   for (const SettingKey& k : setting_keys()) {
     const Values v = k.get(c);
-    if (v.empty()) continue;
+    if (v.empty() || (k.written && !k.written(c))) continue;
     if (k.group != group) {
       group = k.group;
       text += "\n# " + group + "\n";

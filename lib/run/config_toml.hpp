@@ -48,6 +48,9 @@ struct SettingKey {
   /// Sets the value from text (one element, or an array's several); throws
   /// ConfigError naming the key when it is not a valid value.
   void (*set)(FilterConfig& c, const std::vector<std::string>& values);
+  /// When config.toml has the key (none: always). The model bank's keys are
+  /// left out of a circle run's, which then reads as it always did.
+  bool (*written)(const FilterConfig& c) = nullptr;
 };
 
 /// Every setting, in the order --help and config.toml list them.
@@ -58,7 +61,8 @@ void apply_setting(const SettingKey& key, FilterConfig& c, const std::vector<std
 
 /// The text of config.toml for `c`: `header_comment` (one '#' line per line
 /// of it), then per group a heading and each key with its help line. Keys
-/// without a value (an empty column name) are left out.
+/// without a value (an empty column name), or not `written` for `c`, are
+/// left out.
 std::string config_toml(const FilterConfig& c, const std::string& header_comment);
 
 /// Reads config text over `start`. Throws InputError "name:line: ..." for an

@@ -14,12 +14,12 @@ constexpr std::size_t kChunk = 1 << 20;
 constexpr std::size_t kBatch = 1 << 13;  // rows handed over at a time
 }  // namespace
 
-RunCsvWriter::RunCsvWriter(Sink track, Sink predictions)
+RunCsvWriter::RunCsvWriter(Sink track, Sink predictions, FilterModel model)
     : track_sink_(std::move(track)),
       predictions_sink_(std::move(predictions)),
       track_(kChunk + 4096),
       predictions_(kChunk + 4096) {
-  track_.header(kTrackColumns);
+  track_.header(track_header(model));
   predictions_.header(kPredictionColumns);
   filling_.track.reserve(kBatch);
   filling_.predictions.reserve(4 * kBatch);
@@ -107,7 +107,7 @@ void RunCsvWriter::work() {
 RunText run_filter_text(const PositionLog& log, const FilterSettings& settings) {
   RunText r;
   RunCsvWriter files([&](std::string_view t) { r.track_csv += t; },
-                     [&](std::string_view t) { r.predictions_csv += t; });
+                     [&](std::string_view t) { r.predictions_csv += t; }, settings.model);
   r.run = run_filter(log, settings, &files);
   files.finish();
   return r;
@@ -139,7 +139,21 @@ std::string summary_json(const std::string& log_path, const PositionLog& log, co
                  {"gap", st.resets_gap},
                  {"gated", st.resets_gated},
                  {"numerical", st.resets_numerical}};
-  j["model_use"] = {{"circle", st.circle}, {"straight", st.straight}, {"still", st.still}};
+  switch (rs.settings.model) {
+    case FilterModel::Circle:
+      j["model_use"] = {{"circle", st.circle}, {"straight", st.straight}, {"still", st.still}};
+      break;
+    case FilterModel::Cv:
+      j["model_use"] = {{"cv", st.cv}};
+      break;
+    case FilterModel::Ctrv:
+      j["model_use"] = {{"ctrv", st.ctrv}};
+      break;
+    case FilterModel::Imm:  // the more probable mode after each step
+      j["model_use"] = {{"cv", st.cv}, {"ct", st.ct}};
+      break;
+  }
+  if (rs.settings.model != FilterModel::Circle) j["model"] = to_string(rs.settings.model);
   j["resolved"] = {{"fit_window_pairs", rs.fit.window},
                    {"baseline_samples", rs.fit.baseline},
                    {"observation_window_pairs", rs.observer.window},

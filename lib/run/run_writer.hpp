@@ -29,10 +29,11 @@ namespace tsp {
 /// handed on by a thread of its own, a batch at a time while the run makes
 /// the next: formatting and writing were a third of a run, and the machine
 /// has a second core. The sinks are called from that thread only, in order.
+/// `model` is the run's (track.csv's header depends on it).
 class RunCsvWriter : public RunRows {
  public:
   using Sink = std::function<void(std::string_view)>;
-  RunCsvWriter(Sink track, Sink predictions);
+  RunCsvWriter(Sink track, Sink predictions, FilterModel model = FilterModel::Circle);
   ~RunCsvWriter() override;
   RunCsvWriter(const RunCsvWriter&) = delete;
   RunCsvWriter& operator=(const RunCsvWriter&) = delete;

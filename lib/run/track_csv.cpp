@@ -11,6 +11,14 @@ const char* const kTrackColumns =
     "t,pe,pn,p_ee,p_en,p_nn,status,reset,innov_e,innov_n,nis,model,speed,heading_e,heading_n,"
     "turn_rate,centre_e,centre_n,radius";
 
+const char* const kModeColumns = "mode_cv,mode_ct";
+
+std::string track_header(FilterModel model) {
+  std::string h = kTrackColumns;
+  if (model != FilterModel::Circle) h.append(",").append(kModeColumns);
+  return h;
+}
+
 namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 }  // namespace
@@ -31,7 +39,8 @@ void write_track_row(CsvWriter& w, const TrackPoint<double>& p) {
   const MotionInput<double>& u = p.model;
   const bool moving = !lost && u.kind != MotionKind::Still;
   const bool circle = !lost && u.kind == MotionKind::Circle;
-  w.text(lost ? "" : to_string(u.kind));
+  const bool paper = p.filter == FilterModel::Circle;
+  w.text(lost ? "" : paper ? to_string(u.kind) : to_string(p.filter));
   w.fixed(moving ? u.speed : kNaN, 6);
   w.fixed(moving ? u.heading.x() : kNaN, 6);
   w.fixed(moving ? u.heading.y() : kNaN, 6);
@@ -39,6 +48,10 @@ void write_track_row(CsvWriter& w, const TrackPoint<double>& p) {
   w.fixed(circle ? u.centre.x() : kNaN, 6);
   w.fixed(circle ? u.centre.y() : kNaN, 6);
   w.fixed(circle ? u.radius : kNaN, 6);
+  if (!paper) {
+    w.fixed(lost ? kNaN : p.modes.x(), 6);
+    w.fixed(lost ? kNaN : p.modes.y(), 6);
+  }
   w.end_row();
 }
 
@@ -49,6 +62,7 @@ std::vector<TrackRow> parse_track_csv(std::string_view text, const std::string& 
   const std::size_t status = csv.column("status"), reset = csv.column("reset", false);
   const std::size_t ie = csv.column("innov_e", false), in = csv.column("innov_n", false);
   const std::size_t nis = csv.column("nis", false);
+  const std::size_t mode_cv = csv.column("mode_cv", false), mode_ct = csv.column("mode_ct", false);
   std::vector<TrackRow> rows;
   while (csv.next()) {
     TrackRow r;
@@ -68,6 +82,7 @@ std::vector<TrackRow> parse_track_csv(std::string_view text, const std::string& 
     r.P << csv.number(pee), csv.number(pen), csv.number(pen), csv.number(pnn);
     r.innovation = {csv.number(ie), csv.number(in)};
     r.nis = csv.number(nis);
+    r.modes = {csv.number(mode_cv), csv.number(mode_ct)};
     rows.push_back(r);
   }
   if (rows.empty()) throw InputError(name, 0, 0, "a header without rows");

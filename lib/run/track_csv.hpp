@@ -2,10 +2,12 @@
 // track.csv of a tsp-filter run folder, written and read in one place: one
 // row per log row, `t,pe,pn,p_ee,p_en,p_nn,status,reset,innov_e,innov_n,
 // nis,model,speed,heading_e,heading_n,turn_rate,centre_e,centre_n,radius`
-// (README, "tsp-filter").
+// (README, "tsp-filter"); the model bank's runs (cv, ctrv, imm) add
+// `mode_cv,mode_ct` at the end, the IMM's mode probabilities (empty for cv
+// and ctrv), so that the paper's files stay as they were.
 //
 //   CsvWriter w;
-//   w.header(kTrackColumns);
+//   w.header(track_header(settings.model));
 //   write_track_row(w, tracker.step(m));                 // per log row
 //   const std::vector<TrackRow> rows = parse_track_csv(w.str(), "track.csv");
 //
@@ -24,10 +26,14 @@
 
 namespace tsp {
 
-/// The header of track.csv, comma separated.
+/// The header of track.csv, comma separated: the paper's columns...
 extern const char* const kTrackColumns;
+/// ... and the model bank's two after them.
+extern const char* const kModeColumns;
+/// The header of a run with `model`.
+std::string track_header(FilterModel model);
 
-/// Appends the row of `p` to `w`.
+/// Appends the row of `p` to `w` (with the mode columns unless p.filter is circle).
 void write_track_row(CsvWriter& w, const TrackPoint<double>& p);
 
 /// One row of track.csv read back. Lost rows and the cells a row leaves
@@ -40,11 +46,12 @@ struct TrackRow {
   ResetCause reset = ResetCause::None;
   Vec2 innovation = Vec2::Zero();  ///< [m]
   double nis = 0;
+  Vec2 modes = Vec2::Zero();  ///< imm: [mode_cv, mode_ct]; NaN where empty or absent
   bool has_estimate() const { return status != TrackStatus::Lost && x.allFinite(); }
 };
 
 /// Parses the text of track.csv (`name` for messages). Needs the columns
-/// t,pe,pn,p_ee,p_en,p_nn,status (reset, innov_e, innov_n, nis optional),
+/// t,pe,pn,p_ee,p_en,p_nn,status (reset, innov_e, innov_n, nis, mode_cv, mode_ct optional),
 /// times strictly increasing, known status and reset names, numbers in the
 /// one grammar of CsvReader. Throws InputError "name:line:col: ...".
 std::vector<TrackRow> parse_track_csv(std::string_view text, const std::string& name);
