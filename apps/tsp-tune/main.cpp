@@ -65,11 +65,11 @@ int main(int argc, char** argv) {
     if (!cmd.quiet)
       tuning.progress = [&](const Candidate& c) {
         std::fprintf(stderr,
-                     "tsp-tune: %-6s window %-5s baseline %-5s  Q %s  R %s  train %.5g  held-out "
-                     "%.5g  (%d iterations, %.2f s)\n",
-                     c.stage.c_str(), c.window.str().c_str(), c.baseline.str().c_str(),
-                     matrix_text(c.settings.Q).c_str(), matrix_text(c.settings.R).c_str(), c.train,
-                     c.held_out, c.iterations, c.seconds);
+                     "tsp-tune: %-6s %s  R %s  train %.5g  held-out %.5g  (%d iterations, %.2f "
+                     "s)\n",
+                     c.stage.c_str(), tsp::tuning::candidate_text(c).c_str(),
+                     matrix_text(c.settings.R).c_str(), c.train, c.held_out, c.iterations,
+                     c.seconds);
       };
     const tsp::tuning::TuneResult r = tsp::tuning::tune(logs, start, tuning);
     const Candidate& chosen = r.table[r.chosen];
@@ -87,9 +87,7 @@ int main(int argc, char** argv) {
       std::printf("tsp-tune: %zu log%s, %zu rows; objective %s; held-out: %s\n", logs.size(),
                   logs.size() == 1 ? "" : "s", rows, tsp::tuning::to_string(tuning.objective),
                   r.held_out_scheme.c_str());
-      std::printf("  chosen: fit-window %s, baseline %s; Q = %s m^2/s, R = %s m^2\n",
-                  chosen.window.str().c_str(), chosen.baseline.str().c_str(),
-                  matrix_text(r.settings.Q).c_str(), matrix_text(r.settings.R).c_str());
+      std::printf("  %s\n", tsp::tuning::chosen_text(r).c_str());
       std::printf("  held-out objective: starting config %.5g, tuned %.5g (%+.5g); train %.5g\n",
                   first.held_out, chosen.held_out, chosen.held_out - first.held_out, chosen.train);
       if (std::isfinite(r.start_truth_rmse))

@@ -7,6 +7,10 @@
 // Diagonal M (the default) has c = 0: a and b are the logs of the standard
 // deviations, M = diag(e^2a, e^2b). Slots a solver does not move keep the
 // value of the starting settings.
+//
+// The model bank (cv, ctrv, imm) has scalar PSDs instead of Q: q-accel and
+// q-turn, each q = exp(2 a) (a the log of its square root, as for the
+// diagonal of Q), and the same R.
 
 #include <array>
 #include <cmath>
@@ -18,17 +22,26 @@
 
 namespace tsp::tuning {
 
-/// The six slots of the parameter vector, in this order.
-enum NoiseSlot : int { kQee = 0, kQnn, kQen, kRee, kRnn, kRen, kSlots };
+/// The slots of the parameter vector, in this order.
+enum NoiseSlot : int { kQee = 0, kQnn, kQen, kRee, kRnn, kRen, kQaccel, kQturn, kSlots };
 
 /// Which slots are tuned; the others stay at the starting values.
 struct NoiseParameters {
-  std::array<bool, kSlots> free{true, true, false, true, true, false};
+  std::array<bool, kSlots> free{true, true, false, true, true, false, false, false};
 
   /// Diagonal Q and R (the default), or full 2x2 ones.
   static NoiseParameters for_matrices(bool tune_q, bool tune_r, bool full) {
     NoiseParameters p;
-    p.free = {tune_q, tune_q, tune_q && full, tune_r, tune_r, tune_r && full};
+    p.free = {tune_q, tune_q, tune_q && full, tune_r, tune_r, tune_r && full, false, false};
+    return p;
+  }
+  /// The noise of `model`: Q (for_matrices) for circle; q-accel, and q-turn
+  /// for ctrv and imm, in Q's place for the model bank.
+  static NoiseParameters for_model(FilterModel model, bool tune_q, bool tune_r, bool full) {
+    if (model == FilterModel::Circle) return for_matrices(tune_q, tune_r, full);
+    NoiseParameters p = for_matrices(false, tune_r, full);
+    p.free[kQaccel] = tune_q;
+    p.free[kQturn] = tune_q && (model == FilterModel::Ctrv || model == FilterModel::Imm);
     return p;
   }
   int count() const {
@@ -60,10 +73,11 @@ Mat2T<T> from_cholesky(const T& a, const T& b, const T& c) {
   return M;
 }
 
-/// All six slots of the starting settings.
-inline std::array<double, kSlots> all_slots(const FilterSettings& s) {
+/// All slots of the starting settings.
+inline std::array<double, kSlots> all_slots(const FilterSettings& s, double floor = 1e-8) {
   const auto q = cholesky_slots(s.Q), r = cholesky_slots(s.R);
-  return {q[0], q[1], q[2], r[0], r[1], r[2]};
+  const auto log_sd = [&](double psd) { return 0.5 * std::log(std::max(psd, floor)); };
+  return {q[0], q[1], q[2], r[0], r[1], r[2], log_sd(s.q_accel), log_sd(s.q_turn)};
 }
 
 /// The free slots of `s`, in slot order: the solver's starting point.
@@ -76,10 +90,11 @@ inline std::vector<double> initial_parameters(const NoiseParameters& p, const Fi
 }
 
 /// The noise model for the free parameters `theta` (p.count() of them),
-/// the other slots taken from `fixed` (all six); P0 zero (the first fix's R).
+/// the other slots taken from `fixed` (all of them); P0 zero (the first fix's R).
 template <typename T>
 NoiseModel<T> noise_model(const NoiseParameters& p, const std::array<double, kSlots>& fixed,
                           const T* theta) {
+  using std::exp;
   std::array<T, kSlots> v;
   for (int i = 0, k = 0; i < kSlots; ++i)
     v[i] = p.free[i] ? theta[k++] : T(fixed[i]);
@@ -87,17 +102,22 @@ NoiseModel<T> noise_model(const NoiseParameters& p, const std::array<double, kSl
   n.Q = from_cholesky(v[kQee], v[kQnn], v[kQen]);
   n.R = from_cholesky(v[kRee], v[kRnn], v[kRen]);
   n.P0.setZero();
+  n.q_accel = exp(T(2) * v[kQaccel]);
+  n.q_turn = exp(T(2) * v[kQturn]);
   return n;
 }
 
-/// `s` with Q and R set from the free parameters `theta`; a matrix without
-/// a free slot stays exactly as it was (exp(log(x)) need not be x).
+/// `s` with Q, R (and q-accel, q-turn) set from the free parameters
+/// `theta`; a matrix or PSD without a free slot stays exactly as it was
+/// (exp(log(x)) need not be x).
 inline FilterSettings with_noise(const NoiseParameters& p, const FilterSettings& s,
                                  const std::vector<double>& theta) {
   const NoiseModel<double> n = noise_model(p, all_slots(s), theta.data());
   FilterSettings out = s;
   if (p.free[kQee] || p.free[kQnn] || p.free[kQen]) out.Q = n.Q;
   if (p.free[kRee] || p.free[kRnn] || p.free[kRen]) out.R = n.R;
+  if (p.free[kQaccel]) out.q_accel = n.q_accel;
+  if (p.free[kQturn]) out.q_turn = n.q_turn;
   return out;
 }
 

@@ -15,16 +15,22 @@
 //   RunScores<Jet> s = replay(log, trace, noise);           // per solver evaluation
 //   // s.nll = 1/2 sum over updated rows of (v' S^-1 v + log det S)
 //
+// The model bank (cv, ctrv, imm) has no fit: replay_model() runs its
+// Tracker itself, on Jets.
+//
 // Common mistake: a trace recorded with fit-source "filtered" or a gate
 // would not be valid for another Q and R; record_motion() refuses both.
 
 #include <cmath>
 #include <cstddef>
 #include <limits>
+#include <stdexcept>
+#include <type_traits>
 #include <vector>
 
 #include "core/measurement.hpp"
 #include "filter/ekf.hpp"
+#include "filter/model_bank.hpp"
 #include "filter/tracker.hpp"
 #include "prediction/predictor.hpp"
 
@@ -68,6 +74,40 @@ struct RunScores {
   bool ok = true;               ///< false: S was not positive definite at some row
 };
 
+/// What the objectives add up at each row with an estimate: the predictor
+/// (eq. 19-21) on the filtered states, as tsp-filter runs it, against the
+/// target's truth, and the filtered position against the log's truth.
+template <typename T>
+class RowScorer {
+ public:
+  RowScorer(const PositionLog& data, bool truth, const PredictionTarget* prediction)
+      : data_(data),
+        truth_(truth && data.has_truth()),
+        prediction_(prediction),
+        predictor_(prediction ? prediction->observer : CircleFitSettings{}) {}
+
+  /// Row i (not Lost) of status `status` with the filtered position x.
+  void add(std::size_t i, TrackStatus status, const Vec2T<T>& x, RunScores<T>& out) {
+    MotionInput<T> u;
+    if (prediction_ && predictor_.follow(status, data_.rows[i].t, x, u) &&
+        prediction_->truth[i].allFinite()) {
+      const Vec2T<T> p = predictor_.predict(u, prediction_->horizon);
+      out.prediction_error += (p - prediction_->truth[i].cast<T>()).squaredNorm();
+      ++out.predictions;
+    }
+    if (truth_ && data_.truth[i].allFinite()) {
+      out.squared_error += (x - data_.truth[i].cast<T>()).squaredNorm();
+      ++out.compared;
+    }
+  }
+
+ private:
+  const PositionLog& data_;
+  bool truth_;
+  const PredictionTarget* prediction_;
+  Predictor<T> predictor_;
+};
+
 /// The EKF over the log `data` with the decisions of `trace` and the noise `noise`.
 /// `truth` adds the squared error against the log's truth columns;
 /// `prediction` runs the predictor (eq. 19-21) on the filtered states, as
@@ -75,12 +115,10 @@ struct RunScores {
 template <typename T>
 RunScores<T> replay(const PositionLog& data, const MotionTrace& trace, const NoiseModel<T>& noise,
                     bool truth = false, const PredictionTarget* prediction = nullptr) {
-  using std::log;
   RunScores<T> out;
   Belief<T> b;
   double t_prev = 0, speed = std::numeric_limits<double>::quiet_NaN();
-  truth = truth && data.has_truth();
-  Predictor<T> predictor(prediction ? prediction->observer : CircleFitSettings{});
+  RowScorer<T> scorer(data, truth, prediction);
   for (std::size_t i = 0; i < data.rows.size(); ++i) {
     const Measurement& m = data.rows[i];
     const double dt = m.t - t_prev;
@@ -104,24 +142,48 @@ RunScores<T> replay(const PositionLog& data, const MotionTrace& trace, const Noi
       }
       if (updated) {
         // The Gaussian log-likelihood of the innovation without its constant.
-        const Mat2T<T>& S = o.innovation.S;
-        const T det = S(0, 0) * S(1, 1) - S(0, 1) * S(1, 0);
-        out.nll += T(0.5) * (o.innovation.nis + log(det));
+        out.nll += neg_log_likelihood(o.innovation);
         ++out.updated;
       }
     }
     if (std::isfinite(m.speed)) speed = m.speed;
-    MotionInput<T> u;
-    if (prediction && predictor.follow(status, m.t, b.x, u) && prediction->truth[i].allFinite()) {
-      const Vec2T<T> p = predictor.predict(u, prediction->horizon);
-      out.prediction_error += (p - prediction->truth[i].cast<T>()).squaredNorm();
-      ++out.predictions;
-    }
-    if (truth && data.truth[i].allFinite()) {
-      out.squared_error += (b.x - data.truth[i].cast<T>()).squaredNorm();
-      ++out.compared;
-    }
+    scorer.add(i, status, b.x, out);
   }
+  return out;
+}
+
+/// A model of the bank (cv, ctrv, imm: `rs.settings.model`) over the log
+/// `data` at the noise `noise`, by its own Tracker: no fit decides anything
+/// there, and with no gate (`rs` has none) the run's resets, predictions and
+/// losses depend on the log alone, so the Tracker on Jets is the replay.
+/// nll is the model's own (the IMM's: of its mixture); a numerical restart
+/// makes the run not ok, as a failed step does above.
+template <typename T>
+RunScores<T> replay_model(const PositionLog& data, const ResolvedSettings& rs,
+                          const NoiseModel<T>& noise, bool truth = false,
+                          const PredictionTarget* prediction = nullptr) {
+  RunScores<T> out;
+  RowScorer<T> scorer(data, truth, prediction);
+  with_tracker(rs, noise, [&](auto& tracker) {
+    using Model = std::decay_t<decltype(tracker.model())>;
+    if constexpr (Model::kModel == FilterModel::Circle) {
+      throw std::invalid_argument("replay_model: the circle model replays a MotionTrace");
+    } else {
+      for (std::size_t i = 0; i < data.rows.size(); ++i) {
+        const TrackPoint<T>& p = tracker.step(data.rows[i]);
+        if (p.reset == ResetCause::Numerical) {
+          out.ok = false;
+          return;
+        }
+        if (p.status == TrackStatus::Lost) continue;
+        if (p.status == TrackStatus::Updated) {
+          out.nll += tracker.model().nll();
+          ++out.updated;
+        }
+        scorer.add(i, p.status, p.belief.x, out);
+      }
+    }
+  });
   return out;
 }
 

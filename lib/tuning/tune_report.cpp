@@ -22,6 +22,42 @@ std::string matrix_text(const Mat2& M) {
   return t.append("]");
 }
 
+namespace {
+
+bool turns(FilterModel m) {
+  return m == FilterModel::Ctrv || m == FilterModel::Imm;
+}
+
+}  // namespace
+
+std::string candidate_text(const Candidate& c) {
+  const FilterSettings& s = c.settings;
+  char buf[160];
+  if (s.model == FilterModel::Circle)
+    std::snprintf(buf, sizeof buf, "window %-5s baseline %-5s  Q %s", c.window.str().c_str(),
+                  c.baseline.str().c_str(), matrix_text(s.Q).c_str());
+  else if (turns(s.model))
+    std::snprintf(buf, sizeof buf, "q-accel %.4g  q-turn %.4g", s.q_accel, s.q_turn);
+  else
+    std::snprintf(buf, sizeof buf, "q-accel %.4g", s.q_accel);
+  return buf;
+}
+
+std::string chosen_text(const TuneResult& r) {
+  const Candidate& c = r.table[r.chosen];
+  const FilterSettings& s = r.settings;
+  std::string t = "chosen: ";
+  if (s.model == FilterModel::Circle) {
+    t.append("fit-window ").append(c.window.str()).append(", baseline ").append(c.baseline.str());
+    t.append("; Q = ").append(matrix_text(s.Q)).append(" m^2/s");
+  } else {
+    t.append("model ").append(to_string(s.model));
+    t.append("; q-accel = ").append(fmt("%.4g", s.q_accel)).append(" m^2/s^3");
+    if (turns(s.model)) t.append(", q-turn = ").append(fmt("%.4g", s.q_turn)).append(" rad^2/s^3");
+  }
+  return t.append(", R = ").append(matrix_text(s.R)).append(" m^2");
+}
+
 std::string objective_words(Objective o, double horizon) {
   switch (o) {
     case Objective::Likelihood:
@@ -37,9 +73,10 @@ std::string objective_words(Objective o, double horizon) {
 }
 
 std::string table_csv(const TuneResult& r) {
-  std::string t =
-      "stage,window,baseline,window_samples,baseline_samples,q_ee,q_en,q_nn,r_ee,r_en,r_nn,"
-      "train,held_out,iterations,seconds,chosen\n";
+  const bool paper = r.settings.model == FilterModel::Circle;
+  std::string t = "stage,window,baseline,window_samples,baseline_samples,";
+  t.append(paper ? "q_ee,q_en,q_nn" : "q_accel,q_turn");
+  t.append(",r_ee,r_en,r_nn,train,held_out,iterations,seconds,chosen\n");
   for (std::size_t i = 0; i < r.table.size(); ++i) {
     const Candidate& c = r.table[i];
     const Mat2 &Q = c.settings.Q, &R = c.settings.R;
@@ -47,7 +84,11 @@ std::string table_csv(const TuneResult& r) {
     t.append(c.stage).append(",").append(c.window.str()).append(",").append(c.baseline.str());
     t.append(",").append(std::to_string(c.window_samples));
     t.append(",").append(std::to_string(c.baseline_samples));
-    for (double v : {Q(0, 0), Q(0, 1), Q(1, 1), R(0, 0), R(0, 1), R(1, 1), c.train, c.held_out})
+    if (paper)
+      t.append(",").append(fmt("%.9g", Q(0, 0))).append(",").append(fmt("%.9g", Q(0, 1)));
+    t.append(",").append(fmt("%.9g", paper ? Q(1, 1) : c.settings.q_accel));
+    if (!paper) t.append(",").append(fmt("%.9g", c.settings.q_turn));
+    for (double v : {R(0, 0), R(0, 1), R(1, 1), c.train, c.held_out})
       t.append(",").append(fmt("%.9g", v));
     t.append(",").append(std::to_string(c.iterations)).append(",").append(fmt("%.3f", c.seconds));
     t.append(i == r.chosen ? ",1\n" : ",0\n");
@@ -62,14 +103,21 @@ std::string config_header(const std::vector<PositionLog>& logs, const TuneOption
   std::string data = "tuned on";
   for (std::size_t i = 0; i < logs.size(); ++i)
     data += (i ? ", " : " ") + logs[i].path + " (" + std::to_string(logs[i].rows.size()) + " rows)";
+  const bool paper = r.settings.model == FilterModel::Circle;
+  const std::string how =
+      paper ? "\nchosen: fit-window " + chosen.window.str() + ", baseline " +
+                  chosen.baseline.str() + ", the best held-out of " +
+                  std::to_string(r.table.size() - 1) +
+                  " candidates\ntuned with the fit on measurements and no gate (a smooth "
+                  "objective, METHOD.md item 4)"
+            : std::string("\nmodel ") + to_string(r.settings.model) +
+                  ": its noise tuned, one candidate (no fit, no spans to choose)\ntuned with no "
+                  "gate (the run's decisions then depend on the log alone)";
   return "tsp-tune settings, " + data + "\nobjective: " + objective_words(o.objective, o.horizon) +
          "\nheld-out score (" + r.held_out_scheme + "): starting config " +
          fmt("%.6g", first.held_out) + ", tuned " + fmt("%.6g", chosen.held_out) + "; train " +
-         fmt("%.6g", chosen.train) + "\nchosen: fit-window " + chosen.window.str() + ", baseline " +
-         chosen.baseline.str() + ", the best held-out of " + std::to_string(r.table.size() - 1) +
-         " candidates\ntuned with the fit on measurements and no gate (a smooth objective, "
-         "METHOD.md item 4); the gate below is the one given\nuse it with: tsp-filter LOG -o "
-         "OUTDIR --config " +
+         fmt("%.6g", chosen.train) + how +
+         "; the gate below is the one given\nuse it with: tsp-filter LOG -o OUTDIR --config " +
          config_name;
 }
 

@@ -24,12 +24,22 @@ namespace tsp::tuning {
 /// "[a b; c d]", each to 4 significant digits.
 std::string matrix_text(const Mat2& M);
 
+/// A candidate's spans and process noise as tsp-tune's progress line shows
+/// them: "window 2s    baseline 0.5s   Q [...]", or for the model bank
+/// "q-accel 1.2 q-turn 0.05" (q-turn for ctrv and imm).
+std::string candidate_text(const Candidate& c);
+
+/// "chosen: fit-window 2s, baseline 0.5s; Q = [...] m^2/s, R = [...] m^2", or
+/// for the model bank its q-accel (and q-turn) and R.
+std::string chosen_text(const TuneResult& r);
+
 /// The objective in words, with its unit, as the config's header names it.
 std::string objective_words(Objective o, double horizon);
 
 /// The tuning table: a header line, then one row per candidate of r.table
 /// (stage, window, baseline, their samples, Q, R, train, held_out,
-/// iterations, seconds, chosen 0/1).
+/// iterations, seconds, chosen 0/1); for the model bank q_accel, q_turn in
+/// the place of Q's three columns.
 std::string table_csv(const TuneResult& r);
 
 /// The comment lines (without '#') that head the tuned config: the logs

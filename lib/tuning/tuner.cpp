@@ -58,8 +58,12 @@ void parallel_for(std::size_t n, int threads, const Job& job) {
 template <typename T>
 RunScores<T> run_scores(const TuningProblem::Data& data, std::size_t i,
                         const NoiseModel<T>& noise) {
-  return replay(*data.logs[i], data.traces[i], noise, data.objective == Objective::TruthRmse,
-                data.objective == Objective::Prediction ? &data.targets[i] : nullptr);
+  const bool truth = data.objective == Objective::TruthRmse;
+  const PredictionTarget* target =
+      data.objective == Objective::Prediction ? &data.targets[i] : nullptr;
+  if (data.model != FilterModel::Circle)
+    return replay_model(*data.logs[i], data.resolved[i], noise, truth, target);
+  return replay(*data.logs[i], data.traces[i], noise, truth, target);
 }
 
 // What the objective sums and how many terms: updated rows, rows with an
@@ -176,22 +180,33 @@ TuningProblem::TuningProblem(const std::vector<const PositionLog*>& logs,
   data_.parameters = parameters_;
   data_.fixed = all_slots(settings_);
   data_.P0 = settings_.P0;
+  data_.model = settings_.model;
+  const auto fails_at_start = [](const PositionLog& log) {
+    return SolverError(log.path +
+                       ": the filter fails at the starting Q and R (innovation covariance not "
+                       "positive definite); start from other values");
+  };
   for (const PositionLog* log : logs_) {
     const ResolvedSettings rs = resolve(settings_, *log);
-    try {
-      data_.traces.push_back(record_motion(*log, rs));
-    } catch (const std::invalid_argument&) {
-      throw SolverError(log->path +
-                        ": the filter fails at the starting Q and R (innovation covariance not "
-                        "positive definite); start from other values");
+    if (data_.model != FilterModel::Circle) {
+      data_.resolved.push_back(rs);
+    } else {
+      try {
+        data_.traces.push_back(record_motion(*log, rs));
+      } catch (const std::invalid_argument&) {
+        throw fails_at_start(*log);
+      }
     }
     if (objective == Objective::Prediction)
       data_.targets.push_back(prediction_target(*log, rs, horizon));
   }
   // The terms do not depend on Q and R: count them once, at the start.
   NoiseModel<double> start = NoiseModel<double>::from(settings_);
-  for (std::size_t i = 0; i < logs_.size(); ++i)
-    data_.terms.push_back(term_count(objective, run_scores(data_, i, start)));
+  for (std::size_t i = 0; i < logs_.size(); ++i) {
+    const RunScores<double> scores = run_scores(data_, i, start);
+    if (!scores.ok) throw fails_at_start(*logs_[i]);
+    data_.terms.push_back(term_count(objective, scores));
+  }
 }
 
 std::vector<double> TuningProblem::initial() const {
@@ -441,8 +456,10 @@ void set_up_search(Search& search, std::string& scheme) {
   for (const PositionLog& log : logs)
     for (const Measurement& m : log.rows)
       r_used = r_used || (m.has_position && !m.has_noise);
-  search.parameters = NoiseParameters::for_matrices(
-      true, options.objective == Objective::Likelihood && r_used, options.full_covariance);
+  search.parameters =
+      NoiseParameters::for_model(search.base.model, true,
+                                 options.objective == Objective::Likelihood && r_used,
+                                 options.full_covariance);
   if (logs.size() >= 2) {
     for (const PositionLog& log : logs)
       search.segments.push_back(log);
@@ -490,7 +507,7 @@ void truth_rmse(const std::vector<PositionLog>& logs, const FilterSettings& star
   std::vector<const PositionLog*> whole;
   for (const PositionLog& log : logs)
     whole.push_back(&log);
-  const NoiseParameters q_only = NoiseParameters::for_matrices(true, false, false);
+  const NoiseParameters q_only = NoiseParameters::for_model(start.model, true, false, false);
   const TuningProblem at_start(whole, start, Objective::TruthRmse, q_only);
   result.start_truth_rmse = at_start.evaluate(at_start.initial());
   const TuningProblem at_chosen(whole, chosen, Objective::TruthRmse, q_only);
@@ -548,11 +565,18 @@ TuneResult tune(const std::vector<PositionLog>& logs, const FilterSettings& star
       best_theta = t;
     }
   };
-  for (double b : options.baselines)
-    for (double w : options.windows)
-      consider("grid", w, b);
-  if (best_row == 0) throw_nothing_fits(search, result.skipped, shortest, short_fit);
-  if (options.refine) {
+  if (start.model != FilterModel::Circle) {
+    // No fit, no grid: the model's noise at the start's spans.
+    std::vector<double> tuned;
+    add(search.run("tuned", search.base, theta, &tuned));
+    best_row = 1;
+  } else {
+    for (double b : options.baselines)
+      for (double w : options.windows)
+        consider("grid", w, b);
+    if (best_row == 0) throw_nothing_fits(search, result.skipped, shortest, short_fit);
+  }
+  if (options.refine && start.model == FilterModel::Circle) {
     const double w0 = result.table[best_row].window.value,
                  b0 = result.table[best_row].baseline.value;
     for (double w : around(options.windows, w0))

@@ -23,6 +23,11 @@
 // (METHOD.md item 4): the decisions of the run then do not depend on Q and
 // R, and the objective is smooth in them. The chosen settings say so.
 //
+// The model bank (settings.model cv, ctrv, imm) tunes q-accel (and q-turn
+// for ctrv and imm) in Q's place, and R, through its own filter on Jets
+// (replay_model). It has no fit, so there is no grid: one candidate, the
+// start's spans, tuned ("tuned" in the table).
+//
 // Held-out score: with several logs, leave one log out; with one, k-fold
 // over time blocks (the log cut into k pieces, each filtered on its own).
 
@@ -94,7 +99,9 @@ class TuningProblem {
   // The pieces a Ceres functor needs (see tuner.cpp).
   struct Data {
     std::vector<const PositionLog*> logs;
-    std::vector<MotionTrace> traces;
+    FilterModel model = FilterModel::Circle;
+    std::vector<MotionTrace> traces;        ///< per log, circle: the run's decisions
+    std::vector<ResolvedSettings> resolved;  ///< per log, the model bank: its Tracker's
     Objective objective = Objective::Likelihood;
     NoiseParameters parameters;
     std::array<double, kSlots> fixed{};
