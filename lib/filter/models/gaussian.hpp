@@ -97,8 +97,7 @@ void add_process_noise(MatT<T, N>& Q, const T& q, const VecT<T, N>& a, const Vec
   const T k_ab = dt3 * dt / T(8), k_aa = dt3 * dt2 / T(20);
   const MatT<T, N> be = b * e.transpose(), ae = a * e.transpose(), ab = a * b.transpose();
   Q += q * (k_ee * e * e.transpose() + k_be * (be + be.transpose()) + k_bb * b * b.transpose() +
-            k_ae * (ae + ae.transpose()) + k_ab * (ab + ab.transpose()) +
-            k_aa * a * a.transpose());
+            k_ae * (ae + ae.transpose()) + k_ab * (ab + ab.transpose()) + k_aa * a * a.transpose());
 }
 
 /// The mixture w_a N(a) + w_b N(b) (weights summing to 1) as one Gaussian
