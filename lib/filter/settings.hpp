@@ -61,8 +61,10 @@ struct FilterSettings {
   Mat2 R = Mat2::Identity() * 0.25;  ///< measurement noise when a row has none [m^2]
   Mat2 P0 = Mat2::Zero();            ///< initial covariance; zero: the first fix's R
   /// cv, ctrv, imm: PSD of the white acceleration noise [m^2/s^3] (per axis
-  /// for cv and imm, along the track for ctrv).
-  double q_accel = 1.0;
+  /// for cv and imm, along the track for ctrv). 5: the smallest of 1, 2, 5,
+  /// 10 with which CV and the IMM stay below the raw error on the real
+  /// racing laps (README, "Model bank"); 1 suits the slow simulated eights.
+  double q_accel = 5.0;
   /// ctrv, imm: PSD of the white noise on the turn rate's derivative [rad^2/s^3].
   double q_turn = 0.1;
 

@@ -20,7 +20,7 @@ namespace tsp {
 template <typename T>
 struct NoiseModel {
   Mat2T<T> Q, R, P0;  ///< P0 zero: use the first fix's R
-  T q_accel = T(1);   ///< model bank: acceleration PSD [m^2/s^3]
+  T q_accel = T(5);   ///< model bank: acceleration PSD [m^2/s^3]
   T q_turn = T(0.1);  ///< ctrv, imm: turn-rate PSD [rad^2/s^3]
   static NoiseModel from(const FilterSettings& s) {
     return {s.Q.cast<T>(), s.R.cast<T>(), s.P0.cast<T>(), T(s.q_accel), T(s.q_turn)};
