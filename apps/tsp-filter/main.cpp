@@ -68,10 +68,9 @@ int main(int argc, char** argv) {
     const tsp::PositionLog log = tsp::read_log(log_path, {config.columns});
 
     const bool show_progress = !quiet && ::isatty(STDERR_FILENO) && log.rows.size() > 200000;
-    tsp::RunCsvWriter files(
-        [&](std::string_view text) { out.append(tsp::kTrackFile, text); },
-        [&](std::string_view text) { out.append(tsp::kPredictionsFile, text); },
-        config.settings.model);
+    tsp::RunCsvWriter files([&](std::string_view text) { out.append(tsp::kTrackFile, text); },
+                            [&](std::string_view text) { out.append(tsp::kPredictionsFile, text); },
+                            config.settings.model);
     const tsp::FilterRun run =
         tsp::run_filter(log, config.settings, &files, [&](std::size_t done, std::size_t all) {
           if (show_progress)

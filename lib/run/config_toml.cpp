@@ -138,15 +138,14 @@ void model_keys(std::vector<SettingKey>& k) {
                  c.settings.model = parse_filter_model(one(v, "model"));
                },
                bank});
-  k.push_back(
-      {"imm-stay",
-       kModel,
-       "imm: probability of staying in a mode over one second (0.5..1)",
-       Kind::Real,
-       {},
-       [](const FilterConfig& c) -> Values { return {exact(c.settings.imm_stay)}; },
-       [](FilterConfig& c, const Values& v) { c.settings.imm_stay = real(v, "imm-stay"); },
-       [](const FilterConfig& c) { return c.settings.model == FilterModel::Imm; }});
+  k.push_back({"imm-stay",
+               kModel,
+               "imm: probability of staying in a mode over one second (0.5..1)",
+               Kind::Real,
+               {},
+               [](const FilterConfig& c) -> Values { return {exact(c.settings.imm_stay)}; },
+               [](FilterConfig& c, const Values& v) { c.settings.imm_stay = real(v, "imm-stay"); },
+               [](const FilterConfig& c) { return c.settings.model == FilterModel::Imm; }});
 }
 
 void noise_keys(std::vector<SettingKey>& k) {

@@ -84,8 +84,7 @@ std::string table_csv(const TuneResult& r) {
     t.append(c.stage).append(",").append(c.window.str()).append(",").append(c.baseline.str());
     t.append(",").append(std::to_string(c.window_samples));
     t.append(",").append(std::to_string(c.baseline_samples));
-    if (paper)
-      t.append(",").append(fmt("%.9g", Q(0, 0))).append(",").append(fmt("%.9g", Q(0, 1)));
+    if (paper) t.append(",").append(fmt("%.9g", Q(0, 0))).append(",").append(fmt("%.9g", Q(0, 1)));
     t.append(",").append(fmt("%.9g", paper ? Q(1, 1) : c.settings.q_accel));
     if (!paper) t.append(",").append(fmt("%.9g", c.settings.q_turn));
     for (double v : {R(0, 0), R(0, 1), R(1, 1), c.train, c.held_out})
@@ -105,14 +104,14 @@ std::string config_header(const std::vector<PositionLog>& logs, const TuneOption
     data += (i ? ", " : " ") + logs[i].path + " (" + std::to_string(logs[i].rows.size()) + " rows)";
   const bool paper = r.settings.model == FilterModel::Circle;
   const std::string how =
-      paper ? "\nchosen: fit-window " + chosen.window.str() + ", baseline " +
-                  chosen.baseline.str() + ", the best held-out of " +
-                  std::to_string(r.table.size() - 1) +
-                  " candidates\ntuned with the fit on measurements and no gate (a smooth "
-                  "objective, METHOD.md item 4)"
-            : std::string("\nmodel ") + to_string(r.settings.model) +
-                  ": its noise tuned, one candidate (no fit, no spans to choose)\ntuned with no "
-                  "gate (the run's decisions then depend on the log alone)";
+      paper
+          ? "\nchosen: fit-window " + chosen.window.str() + ", baseline " + chosen.baseline.str() +
+                ", the best held-out of " + std::to_string(r.table.size() - 1) +
+                " candidates\ntuned with the fit on measurements and no gate (a smooth "
+                "objective, METHOD.md item 4)"
+          : std::string("\nmodel ") + to_string(r.settings.model) +
+                ": its noise tuned, one candidate (no fit, no spans to choose)\ntuned with no "
+                "gate (the run's decisions then depend on the log alone)";
   return "tsp-tune settings, " + data + "\nobjective: " + objective_words(o.objective, o.horizon) +
          "\nheld-out score (" + r.held_out_scheme + "): starting config " +
          fmt("%.6g", first.held_out) + ", tuned " + fmt("%.6g", chosen.held_out) + "; train " +

@@ -456,10 +456,9 @@ void set_up_search(Search& search, std::string& scheme) {
   for (const PositionLog& log : logs)
     for (const Measurement& m : log.rows)
       r_used = r_used || (m.has_position && !m.has_noise);
-  search.parameters =
-      NoiseParameters::for_model(search.base.model, true,
-                                 options.objective == Objective::Likelihood && r_used,
-                                 options.full_covariance);
+  search.parameters = NoiseParameters::for_model(
+      search.base.model, true, options.objective == Objective::Likelihood && r_used,
+      options.full_covariance);
   if (logs.size() >= 2) {
     for (const PositionLog& log : logs)
       search.segments.push_back(log);

@@ -100,7 +100,7 @@ class TuningProblem {
   struct Data {
     std::vector<const PositionLog*> logs;
     FilterModel model = FilterModel::Circle;
-    std::vector<MotionTrace> traces;        ///< per log, circle: the run's decisions
+    std::vector<MotionTrace> traces;         ///< per log, circle: the run's decisions
     std::vector<ResolvedSettings> resolved;  ///< per log, the model bank: its Tracker's
     Objective objective = Objective::Likelihood;
     NoiseParameters parameters;

@@ -408,6 +408,59 @@ TEST_F(FilterTool, ConfigTomlReplaysSettingsWithManyDigits) {
   EXPECT_TRUE(same) << "config.toml must write numbers that read back exactly";
 }
 
+// ------------------------------------------------------------------ the model bank
+
+// --model cv, ctrv, imm: the paper's columns then mode_cv,mode_ct (the IMM's
+// probabilities, summing to 1; empty for the others), the model in each row
+// and in summary.json, its keys in config.toml, which repeats the run. The
+// paper's run has neither the columns nor the keys.
+TEST_F(FilterTool, ModelBankRunsNameTheirModelAndTheIMMsModes) {
+  const std::string log = (kData / "straight_turn_straight_20hz.csv").string();
+  const fs::path paper = run_ok({log}, "paper");
+  const Csv plain = parse_csv(slurp(paper / "track.csv"));
+  EXPECT_EQ(plain.header.back(), "radius");
+  EXPECT_FALSE(contains(slurp(paper / "config.toml"), "model="));
+  EXPECT_FALSE(contains(slurp(paper / "config.toml"), "q-accel="));
+  for (const std::string model : {"cv", "ctrv", "imm"}) {
+    SCOPED_TRACE(model);
+    const fs::path run = run_ok({log, "--model", model, "--q-accel", "2"}, model);
+    const Csv track = parse_csv(slurp(run / "track.csv"));
+    std::vector<std::string> header = plain.header;
+    header.insert(header.end(), {"mode_cv", "mode_ct"});
+    EXPECT_EQ(track.header, header);
+    ASSERT_EQ(track.rows.size(), plain.rows.size());
+    std::size_t turning = 0;
+    for (std::size_t i = 0; i < track.rows.size(); ++i) {
+      if (track.cell(i, "status") == "lost") continue;
+      ASSERT_EQ(track.cell(i, "model"), model) << i;
+      if (model == "imm") {
+        EXPECT_NEAR(track.num(i, "mode_cv") + track.num(i, "mode_ct"), 1.0, 2e-6) << i;
+      } else {
+        EXPECT_EQ(track.cell(i, "mode_cv"), "") << i;
+      }
+      if (!track.cell(i, "radius").empty()) {
+        ++turning;
+        // The centre lies a radius from the position, square to the heading.
+        const double de = track.num(i, "pe") - track.num(i, "centre_e");
+        const double dn = track.num(i, "pn") - track.num(i, "centre_n");
+        EXPECT_NEAR(std::hypot(de, dn), track.num(i, "radius"), 1e-4 * track.num(i, "radius"));
+        EXPECT_NEAR(de * track.num(i, "heading_e") + dn * track.num(i, "heading_n"), 0,
+                    1e-4 * track.num(i, "radius"));
+      }
+    }
+    EXPECT_EQ(turning == 0, model == "cv") << "only CV never turns";
+    const json summary = json::parse(slurp(run / "summary.json"));
+    EXPECT_EQ(summary.at("model"), model);
+    const std::string config = slurp(run / "config.toml");
+    EXPECT_TRUE(contains(config, "\nmodel=\"" + model + "\"\n")) << config;
+    EXPECT_TRUE(contains(config, "\nq-accel=2\n")) << config;
+    EXPECT_EQ(contains(config, "\nq-turn="), model != "cv") << config;
+    EXPECT_EQ(contains(config, "\nimm-stay="), model == "imm") << config;
+    const fs::path again = run_ok({log, "--config", (run / "config.toml").string()}, model + "2");
+    EXPECT_EQ(slurp(again / "track.csv"), slurp(run / "track.csv"));
+  }
+}
+
 // ------------------------------------------------------------------ 4. determinism
 
 TEST_F(FilterTool, SameInputSameOutput) {

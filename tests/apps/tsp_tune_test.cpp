@@ -133,6 +133,36 @@ TEST_F(TspTune, TunesSeveralLogsAgainstTruthQuietly) {
   EXPECT_EQ(run(kFilter + " a.csv -o out2 --config predict.toml -q").code, 0);
 }
 
+// --model cv on a simulated constant-velocity flight (a straight-turn-
+// straight with no turn) of known noise: R within 10%, one candidate, a
+// config for the same model.
+TEST_F(TspTune, ModelCvRecoversTheNoiseOfAConstantVelocityLog) {
+  simulate("line.csv",
+           "--shape straight-turn-straight --turn-deg 0 --leg 400 --speed 6 --rate 20 "
+           "--duration 60 --sigma 0.4 --seed 9");
+  const Result r = run(kTune + " line.csv -o tuned.toml --table table.csv --model cv --sigma 1");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("chosen: model cv; q-accel = "), std::string::npos) << r.out;
+  const std::string config = slurp(dir_ / "tuned.toml");
+  EXPECT_NE(config.find("# model cv: its noise tuned, one candidate"), std::string::npos) << config;
+  const auto kv = toml_values(config);
+  EXPECT_EQ(kv.at("model"), "\"cv\"");
+  EXPECT_NEAR(std::stod(kv.at("r-ee")), 0.16, 0.016);
+  EXPECT_NEAR(std::stod(kv.at("r-nn")), 0.16, 0.016);
+  EXPECT_EQ(kv.count("q-turn"), 0u) << "cv has no turn rate";
+  const std::vector<std::string> table = lines_of(slurp(dir_ / "table.csv"));
+  ASSERT_EQ(table.size(), 3u);
+  EXPECT_EQ(table[0],
+            "stage,window,baseline,window_samples,baseline_samples,q_accel,q_turn,r_ee,r_en,r_nn,"
+            "train,held_out,iterations,seconds,chosen");
+  EXPECT_EQ(split(table[2])[0], "tuned");
+  EXPECT_NEAR(std::stod(split(table[2])[5]), std::stod(kv.at("q-accel")), 1e-6);
+
+  const Result f = run(kFilter + " line.csv -o out --config tuned.toml -q");
+  ASSERT_EQ(f.code, 0) << f.err;
+  EXPECT_NE(slurp(dir_ / "out" / "track.csv").find(",cv,"), std::string::npos);
+}
+
 TEST_F(TspTune, ErrorsSayWhatAndWriteNothing) {
   simulate("eight.csv", "--shape gerono --duration 30");
   simulate("short.csv", "--shape gerono --duration 4");

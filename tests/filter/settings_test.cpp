@@ -85,7 +85,25 @@ TEST(Validate, NamesTheSettingOutOfRange) {
   s = {};
   s.gate = std::nan("");
   EXPECT_THAT(message(s), HasSubstr("gate"));
+  s = {};
+  s.q_accel = -1;
+  EXPECT_THAT(message(s), HasSubstr("q-accel"));
+  s = {};
+  s.q_turn = INFINITY;
+  EXPECT_THAT(message(s), HasSubstr("q-turn"));
+  for (double stay : {0.5, 1.0, 0.2, std::nan("")}) {
+    s = {};
+    s.imm_stay = stay;
+    EXPECT_THAT(message(s), HasSubstr("imm-stay")) << stay;
+  }
   EXPECT_EQ(message(FilterSettings{}), "accepted");
+}
+
+TEST(FilterModel, NamesReadBack) {
+  for (FilterModel m : {FilterModel::Circle, FilterModel::Cv, FilterModel::Ctrv, FilterModel::Imm})
+    EXPECT_EQ(parse_filter_model(to_string(m)), m);
+  EXPECT_EQ(std::string(to_string(FilterModel::Ctrv)), "ctrv");
+  EXPECT_THROW(parse_filter_model("kalman"), ConfigError);
 }
 
 TEST(PaperSettings, IsThePaperLiterally) {

@@ -113,6 +113,33 @@ TEST(ConfigToml, EveryKeyIsInTheTableOnce) {
   EXPECT_EQ(keys.size(), 36u);  // 9 noise, 7 fit, 4 prediction, 3 robustness, 13 columns
 }
 
+// The model bank's keys are in the file when the model uses them, and read
+// back; a circle run's file has none of them (it is what it always was).
+TEST(ConfigToml, TheModelBanksKeysAreWrittenWhenTheModelUsesThem) {
+  const std::string paper = config_toml(FilterConfig{}, "");
+  for (const char* key : {"model=", "q-accel=", "q-turn=", "imm-stay="})
+    EXPECT_EQ(paper.find(std::string("\n") + key), std::string::npos) << key;
+  FilterConfig c;
+  c.settings.model = FilterModel::Imm;
+  c.settings.q_accel = 2.5;
+  c.settings.q_turn = 0.0625;
+  c.settings.imm_stay = 0.875;
+  const std::string text = config_toml(c, "");
+  for (const char* line :
+       {"\nmodel=\"imm\"\n", "\nq-accel=2.5\n", "\nq-turn=0.0625\n", "\nimm-stay=0.875\n"})
+    EXPECT_NE(text.find(line), std::string::npos) << line << text;
+  const FilterConfig back = parse_config_toml(text, "config.toml");
+  EXPECT_EQ(back.settings.model, FilterModel::Imm);
+  EXPECT_EQ(back.settings.q_accel, 2.5);
+  EXPECT_EQ(back.settings.q_turn, 0.0625);
+  EXPECT_EQ(back.settings.imm_stay, 0.875);
+  c.settings.model = FilterModel::Cv;
+  const std::string cv = config_toml(c, "");
+  EXPECT_NE(cv.find("\nq-accel=2.5\n"), std::string::npos);
+  EXPECT_EQ(cv.find("\nq-turn="), std::string::npos) << "cv does not turn";
+  EXPECT_EQ(cv.find("\nimm-stay="), std::string::npos);
+}
+
 TEST(ConfigToml, ABadEntryNamesTheFileLineAndKey) {
   const auto error = [](const std::string& text) {
     try {
@@ -134,6 +161,8 @@ TEST(ConfigToml, ABadEntryNamesTheFileLineAndKey) {
             "(\"0.5s\"), got 'x'");
   EXPECT_EQ(error("ignore-unknown=maybe\n"),
             "c.toml:1: ignore-unknown: expected true or false, got 'maybe'");
+  EXPECT_EQ(error("model=\"kalman\"\n"),
+            "c.toml:1: model: expected circle, cv, ctrv or imm, got 'kalman'");
 }
 
 }  // namespace

@@ -53,6 +53,40 @@ TEST(RunFolder, TrackRowsReadBackAsWritten) {
   EXPECT_TRUE(std::isnan(rows[2].P(0, 0)));
 }
 
+// The model bank's track.csv: the model's name in `model` and the IMM's
+// modes at the end, read back; a row of CV leaves the modes empty.
+TEST(RunFolder, ModelBankRowsReadBackWithTheirModes) {
+  std::string text;
+  RunCsvWriter files([&](std::string_view t) { text += t; }, [](std::string_view) {},
+                     FilterModel::Imm);
+  TrackPoint<double> p = point(0.05, TrackStatus::Updated);
+  p.filter = FilterModel::Imm;
+  p.modes = Vec2(0.25, 0.75);
+  files.track(p);
+  p.filter = FilterModel::Cv;
+  p.modes.setConstant(std::nan(""));
+  p.t = 0.1;
+  files.track(p);
+  files.finish();
+  EXPECT_EQ(text.substr(0, text.find('\n')), std::string(kTrackColumns) + ",mode_cv,mode_ct");
+  EXPECT_NE(text.find(",imm,"), std::string::npos) << text;
+  const std::vector<TrackRow> rows = parse_track_csv(text, "track.csv");
+  ASSERT_EQ(rows.size(), 2u);
+  EXPECT_EQ(rows[0].modes, Vec2(0.25, 0.75));
+  EXPECT_TRUE(std::isnan(rows[1].modes.x()));
+  // The paper's file, without the columns: the first 19 fields of the row.
+  const std::size_t row = text.find('\n') + 1;
+  std::size_t end = row;
+  for (int field = 0; field < 19; ++field)
+    end = text.find(',', end) + 1;
+  const std::string paper =
+      std::string(kTrackColumns) + "\n" + text.substr(row, end - 1 - row) + "\n";
+  const std::vector<TrackRow> old = parse_track_csv(paper, "track.csv");
+  ASSERT_EQ(old.size(), 1u);
+  EXPECT_TRUE(std::isnan(old[0].modes.y()));
+  EXPECT_EQ(old[0].x, rows[0].x);
+}
+
 TEST(RunFolder, PredictionsReadBackAsWritten) {
   std::string text;
   RunCsvWriter files([](std::string_view) {}, [&](std::string_view t) { text += t; });

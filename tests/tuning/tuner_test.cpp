@@ -15,6 +15,7 @@
 
 #include "../filter/test_logs.hpp"
 #include "core/error.hpp"
+#include "filter/model_bank.hpp"
 #include "pipeline/filter_run.hpp"
 
 namespace tsp::tuning {
@@ -195,6 +196,84 @@ TEST(TuningProblem, TruthRmseIsWithinTwoPercentOfABruteForceGrid) {
     }
   EXPECT_LE(tuned_rmse, 1.02 * grid_best) << "grid best " << grid_best;
   EXPECT_LT(tuned_rmse, run_filter(log, start).truth.filtered_rmse);
+}
+
+// ------------------------------------------------------------ the model bank
+
+// The free slots of the bank's noise are R's diagonal, then q-accel (and
+// q-turn): slot order. Gradients through the model's own filter on Jets.
+TEST(TuningProblem, ModelBankGradientsMatchCentralDifferences) {
+  sim::Scenario sc = eight(20);
+  sc.dropout = 0.05;
+  const PositionLog log = simulated_log(sc);
+  for (FilterModel m : {FilterModel::Cv, FilterModel::Ctrv, FilterModel::Imm}) {
+    SCOPED_TRACE(to_string(m));
+    FilterSettings s;
+    s.model = m;
+    const NoiseParameters all = NoiseParameters::for_model(m, true, true, false);
+    const TuningProblem likelihood({&log}, s, Objective::Likelihood, all);
+    std::vector<double> theta{-0.9, -0.5, 0.3};
+    if (m != FilterModel::Cv) theta.push_back(-1.2);
+    ASSERT_EQ(likelihood.initial().size(), theta.size());
+    expect_gradient_matches_central_differences(likelihood, theta);
+    const TuningProblem rmse({&log}, s, Objective::TruthRmse,
+                             NoiseParameters::for_model(m, true, false, false));
+    theta.erase(theta.begin(), theta.begin() + 2);
+    expect_gradient_matches_central_differences(rmse, theta);
+  }
+}
+
+// At the start the objectives are the Tracker's own: its innovations'
+// likelihood, its error against truth (the IMM's likelihood is its
+// mixture's, not its track's innovation's, so CV and CTRV here).
+TEST(TuningProblem, ModelBankObjectivesAtTheStartAreTheTrackersOwn) {
+  const PositionLog log = simulated_log(eight(20));
+  for (FilterModel m : {FilterModel::Cv, FilterModel::Ctrv}) {
+    FilterSettings s;
+    s.model = m;
+    s.q_accel = 0.7;
+    s.q_turn = 0.3;
+    double nll = 0, se = 0;
+    std::size_t n = 0, compared = 0;
+    with_tracker(resolve(s, log), NoiseModel<double>::from(s), [&](auto& tracker) {
+      for (std::size_t i = 0; i < log.rows.size(); ++i) {
+        const TrackPoint<double>& p = tracker.step(log.rows[i]);
+        if (p.status == TrackStatus::Updated) {
+          nll += 0.5 * (p.nis + std::log(p.S.determinant()));
+          ++n;
+        }
+        se += (p.belief.x - log.truth[i]).squaredNorm();
+        ++compared;
+      }
+    });
+    const TuningProblem likelihood({&log}, s, Objective::Likelihood,
+                                   NoiseParameters::for_model(m, true, true, false));
+    EXPECT_NEAR(likelihood.evaluate(likelihood.initial()), nll / n, 1e-10) << to_string(m);
+    const TuningProblem rmse({&log}, s, Objective::TruthRmse,
+                             NoiseParameters::for_model(m, true, false, false));
+    EXPECT_NEAR(rmse.evaluate(rmse.initial()), std::sqrt(se / compared), 1e-10) << to_string(m);
+  }
+}
+
+// Maximum likelihood with the model that made the data (a line at constant
+// velocity, different noise per axis): R within 10%, through the whole tune.
+TEST(Tune, TheCvModelRecoversROnAConstantVelocityLog) {
+  const double se = 0.3, sn = 0.6;
+  const PositionLog log = straight_line(se, sn, 20, 60);
+  FilterSettings start;
+  start.model = FilterModel::Cv;
+  start.R = Mat2::Identity();  // 11x and 2.8x the truth
+  const TuneResult r = tune({log}, start, TuneOptions{});
+  ASSERT_EQ(r.table.size(), 2u) << "no grid: the start and one tuned candidate";
+  EXPECT_EQ(r.table[1].stage, "tuned");
+  EXPECT_EQ(r.chosen, 1u);
+  EXPECT_EQ(r.settings.model, FilterModel::Cv);
+  EXPECT_NEAR(r.settings.R(0, 0), se * se, 0.1 * se * se);
+  EXPECT_NEAR(r.settings.R(1, 1), sn * sn, 0.1 * sn * sn);
+  EXPECT_EQ(r.settings.R(0, 1), 0.0);
+  EXPECT_LT(r.settings.q_accel, start.q_accel) << "a straight line needs little noise";
+  EXPECT_EQ(r.settings.Q, start.Q) << "the paper's Q is not the bank's";
+  EXPECT_LT(r.table[1].held_out, r.table[0].held_out);
 }
 
 // ------------------------------------------------------------------ tune
