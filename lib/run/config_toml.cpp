@@ -80,6 +80,15 @@ std::string heading_name(HeadingFrom h) {
   return h == HeadingFrom::Window ? "window" : "last-difference";
 }
 
+// One number; the message without the key, which a captureless lambda does
+// not have at hand (apply_setting puts it in front).
+double number_value(const Values& v) {
+  double x = 0;
+  if (v.size() != 1 || parse_number(v.front(), x) != NumberParse::Ok)
+    throw ConfigError("expected a number, got '" + (v.empty() ? "" : v.front()) + "'");
+  return x;
+}
+
 // A symmetric matrix entry: `en` sets both off-diagonal elements.
 template <Mat2 FilterSettings::*M, int I, int J>
 SettingKey matrix_entry(const char* key, const char* help) {
@@ -90,12 +99,22 @@ SettingKey matrix_entry(const char* key, const char* help) {
           {},
           [](const FilterConfig& c) -> Values { return {exact((c.settings.*M)(I, J))}; },
           [](FilterConfig& c, const Values& v) {
-            // The key is not at hand in a captureless lambda; its value is.
-            double x = 0;
-            if (v.size() != 1 || parse_number(v.front(), x) != NumberParse::Ok)
-              throw ConfigError("expected a number, got '" + (v.empty() ? "" : v.front()) + "'");
-            (c.settings.*M)(I, J) = (c.settings.*M)(J, I) = x;
+            (c.settings.*M)(I, J) = (c.settings.*M)(J, I) = number_value(v);
           }};
+}
+
+// A number of the settings, in config.toml when `written` says so.
+template <double FilterSettings::*F>
+SettingKey real_entry(const char* key, const char* group, const char* help,
+                      bool (*written)(const FilterConfig&)) {
+  return {key,
+          group,
+          help,
+          Kind::Real,
+          {},
+          [](const FilterConfig& c) -> Values { return {exact(c.settings.*F)}; },
+          [](FilterConfig& c, const Values& v) { c.settings.*F = number_value(v); },
+          written};
 }
 
 template <SampleSpan FilterSettings::*S>
@@ -138,14 +157,9 @@ void model_keys(std::vector<SettingKey>& k) {
                  c.settings.model = parse_filter_model(one(v, "model"));
                },
                bank});
-  k.push_back({"imm-stay",
-               kModel,
-               "imm: probability of staying in a mode over one second (0.5..1)",
-               Kind::Real,
-               {},
-               [](const FilterConfig& c) -> Values { return {exact(c.settings.imm_stay)}; },
-               [](FilterConfig& c, const Values& v) { c.settings.imm_stay = real(v, "imm-stay"); },
-               [](const FilterConfig& c) { return c.settings.model == FilterModel::Imm; }});
+  k.push_back(real_entry<&FilterSettings::imm_stay>(
+      "imm-stay", kModel, "imm: probability of staying in a mode over one second (0.5..1)",
+      [](const FilterConfig& c) { return c.settings.model == FilterModel::Imm; }));
 }
 
 void noise_keys(std::vector<SettingKey>& k) {
@@ -163,22 +177,10 @@ void noise_keys(std::vector<SettingKey>& k) {
   k.push_back(
       matrix_entry<&FilterSettings::P0, 0, 1>("p0-en", "initial covariance, east-north [m^2]"));
   k.push_back(matrix_entry<&FilterSettings::P0, 1, 1>("p0-nn", "initial covariance, north [m^2]"));
-  k.push_back({"q-accel",
-               kNoise,
-               "cv, ctrv, imm: white acceleration noise PSD [m^2/s^3]",
-               Kind::Real,
-               {},
-               [](const FilterConfig& c) -> Values { return {exact(c.settings.q_accel)}; },
-               [](FilterConfig& c, const Values& v) { c.settings.q_accel = real(v, "q-accel"); },
-               bank});
-  k.push_back({"q-turn",
-               kNoise,
-               "ctrv, imm: turn-rate noise PSD [rad^2/s^3]",
-               Kind::Real,
-               {},
-               [](const FilterConfig& c) -> Values { return {exact(c.settings.q_turn)}; },
-               [](FilterConfig& c, const Values& v) { c.settings.q_turn = real(v, "q-turn"); },
-               turns});
+  k.push_back(real_entry<&FilterSettings::q_accel>(
+      "q-accel", kNoise, "cv, ctrv, imm: white acceleration noise PSD [m^2/s^3]", bank));
+  k.push_back(real_entry<&FilterSettings::q_turn>(
+      "q-turn", kNoise, "ctrv, imm: turn-rate noise PSD [rad^2/s^3]", turns));
 }
 
 void fit_keys(std::vector<SettingKey>& k) {

@@ -1,69 +1,37 @@
-// The model bank in the Tracker: the policy (gaps, gating, restarts) as the
-// paper's filter has it, noiseless motion tracked exactly, derivatives on
-// Jets, and the IMM's modes on a straight-turn-straight flight.
+// The model bank in the Tracker: noiseless motion tracked exactly, the
+// paper's filter's decisions row for row, and the IMM's modes on a
+// straight-turn-straight flight and across a gap. (The policy's own tests,
+// gaps, gating, restarts and Jets, run with every model in tracker_test.cpp.)
 #include "filter/model_bank.hpp"
 
-#include <ceres/jet.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
 
+#include "state_models.hpp"
 #include "test_logs.hpp"
 
 namespace tsp {
 namespace {
 
 using testing::circle_log;
+using testing::line_log;
 using testing::simulated_log;
-
-struct Cv {
-  template <typename T>
-  using Model = CvModel<T>;
-};
-struct Ctrv {
-  template <typename T>
-  using Model = CtrvModel<T>;
-};
-struct Imm {
-  template <typename T>
-  using Model = ImmModel<T>;
-};
-
-template <typename Tag, typename T = double>
-using TrackerOf = Tracker<T, typename Tag::template Model<T>>;
+using testing::TrackerOf;
 
 template <typename Tag>
 class BankTracker : public ::testing::Test {
  protected:
   static TrackerOf<Tag> make(const PositionLog& log, const FilterSettings& s) {
-    return TrackerOf<Tag>(resolve(s, log), NoiseModel<double>::from(s));
+    return testing::make_tracker<Tag>(log, s);
   }
 };
-using Models = ::testing::Types<Cv, Ctrv, Imm>;
+using Models = ::testing::Types<testing::Cv, testing::Ctrv, testing::Imm>;
 TYPED_TEST_SUITE(BankTracker, Models);
 
-// A noiseless straight line at constant velocity, at `rate` Hz.
-PositionLog line_log(Vec2 p0, Vec2 v, double rate, double duration) {
-  PositionLog log;
-  log.path = "line";
-  for (int k = 0; k <= static_cast<int>(duration * rate); ++k) {
-    Measurement m;
-    m.t = k / rate;
-    m.z = p0 + v * m.t;
-    log.rows.push_back(m);
-    log.truth.push_back(m.z);
-    log.line.push_back(log.rows.size());
-  }
-  return log;
-}
-
+// The filter tests' eight with jitter and dropouts.
 sim::Scenario noisy_eight() {
-  sim::Scenario sc;
-  sc.shape = sim::Shape::Gerono;
-  sc.rate = 20;
-  sc.sigma = 0.5;
-  sc.duration = 120;
-  sc.seed = 5;
+  sim::Scenario sc = testing::noisy_eight();
   sc.jitter = 0.008;
   sc.dropout = 0.1;
   return sc;
@@ -95,7 +63,7 @@ TYPED_TEST(BankTracker, NoiselessConstantTurnIsTrackedExactlyByTheTurningModels)
       const TrackPoint<double>& p = tracker.step(log.rows[i]);
       if (log.rows[i].t > 40) worst = std::max(worst, (p.belief.x - log.truth[i]).norm());
     }
-    if (std::is_same_v<TypeParam, Ctrv>) {
+    if (TypeParam::kExactOnCircles) {
       EXPECT_LT(worst, 1e-6) << w;
       EXPECT_NEAR(tracker.last().model.turn_rate, w, 1e-6);
       EXPECT_LT((tracker.last().model.centre - Vec2(40, -30)).norm(), 1e-4);
@@ -140,146 +108,6 @@ TYPED_TEST(BankTracker, StatusesAreThePapersFiltersWithoutAGate) {
   EXPECT_EQ(tracker.stats().lost, paper.stats().lost);
 }
 
-TYPED_TEST(BankTracker, GapRowsArePredictedOnlyAndCovarianceGrows) {
-  PositionLog log = circle_log(Vec2(0, 0), 20.0, 0.2, 20, 20);
-  for (std::size_t i = 200; i < 210; ++i)
-    log.rows[i].has_position = false;  // 0.5 s gap
-  FilterSettings s;
-  auto tracker = TestFixture::make(log, s);
-  // CTRV's model is exact on the circle; CV and the IMM's mixture lag it.
-  const double tol = std::is_same_v<TypeParam, Ctrv> ? 1e-6 : 0.5;
-  double last_p = 0;
-  for (std::size_t i = 0; i < log.rows.size(); ++i) {
-    const TrackPoint<double> p = tracker.step(log.rows[i]);
-    if (i >= 200 && i < 210) {
-      EXPECT_EQ(p.status, TrackStatus::Predicted) << i;
-      EXPECT_GT(p.belief.P.trace(), last_p) << "uncertainty grows across a gap";
-      EXPECT_LT((p.belief.x - log.truth[i]).norm(), tol) << i;
-    } else if (i > 0) {
-      EXPECT_EQ(p.status, TrackStatus::Updated) << i;
-    }
-    last_p = p.belief.P.trace();
-  }
-  EXPECT_EQ(tracker.stats().predicted, 10u);
-  EXPECT_EQ(tracker.stats().resets_first, 1u);
-}
-
-TYPED_TEST(BankTracker, LongGapLosesTheTrackAndTheNextFixRestartsIt) {
-  PositionLog log = circle_log(Vec2(0, 0), 20.0, 0.2, 10, 30);
-  for (std::size_t i = 100; i < 150; ++i)
-    log.rows[i].has_position = false;  // 5 s; max gap 3 s
-  FilterSettings s;
-  s.max_gap = 3.0;
-  auto tracker = TestFixture::make(log, s);
-  for (std::size_t i = 0; i < log.rows.size(); ++i) {
-    const TrackPoint<double> p = tracker.step(log.rows[i]);
-    const double since_fix = log.rows[i].t - log.rows[99].t;
-    if (i >= 100 && i < 150) {
-      EXPECT_EQ(p.status, since_fix > 3.0 + 1e-9 ? TrackStatus::Lost : TrackStatus::Predicted) << i;
-      if (p.status == TrackStatus::Lost) {
-        EXPECT_TRUE(std::isnan(p.belief.x.x()));
-      }
-    }
-    if (i == 150) {
-      EXPECT_EQ(p.status, TrackStatus::Reset);
-      EXPECT_EQ(p.reset, ResetCause::Gap);
-      EXPECT_EQ(p.belief.x, log.rows[i].z);
-      EXPECT_EQ(p.model.kind, MotionKind::Still) << "a restarted track is at rest";
-    }
-  }
-  EXPECT_EQ(tracker.stats().resets_gap, 1u);
-  EXPECT_EQ(tracker.stats().lost, 20u);
-}
-
-TYPED_TEST(BankTracker, GateRejectsAnOutlierAndRestartsAfterTooManyInARow) {
-  PositionLog log = circle_log(Vec2(0, 0), 20.0, 0.2, 20, 20);
-  log.rows[200].z += Vec2(30, 0);  // one outlier
-  for (std::size_t i = 300; i < log.rows.size(); ++i)
-    log.rows[i].z += Vec2(0, 40);  // a jump that stays
-  FilterSettings s;
-  s.gate = 13.8;
-  s.max_gated = 1.0;
-  auto tracker = TestFixture::make(log, s);
-  Vec2 before_outlier = Vec2::Zero();
-  for (std::size_t i = 0; i < log.rows.size(); ++i) {
-    const TrackPoint<double> p = tracker.step(log.rows[i]);
-    if (i == 199) before_outlier = p.belief.x;
-    if (i == 200) {
-      EXPECT_EQ(p.status, TrackStatus::Gated);
-      EXPECT_GT(p.nis, 13.8);
-      EXPECT_LT((p.belief.x - log.truth[i]).norm(), 0.1) << "the outlier did not pull the state";
-      EXPECT_LT((p.belief.x - before_outlier).norm(), 0.3) << "one step of motion, no more";
-    }
-    if (i == 320) {
-      EXPECT_EQ(p.status, TrackStatus::Reset);
-      EXPECT_EQ(p.reset, ResetCause::Gated);
-    }
-  }
-  EXPECT_EQ(tracker.stats().resets_gated, 1u);
-  EXPECT_EQ(tracker.stats().gated, 1u + 20u);
-}
-
-TYPED_TEST(BankTracker, OverflowingMeasurementsRestartInsteadOfPropagatingInfinity) {
-  PositionLog log = circle_log(Vec2(0, 0), 20.0, 0.2, 20, 5);
-  log.rows[50].z = Vec2(1e300, -1e300);
-  FilterSettings s;
-  auto tracker = TestFixture::make(log, s);
-  for (std::size_t i = 0; i < log.rows.size(); ++i) {
-    const TrackPoint<double>& p = tracker.step(log.rows[i]);
-    ASSERT_TRUE(p.belief.x.allFinite()) << i;
-    ASSERT_TRUE(p.belief.P.allFinite()) << i;
-    if (p.status == TrackStatus::Updated) {
-      ASSERT_TRUE(std::isfinite(p.nis)) << i;
-    }
-  }
-  EXPECT_GE(tracker.stats().resets_numerical, 1u);
-}
-
-TYPED_TEST(BankTracker, CovarianceStaysSymmetricPositiveDefinite) {
-  sim::Scenario sc = noisy_eight();
-  sc.outliers = 0.02;
-  const PositionLog log = simulated_log(sc);
-  FilterSettings s;
-  s.q_accel = 1e-6;  // tiny noise drives P towards singular
-  s.q_turn = 1e-8;
-  auto tracker = TestFixture::make(log, s);
-  for (const Measurement& m : log.rows) {
-    const Mat2& P = tracker.step(m).belief.P;
-    ASSERT_EQ(P(0, 1), P(1, 0));
-    ASSERT_GT(P(0, 0), 0);
-    ASSERT_GT(P(0, 0) * P(1, 1) - P(0, 1) * P(1, 0), 0);
-  }
-}
-
-// d(sum NIS)/d(q-accel) through a whole run on ceres::Jet, against central
-// differences of double runs.
-TYPED_TEST(BankTracker, DifferentiatesThroughAWholeRunWithCeresJet) {
-  using Jet = ceres::Jet<double, 1>;
-  sim::Scenario sc = noisy_eight();
-  sc.duration = 20;
-  const PositionLog log = simulated_log(sc);
-  FilterSettings s;
-  const ResolvedSettings rs = resolve(s, log);
-  auto total_nis = [&](auto q) {
-    using T = decltype(q);
-    NoiseModel<T> noise = NoiseModel<T>::from(s);
-    noise.q_accel = q;
-    TrackerOf<TypeParam, T> tracker(rs, noise);
-    T sum = T(0);
-    for (const Measurement& m : log.rows) {
-      const TrackPoint<T>& p = tracker.step(m);
-      if (p.status == TrackStatus::Updated) sum += p.nis;
-    }
-    return sum;
-  };
-  const double q = 0.8, h = 1e-5;
-  const Jet j = total_nis(Jet(q, 0));
-  const double fd = (total_nis(q + h) - total_nis(q - h)) / (2 * h);
-  EXPECT_NEAR(j.a, total_nis(q), 1e-9 * std::abs(j.a));
-  EXPECT_NEAR(j.v[0], fd, 1e-5 * std::abs(fd) + 1e-6);
-  EXPECT_NE(j.v[0], 0.0);
-}
-
 // ------------------------------------------------------------------ IMM
 
 // Straight, a 180-degree turn, straight (tsp-simulate's scenario): the CV
@@ -299,7 +127,7 @@ TEST(Imm, ModesSwitchOnAStraightTurnStraightFlight) {
   s.model = FilterModel::Imm;
   s.q_accel = 0.05;
   const double turn_start = sc.leg / sc.speed, turn_end = turn_start + M_PI * sc.size / sc.speed;
-  TrackerOf<Imm> tracker(resolve(s, log), NoiseModel<double>::from(s));
+  TrackerOf<testing::Imm> tracker(resolve(s, log), NoiseModel<double>::from(s));
   double cv_legs = 0, ct_turn = 0;
   int legs = 0, turn = 0;
   for (const Measurement& m : log.rows) {
@@ -339,7 +167,7 @@ TEST(Imm, ModeProbabilitiesRelaxAcrossAGapAsAChainInContinuousTime) {
     FilterSettings s;
     s.model = FilterModel::Imm;
     s.imm_stay = 0.9;
-    TrackerOf<Imm> tracker(resolve(s, log), NoiseModel<double>::from(s));
+    TrackerOf<testing::Imm> tracker(resolve(s, log), NoiseModel<double>::from(s));
     double mu0 = 0, t0 = 0;
     for (std::size_t i = 0; i < log.rows.size(); ++i) {
       const TrackPoint<double>& p = tracker.step(log.rows[i]);

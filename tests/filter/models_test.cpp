@@ -165,26 +165,25 @@ std::vector<Vec5> turning_states(bool cartesian) {
   return xs;
 }
 
-TEST(Ct, JacobianIsTheCentralDifferenceOfTheFlow) {
-  const auto flow = [](const Vec5& x, double dt) { return ct_flow(x, dt); };
-  for (const Vec5& x : turning_states(true))
+// The analytic F of `flow` against central differences, on every state of
+// turning_states and two step lengths.
+template <typename Flow>
+void expect_jacobian_of(const Flow& flow, bool cartesian) {
+  for (const Vec5& x : turning_states(cartesian))
     for (double dt : {0.05, 0.5}) {
-      const Mat5 F = ct_flow(x, dt).F, N = numeric_jacobian(flow, x, dt);
+      const Mat5 F = flow(x, dt).F, N = numeric_jacobian(flow, x, dt);
       EXPECT_LT((F - N).cwiseAbs().maxCoeff(), 1e-7) << "omega " << x(4) << " dt " << dt << "\n"
                                                      << F << "\n\n"
                                                      << N;
     }
 }
 
+TEST(Ct, JacobianIsTheCentralDifferenceOfTheFlow) {
+  expect_jacobian_of([](const Vec5& x, double dt) { return ct_flow(x, dt); }, true);
+}
+
 TEST(Ctrv, JacobianIsTheCentralDifferenceOfTheFlow) {
-  const auto flow = [](const Vec5& x, double dt) { return ctrv_flow(x, dt); };
-  for (const Vec5& x : turning_states(false))
-    for (double dt : {0.05, 0.5}) {
-      const Mat5 F = ctrv_flow(x, dt).F, N = numeric_jacobian(flow, x, dt);
-      EXPECT_LT((F - N).cwiseAbs().maxCoeff(), 1e-7) << "omega " << x(4) << " dt " << dt << "\n"
-                                                     << F << "\n\n"
-                                                     << N;
-    }
+  expect_jacobian_of([](const Vec5& x, double dt) { return ctrv_flow(x, dt); }, false);
 }
 
 // A point on a circle of centre c and radius r at angle phi, flown at rate w.
@@ -203,7 +202,7 @@ TEST(Ct, FlowFliesTheArcAndTheLineExactly) {
     Vec5 x;
     x << arc.at(0.4), arc.velocity(0.4), w;
     for (double dt : {0.01, 0.7, 3.0}) {
-      const CtFlow<double> f = ct_flow(x, dt);
+      const StateFlow<double, 5> f = ct_flow(x, dt);
       const double phi = 0.4 + w * dt;
       EXPECT_LT((f.x.head<2>() - arc.at(phi)).norm(), 1e-9 * arc.r) << w << " " << dt;
       EXPECT_LT((f.x.segment<2>(2) - arc.velocity(phi)).norm(), 1e-12) << w << " " << dt;
@@ -223,7 +222,7 @@ TEST(Ctrv, FlowFliesTheArcAndTheLineExactly) {
     Vec5 x;
     x << arc.at(0.4), v0.norm(), std::atan2(v0.y(), v0.x()), w;
     for (double dt : {0.01, 0.7, 3.0}) {
-      const CtrvFlow<double> f = ctrv_flow(x, dt);
+      const StateFlow<double, 5> f = ctrv_flow(x, dt);
       EXPECT_LT((f.x.head<2>() - arc.at(0.4 + w * dt)).norm(), 1e-9 * arc.r) << w << " " << dt;
       EXPECT_EQ(f.x(2), x(2));
       EXPECT_NEAR(f.x(3), x(3) + w * dt, 1e-15);

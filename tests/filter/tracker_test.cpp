@@ -1,5 +1,6 @@
 // The filter run: exact on noiseless circles, better than raw on a noisy
-// figure of eight, and gaps, gates and restarts as documented.
+// figure of eight, and gaps, gates and restarts as documented, the policy's
+// tests with every state model (the paper's and the model bank's).
 #include "filter/tracker.hpp"
 
 #include <ceres/jet.h>
@@ -8,13 +9,17 @@
 #include <cmath>
 
 #include "core/error.hpp"
+#include "state_models.hpp"
 #include "test_logs.hpp"
 
 namespace tsp {
 namespace {
 
 using testing::circle_log;
+using testing::make_tracker;
+using testing::noisy_eight;
 using testing::simulated_log;
+using testing::TrackerOf;
 
 struct RunErrors {
   double filtered_rmse = 0, raw_rmse = 0;
@@ -36,18 +41,6 @@ RunErrors run_errors(const PositionLog& log, const FilterSettings& s, double ski
     }
   }
   return {std::sqrt(se / n), std::sqrt(sr / nr)};
-}
-
-sim::Scenario noisy_eight() {
-  sim::Scenario sc;
-  sc.shape = sim::Shape::Gerono;
-  sc.size = 20;
-  sc.speed = 4.5;
-  sc.rate = 20;
-  sc.sigma = 0.5;
-  sc.duration = 120;
-  sc.seed = 5;
-  return sc;
 }
 
 TEST(Tracker, NoiselessCircleIsTrackedToNumericalPrecision) {
@@ -101,89 +94,6 @@ TEST(Tracker, JitteredTimestampsAndDropoutsStayWellBelowRaw) {
   EXPECT_LT(e.filtered_rmse, 0.65 * e.raw_rmse);
 }
 
-TEST(Tracker, GapRowsArePredictedOnlyAndCovarianceGrows) {
-  PositionLog log = circle_log(Vec2(0, 0), 20.0, 0.2, 20, 20);
-  for (std::size_t i = 200; i < 210; ++i)
-    log.rows[i].has_position = false;  // 0.5 s gap
-  FilterSettings s;
-  Tracker<double> tracker(resolve(s, log), NoiseModel<double>::from(s));
-  double last_p = 0;
-  for (std::size_t i = 0; i < log.rows.size(); ++i) {
-    const TrackPoint<double> p = tracker.step(log.rows[i]);
-    if (i >= 200 && i < 210) {
-      EXPECT_EQ(p.status, TrackStatus::Predicted) << i;
-      EXPECT_GT(p.belief.P.trace(), last_p) << "uncertainty grows across a gap";
-      EXPECT_LT((p.belief.x - log.truth[i]).norm(), 1e-6) << "exact model, exact prediction";
-    } else if (i > 0) {
-      EXPECT_EQ(p.status, TrackStatus::Updated) << i;
-    }
-    last_p = p.belief.P.trace();
-  }
-  EXPECT_EQ(tracker.stats().predicted, 10u);
-  EXPECT_EQ(tracker.stats().resets_first, 1u);
-}
-
-TEST(Tracker, LongGapLosesTheTrackAndTheNextFixRestartsIt) {
-  PositionLog log = circle_log(Vec2(0, 0), 20.0, 0.2, 10, 30);
-  // Rows 100..149 (5 s) without a measurement; max gap 3 s.
-  for (std::size_t i = 100; i < 150; ++i)
-    log.rows[i].has_position = false;
-  FilterSettings s;
-  s.max_gap = 3.0;
-  Tracker<double> tracker(resolve(s, log), NoiseModel<double>::from(s));
-  for (std::size_t i = 0; i < log.rows.size(); ++i) {
-    const TrackPoint<double> p = tracker.step(log.rows[i]);
-    const double since_fix = log.rows[i].t - log.rows[99].t;
-    if (i >= 100 && i < 150) {
-      EXPECT_EQ(p.status, since_fix > 3.0 + 1e-9 ? TrackStatus::Lost : TrackStatus::Predicted) << i;
-      if (p.status == TrackStatus::Lost) {
-        EXPECT_TRUE(std::isnan(p.belief.x.x()));
-      }
-    }
-    if (i == 150) {
-      EXPECT_EQ(p.status, TrackStatus::Reset);
-      EXPECT_EQ(p.reset, ResetCause::Gap);
-      EXPECT_EQ(p.belief.x, log.rows[i].z);
-    }
-  }
-  EXPECT_EQ(tracker.stats().resets_gap, 1u);
-  EXPECT_EQ(tracker.stats().lost, 20u);  // 3.1 .. 5.0 s after the last fix
-}
-
-TEST(Tracker, GateRejectsAnOutlierAndRestartsAfterTooManyInARow) {
-  PositionLog log = circle_log(Vec2(0, 0), 20.0, 0.2, 20, 20);
-  log.rows[200].z += Vec2(30, 0);  // one outlier
-  // From row 300 on, the measurements jump 40 m and stay there (a re-association).
-  for (std::size_t i = 300; i < log.rows.size(); ++i)
-    log.rows[i].z += Vec2(0, 40);
-  FilterSettings s;
-  s.gate = 13.8;
-  s.max_gated = 1.0;
-  Tracker<double> tracker(resolve(s, log), NoiseModel<double>::from(s));
-  for (std::size_t i = 0; i < log.rows.size(); ++i) {
-    const TrackPoint<double> p = tracker.step(log.rows[i]);
-    if (i == 200) {
-      EXPECT_EQ(p.status, TrackStatus::Gated);
-      EXPECT_GT(p.nis, 13.8);
-      EXPECT_LT((p.belief.x - log.truth[i]).norm(), 1e-6) << "the outlier did not pull the state";
-    }
-    if (i == 320) {  // 1.0 s of consecutive rejections
-      EXPECT_EQ(p.status, TrackStatus::Reset);
-      EXPECT_EQ(p.reset, ResetCause::Gated);
-    }
-  }
-  EXPECT_EQ(tracker.stats().resets_gated, 1u);
-  EXPECT_EQ(tracker.stats().gated, 1u + 20u);
-
-  // Without a gate the same outlier is taken.
-  FilterSettings open;
-  Tracker<double> t2(resolve(open, log), NoiseModel<double>::from(open));
-  for (std::size_t i = 0; i <= 200; ++i)
-    t2.step(log.rows[i]);
-  EXPECT_EQ(t2.last().status, TrackStatus::Updated);
-  EXPECT_GT((t2.last().belief.x - log.truth[200]).norm(), 1.0);
-}
-
 // Without a gate the step fits the next input before the EKF update; with
 // one it waits for the gate's verdict. A gate that rejects nothing takes the
 // second order, and the run must be the same to the bit, restarts included.
@@ -214,41 +124,6 @@ TEST(Tracker, FittingBeforeTheUpdateChangesNothing) {
   EXPECT_EQ(b.stats().gated, 0u);
 }
 
-TEST(Tracker, CovarianceStaysSymmetricPositiveDefinite) {
-  sim::Scenario sc = noisy_eight();
-  sc.outliers = 0.02;
-  sc.dropout = 0.05;
-  sc.jitter = 0.01;
-  const PositionLog log = simulated_log(sc);
-  FilterSettings s;
-  s.Q = Mat2::Identity() * 1e-6;  // tiny Q drives P towards singular
-  Tracker<double> tracker(resolve(s, log), NoiseModel<double>::from(s));
-  for (const Measurement& m : log.rows) {
-    const Mat2& P = tracker.step(m).belief.P;
-    ASSERT_EQ(P(0, 1), P(1, 0));
-    ASSERT_GT(P(0, 0), 0);
-    ASSERT_GT(P(0, 0) * P(1, 1) - P(0, 1) * P(1, 0), 0);
-  }
-}
-
-// Item 8: numbers that overflow the filter's arithmetic restart the track
-// (reset=numerical) instead of carrying inf or NaN on.
-TEST(Tracker, OverflowingMeasurementsRestartInsteadOfPropagatingInfinity) {
-  PositionLog log = circle_log(Vec2(0, 0), 20.0, 0.2, 20, 5);
-  log.rows[50].z = Vec2(1e300, -1e300);
-  FilterSettings s;
-  Tracker<double> tracker(resolve(s, log), NoiseModel<double>::from(s));
-  for (std::size_t i = 0; i < log.rows.size(); ++i) {
-    const TrackPoint<double>& p = tracker.step(log.rows[i]);
-    ASSERT_TRUE(p.belief.x.allFinite()) << i;
-    ASSERT_TRUE(p.belief.P.allFinite()) << i;
-    if (p.status == TrackStatus::Updated) {
-      ASSERT_TRUE(std::isfinite(p.nis)) << i;
-    }
-  }
-  EXPECT_GE(tracker.stats().resets_numerical, 1u);
-}
-
 TEST(Tracker, SpeedColumnIsUsedWhenPresent) {
   PositionLog log = simulated_log(noisy_eight());
   log.has_speed = true;
@@ -264,20 +139,153 @@ TEST(Tracker, SpeedColumnIsUsedWhenPresent) {
   EXPECT_THROW(resolve(from_column, log), ConfigError);
 }
 
-// The tracker instantiated with ceres::Jet: d(sum NIS)/d(q) against central
-// differences of double runs.
-TEST(Tracker, DifferentiatesThroughAWholeRunWithCeresJet) {
+// ------------------------------------------------ the policy, with every model
+
+template <typename Tag>
+class Policy : public ::testing::Test {};
+using StateModels = ::testing::Types<testing::Circle, testing::Cv, testing::Ctrv, testing::Imm>;
+TYPED_TEST_SUITE(Policy, StateModels);
+
+TYPED_TEST(Policy, GapRowsArePredictedOnlyAndCovarianceGrows) {
+  PositionLog log = circle_log(Vec2(0, 0), 20.0, 0.2, 20, 20);
+  for (std::size_t i = 200; i < 210; ++i)
+    log.rows[i].has_position = false;  // 0.5 s gap
+  FilterSettings s;
+  auto tracker = make_tracker<TypeParam>(log, s);
+  // Where the model flies the circle exactly, so does its prediction.
+  const double tol = TypeParam::kExactOnCircles ? 1e-6 : 0.5;
+  double last_p = 0;
+  for (std::size_t i = 0; i < log.rows.size(); ++i) {
+    const TrackPoint<double> p = tracker.step(log.rows[i]);
+    if (i >= 200 && i < 210) {
+      EXPECT_EQ(p.status, TrackStatus::Predicted) << i;
+      EXPECT_GT(p.belief.P.trace(), last_p) << "uncertainty grows across a gap";
+      EXPECT_LT((p.belief.x - log.truth[i]).norm(), tol) << i;
+    } else if (i > 0) {
+      EXPECT_EQ(p.status, TrackStatus::Updated) << i;
+    }
+    last_p = p.belief.P.trace();
+  }
+  EXPECT_EQ(tracker.stats().predicted, 10u);
+  EXPECT_EQ(tracker.stats().resets_first, 1u);
+}
+
+TYPED_TEST(Policy, LongGapLosesTheTrackAndTheNextFixRestartsIt) {
+  PositionLog log = circle_log(Vec2(0, 0), 20.0, 0.2, 10, 30);
+  // Rows 100..149 (5 s) without a measurement; max gap 3 s.
+  for (std::size_t i = 100; i < 150; ++i)
+    log.rows[i].has_position = false;
+  FilterSettings s;
+  s.max_gap = 3.0;
+  auto tracker = make_tracker<TypeParam>(log, s);
+  for (std::size_t i = 0; i < log.rows.size(); ++i) {
+    const TrackPoint<double> p = tracker.step(log.rows[i]);
+    const double since_fix = log.rows[i].t - log.rows[99].t;
+    if (i >= 100 && i < 150) {
+      EXPECT_EQ(p.status, since_fix > 3.0 + 1e-9 ? TrackStatus::Lost : TrackStatus::Predicted) << i;
+      if (p.status == TrackStatus::Lost) {
+        EXPECT_TRUE(std::isnan(p.belief.x.x()));
+      }
+    }
+    if (i == 150) {
+      EXPECT_EQ(p.status, TrackStatus::Reset);
+      EXPECT_EQ(p.reset, ResetCause::Gap);
+      EXPECT_EQ(p.belief.x, log.rows[i].z);
+      EXPECT_EQ(p.model.kind, MotionKind::Still) << "a restarted track knows no motion yet";
+    }
+  }
+  EXPECT_EQ(tracker.stats().resets_gap, 1u);
+  EXPECT_EQ(tracker.stats().lost, 20u);  // 3.1 .. 5.0 s after the last fix
+}
+
+TYPED_TEST(Policy, GateRejectsAnOutlierAndRestartsAfterTooManyInARow) {
+  PositionLog log = circle_log(Vec2(0, 0), 20.0, 0.2, 20, 20);
+  log.rows[200].z += Vec2(30, 0);  // one outlier
+  // From row 300 on, the measurements jump 40 m and stay there (a re-association).
+  for (std::size_t i = 300; i < log.rows.size(); ++i)
+    log.rows[i].z += Vec2(0, 40);
+  FilterSettings s;
+  s.gate = 13.8;
+  s.max_gated = 1.0;
+  auto tracker = make_tracker<TypeParam>(log, s);
+  Vec2 before = Vec2::Zero();
+  for (std::size_t i = 0; i < log.rows.size(); ++i) {
+    const TrackPoint<double> p = tracker.step(log.rows[i]);
+    if (i == 199) before = p.belief.x;
+    if (i == 200) {
+      EXPECT_EQ(p.status, TrackStatus::Gated);
+      EXPECT_GT(p.nis, 13.8);
+      EXPECT_LT((p.belief.x - log.truth[i]).norm(), TypeParam::kExactOnCircles ? 1e-6 : 0.1)
+          << "the outlier did not pull the state";
+      EXPECT_LT((p.belief.x - before).norm(), 0.3) << "one step of motion, no more";
+    }
+    if (i == 320) {  // 1.0 s of consecutive rejections
+      EXPECT_EQ(p.status, TrackStatus::Reset);
+      EXPECT_EQ(p.reset, ResetCause::Gated);
+    }
+  }
+  EXPECT_EQ(tracker.stats().resets_gated, 1u);
+  EXPECT_EQ(tracker.stats().gated, 1u + 20u);
+
+  // Without a gate the same outlier is taken.
+  auto open = make_tracker<TypeParam>(log, FilterSettings{});
+  for (std::size_t i = 0; i <= 200; ++i)
+    open.step(log.rows[i]);
+  EXPECT_EQ(open.last().status, TrackStatus::Updated);
+  EXPECT_GT((open.last().belief.x - log.truth[200]).norm(), 1.0);
+}
+
+TYPED_TEST(Policy, CovarianceStaysSymmetricPositiveDefinite) {
+  sim::Scenario sc = noisy_eight();
+  sc.outliers = 0.02;
+  sc.dropout = 0.05;
+  sc.jitter = 0.01;
+  const PositionLog log = simulated_log(sc);
+  FilterSettings s;
+  const ResolvedSettings rs = resolve(s, log);
+  NoiseModel<double> noise = NoiseModel<double>::from(s);
+  TypeParam::set_process_noise(noise, 1e-6);  // tiny process noise drives P towards singular
+  TrackerOf<TypeParam> tracker(rs, noise);
+  for (const Measurement& m : log.rows) {
+    const Mat2& P = tracker.step(m).belief.P;
+    ASSERT_EQ(P(0, 1), P(1, 0));
+    ASSERT_GT(P(0, 0), 0);
+    ASSERT_GT(P(0, 0) * P(1, 1) - P(0, 1) * P(1, 0), 0);
+  }
+}
+
+// Item 8: numbers that overflow the filter's arithmetic restart the track
+// (reset=numerical) instead of carrying inf or NaN on.
+TYPED_TEST(Policy, OverflowingMeasurementsRestartInsteadOfPropagatingInfinity) {
+  PositionLog log = circle_log(Vec2(0, 0), 20.0, 0.2, 20, 5);
+  log.rows[50].z = Vec2(1e300, -1e300);
+  auto tracker = make_tracker<TypeParam>(log, FilterSettings{});
+  for (std::size_t i = 0; i < log.rows.size(); ++i) {
+    const TrackPoint<double>& p = tracker.step(log.rows[i]);
+    ASSERT_TRUE(p.belief.x.allFinite()) << i;
+    ASSERT_TRUE(p.belief.P.allFinite()) << i;
+    if (p.status == TrackStatus::Updated) {
+      ASSERT_TRUE(std::isfinite(p.nis)) << i;
+    }
+  }
+  EXPECT_GE(tracker.stats().resets_numerical, 1u);
+}
+
+// The tracker instantiated with ceres::Jet: d(sum NIS)/d(q) of the model's
+// process noise against central differences of double runs.
+TYPED_TEST(Policy, DifferentiatesThroughAWholeRunWithCeresJet) {
   using Jet = ceres::Jet<double, 1>;
   sim::Scenario sc = noisy_eight();
   sc.duration = 20;
+  sc.dropout = 0.05;
   const PositionLog log = simulated_log(sc);
   FilterSettings s;
   const ResolvedSettings rs = resolve(s, log);
   auto total_nis = [&](auto q) {
     using T = decltype(q);
     NoiseModel<T> noise = NoiseModel<T>::from(s);
-    noise.Q = Mat2T<T>::Identity() * q;
-    Tracker<T> tracker(rs, noise);
+    TypeParam::set_process_noise(noise, q);
+    TrackerOf<TypeParam, T> tracker(rs, noise);
     T sum = T(0);
     for (const Measurement& m : log.rows) {
       const TrackPoint<T>& p = tracker.step(m);

@@ -29,16 +29,10 @@ namespace tsp {
 
 /// x' and F = dx'/dx of one step of the coordinated turn.
 template <typename T>
-struct CtFlow {
-  VecT<T, 5> x;
-  MatT<T, 5> F;
-};
-
-template <typename T>
-CtFlow<T> ct_flow(const VecT<T, 5>& x, const T& dt) {
+StateFlow<T, 5> ct_flow(const VecT<T, 5>& x, const T& dt) {
   const T ve = x(2), vn = x(3);
   const TurnFunctions<T> f = turn_functions(T(x(4) * dt));
-  CtFlow<T> out;
+  StateFlow<T, 5> out;
   out.x = x;
   out.x(0) += dt * (f.S * ve - f.C * vn);
   out.x(1) += dt * (f.C * ve + f.S * vn);
@@ -76,23 +70,14 @@ MatT<T, 5> ct_process_noise(const VecT<T, 5>& x, const T& dt, const T& q_a, cons
 /// (kStartTurnRateSigma).
 template <typename T>
 GaussianBelief<T, 5> ct_start(const Vec2T<T>& z, const Mat2T<T>& P_pos) {
-  GaussianBelief<T, 5> b;
-  b.x.template head<2>() = z;
-  b.P.setZero();
-  b.P.template topLeftCorner<2, 2>() = P_pos;
-  b.P(2, 2) = b.P(3, 3) = T(kStartSpeedSigma * kStartSpeedSigma);
-  b.P(4, 4) = T(kStartTurnRateSigma * kStartTurnRateSigma);
-  return b;
+  const T v2 = T(kStartSpeedSigma * kStartSpeedSigma);
+  return at_fix<T, 5>(z, P_pos, VecT<T, 3>(v2, v2, T(kStartTurnRateSigma * kStartTurnRateSigma)));
 }
 
 /// One prediction: x = x', P = F P F^T + Qd.
 template <typename T>
 void ct_predict(GaussianBelief<T, 5>& b, const T& dt, const T& q_a, const T& q_w) {
-  const MatT<T, 5> Q = ct_process_noise(b.x, dt, q_a, q_w);
-  const CtFlow<T> f = ct_flow(b.x, dt);
-  b.x = f.x;
-  b.P = f.F * b.P * f.F.transpose() + Q;
-  symmetrize(b.P);
+  predict(b, ct_flow(b.x, dt), ct_process_noise(b.x, dt, q_a, q_w));
 }
 
 }  // namespace tsp

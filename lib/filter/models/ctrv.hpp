@@ -37,19 +37,13 @@ namespace tsp {
 
 /// x' and F = dx'/dx of one CTRV step.
 template <typename T>
-struct CtrvFlow {
-  VecT<T, 5> x;
-  MatT<T, 5> F;
-};
-
-template <typename T>
-CtrvFlow<T> ctrv_flow(const VecT<T, 5>& x, const T& dt) {
+StateFlow<T, 5> ctrv_flow(const VecT<T, 5>& x, const T& dt) {
   using std::cos;
   using std::sin;
   const T v = x(2), c = cos(x(3)), s = sin(x(3));
   const TurnFunctions<T> f = turn_functions(T(x(4) * dt));
   const T along = c * f.S - s * f.C, across = s * f.S + c * f.C;  // the step's direction
-  CtrvFlow<T> out;
+  StateFlow<T, 5> out;
   out.x = x;
   out.x(0) += v * dt * along;
   out.x(1) += v * dt * across;
@@ -89,24 +83,16 @@ MatT<T, 5> ctrv_process_noise(const VecT<T, 5>& x, const T& dt, const T& q_a, co
 /// and psi at the second fix.
 template <typename T>
 GaussianBelief<T, 5> ctrv_start(const Vec2T<T>& z, const Mat2T<T>& P_pos) {
-  GaussianBelief<T, 5> b;
-  b.x.template head<2>() = z;
-  b.P.setZero();
-  b.P.template topLeftCorner<2, 2>() = P_pos;
-  b.P(2, 2) = T(kStartSpeedSigma * kStartSpeedSigma);
-  b.P(3, 3) = T(std::numbers::pi * std::numbers::pi);
-  b.P(4, 4) = T(kStartTurnRateSigma * kStartTurnRateSigma);
-  return b;
+  return at_fix<T, 5>(
+      z, P_pos,
+      VecT<T, 3>(T(kStartSpeedSigma * kStartSpeedSigma), T(std::numbers::pi * std::numbers::pi),
+                 T(kStartTurnRateSigma * kStartTurnRateSigma)));
 }
 
 /// One prediction: x = x', P = F P F^T + Qd.
 template <typename T>
 void ctrv_predict(GaussianBelief<T, 5>& b, const T& dt, const T& q_a, const T& q_w) {
-  const MatT<T, 5> Q = ctrv_process_noise(b.x, dt, q_a, q_w);
-  const CtrvFlow<T> f = ctrv_flow(b.x, dt);
-  b.x = f.x;
-  b.P = f.F * b.P * f.F.transpose() + Q;
-  symmetrize(b.P);
+  predict(b, ctrv_flow(b.x, dt), ctrv_process_noise(b.x, dt, q_a, q_w));
 }
 
 /// A track's second fix z (covariance R), `elapsed` seconds after its first

@@ -25,12 +25,7 @@ namespace tsp {
 /// x = [z, 0, 0], P = [P_pos, 0; 0, kStartSpeedSigma^2 I].
 template <typename T>
 GaussianBelief<T, 4> cv_start(const Vec2T<T>& z, const Mat2T<T>& P_pos) {
-  GaussianBelief<T, 4> b;
-  b.x.template head<2>() = z;
-  b.P.setZero();
-  b.P.template topLeftCorner<2, 2>() = P_pos;
-  b.P(2, 2) = b.P(3, 3) = T(kStartSpeedSigma * kStartSpeedSigma);
-  return b;
+  return at_fix<T, 4>(z, P_pos, Vec2T<T>::Constant(T(kStartSpeedSigma * kStartSpeedSigma)));
 }
 
 /// Qd of the header for the first four components of a state of N >= 4.
@@ -50,11 +45,11 @@ MatT<T, N> cv_process_noise(const T& q, const T& dt) {
 template <typename T, int N>
 void cv_predict(GaussianBelief<T, N>& b, const T& dt, const T& q) {
   static_assert(N >= 4, "cv_predict: a state [pe, pn, ve, vn, ...]");
-  MatT<T, N> Phi = MatT<T, N>::Identity();
-  Phi(0, 2) = Phi(1, 3) = dt;
-  b.x = Phi * b.x;
-  b.P = Phi * b.P * Phi.transpose() + cv_process_noise<T, N>(q, dt);
-  symmetrize(b.P);
+  StateFlow<T, N> f;
+  f.F.setIdentity();
+  f.F(0, 2) = f.F(1, 3) = dt;
+  f.x = f.F * b.x;
+  predict(b, f, cv_process_noise<T, N>(q, dt));
 }
 
 }  // namespace tsp

@@ -64,6 +64,34 @@ void symmetrize(MatT<T, N>& P) {
       P(i, j) = P(j, i) = T(0.5) * (P(i, j) + P(j, i));
 }
 
+/// A fresh track at the fix z: x = [z, 0, ...], P = [P_pos, 0; 0, diag(rest)],
+/// the other components (velocity, heading, turn rate) at 0 with the
+/// variances `rest`, uncorrelated.
+template <typename T, int N>
+GaussianBelief<T, N> at_fix(const Vec2T<T>& z, const Mat2T<T>& P_pos, const VecT<T, N - 2>& rest) {
+  GaussianBelief<T, N> b;
+  b.x.template head<2>() = z;
+  b.P.setZero();
+  b.P.template topLeftCorner<2, 2>() = P_pos;
+  b.P.template bottomRightCorner<N - 2, N - 2>() = rest.asDiagonal();
+  return b;
+}
+
+/// One step of a model: the state after it, x' = f(x), and its Jacobian F = dx'/dx.
+template <typename T, int N>
+struct StateFlow {
+  VecT<T, N> x;
+  MatT<T, N> F;
+};
+
+/// The prediction over a step: x = x', P = F P F^T + Qd (Qd of the step).
+template <typename T, int N>
+void predict(GaussianBelief<T, N>& b, const StateFlow<T, N>& f, const MatT<T, N>& Qd) {
+  b.x = f.x;
+  b.P = f.F * b.P * f.F.transpose() + Qd;
+  symmetrize(b.P);
+}
+
 /// The innovation of a position fix y against b: that of its position marginal.
 template <typename T, int N>
 Innovation<T> innovation(const GaussianBelief<T, N>& b, const Vec2T<T>& y, const Mat2T<T>& R) {
