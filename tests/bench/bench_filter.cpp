@@ -25,6 +25,7 @@
 #include <vector>
 
 #include "core/measurement.hpp"
+#include "filter/model_bank.hpp"
 #include "filter/settings.hpp"
 #include "filter/tracker.hpp"
 #include "io/position_log_reader.hpp"
@@ -164,6 +165,19 @@ void BM_TrackerCore_UzhFpv(benchmark::State& state) {
   BM_TrackerCore_on(state, d.log, d.resolved);
 }
 
+// The model bank's Tracker over the same rows (tsp-filter --model cv, ctrv, imm).
+void BM_ModelBank(benchmark::State& state, tsp::FilterModel model) {
+  const SimLog& d = sim_log();
+  tsp::ResolvedSettings rs = d.resolved;
+  rs.settings.model = model;
+  for (auto _ : state)
+    tsp::with_tracker(rs, tsp::NoiseModel<double>::from(rs.settings), [&](auto& tracker) {
+      for (const tsp::Measurement& m : d.log.rows)
+        benchmark::DoNotOptimize(tracker.step(m).belief.x.x());
+    });
+  set_items(state, d.log.rows.size());
+}
+
 // Tracker + predictor at the default horizons, as run_filter drives them,
 // without formatting any text.
 void BM_TrackerPlusPredictor(benchmark::State& state) {
@@ -232,6 +246,9 @@ void register_all() {
   for (auto* b : {
            benchmark::RegisterBenchmark("BM_CircleFit", BM_CircleFit),
            benchmark::RegisterBenchmark("BM_TrackerCore", BM_TrackerCore),
+           benchmark::RegisterBenchmark("BM_ModelBank/cv", BM_ModelBank, tsp::FilterModel::Cv),
+           benchmark::RegisterBenchmark("BM_ModelBank/ctrv", BM_ModelBank, tsp::FilterModel::Ctrv),
+           benchmark::RegisterBenchmark("BM_ModelBank/imm", BM_ModelBank, tsp::FilterModel::Imm),
            benchmark::RegisterBenchmark("BM_TrackerPlusPredictor", BM_TrackerPlusPredictor),
            benchmark::RegisterBenchmark("BM_RunFilter", BM_RunFilter),
            benchmark::RegisterBenchmark("BM_ParseLog", BM_ParseLog),
