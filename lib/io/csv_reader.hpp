@@ -49,6 +49,10 @@ class CsvReader {
  public:
   /// `text` must outlive the reader; `name` is the file for messages.
   CsvReader(std::string_view text, std::string name, char delimiter = ',');
+  /// A reader of a piece of a file, `lines_before` lines into it (its line
+  /// numbers count from there; a reader per piece reads a file in parallel).
+  CsvReader(std::string_view piece, std::string name, char delimiter, std::size_t lines_before)
+      : text_(piece), name_(std::move(name)), delimiter_(delimiter), line_no_(lines_before) {}
 
   /// Moves to the next data line and splits it; false at the end.
   bool next();
@@ -77,6 +81,10 @@ class CsvReader {
   /// 1-based number of the current line in the file (0 before the first).
   std::size_t line() const { return line_no_; }
   const std::string& name() const { return name_; }
+  /// The text not read yet.
+  std::string_view rest() const {
+    return pos_ >= text_.size() ? std::string_view() : text_.substr(pos_);
+  }
   /// Lines not read yet (an upper bound of the rows to come, for reserving).
   std::size_t lines_left() const {
     if (pos_ >= text_.size()) return 0;

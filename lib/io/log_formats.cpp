@@ -62,8 +62,8 @@ PositionLog parse_log(std::string_view text, const std::string& name,
 }
 
 PositionLog read_log(const std::string& path, const LogReadOptions& options) {
-  const std::string text = read_file(path);
-  return parse_log(text, path, options);
+  const MappedFile file(path);
+  return parse_log(file.text(), path, options);
 }
 
 }  // namespace tsp

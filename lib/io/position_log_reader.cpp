@@ -4,10 +4,13 @@
 #include <array>
 #include <charconv>
 #include <cmath>
+#include <exception>
 #include <limits>
 #include <string>
+#include <thread>
 
 #include "core/error.hpp"
+#include "core/memory.hpp"
 #include "io/csv_reader.hpp"
 #include "io/read_file.hpp"
 
@@ -114,10 +117,24 @@ struct Header {
   bool has(Field f) const { return col[f] != 0; }
 };
 
+// Where the rows before left off: the time each row must exceed.
+struct PreviousRow {
+  std::size_t line = 0;  // 0: none yet
+  double t = 0.0;
+  std::string_view t_text;
+};
+
 class Parser {
  public:
   Parser(std::string_view text, const std::string& name, const ColumnMap& map)
       : csv_(text, name), name_(name), map_(map) {}
+  /// The rows of a piece of the file `lines_before` lines in, with the
+  /// header `head` read.
+  Parser(const Parser& head, std::string_view piece, std::size_t lines_before)
+      : csv_(piece, head.name_, ',', lines_before),
+        name_(head.name_),
+        map_(head.map_),
+        header_(head.header_) {}
 
   PositionLog parse();
 
@@ -150,6 +167,11 @@ class Parser {
         return map_.t;
     }
   }
+
+  /// The rows of the text left, appended to `log`, each after `prev`.
+  void parse_rows(PositionLog& log, PreviousRow& prev);
+  PositionLog empty_log() const;
+  void reserve(PositionLog& log, std::size_t lines) const;
 
   int role_of(std::string_view col_name, std::size_t col);
   void read_header();
@@ -283,24 +305,86 @@ void Parser::number_error(std::string_view s, Field f, NumberParse r) const {
                 " is not a finite number; expected a decimal number"));
 }
 
-PositionLog Parser::parse() {
-  read_header();
-  const std::size_t header_line = csv_.line();
+// A body this large is read in two halves at once, on two threads: reading
+// was a fifth of a 1 M row run, on one core while the other waited.
+constexpr std::size_t kParallelBytes = 4u << 20;
 
+void Parser::reserve(PositionLog& log, std::size_t lines) const {
+  // One row per line at most: reserved once, no growth copies, and faulted
+  // in at once (core/memory.hpp).
+  const auto room = [&](auto& v) {
+    v.reserve(lines);
+    prepare_to_fill(v.data(), v.capacity() * sizeof(v[0]));
+  };
+  room(log.rows);
+  room(log.line);
+  if (header_.has(kTruthPe)) room(log.truth);
+  if (header_.has(kPu)) room(log.up);
+}
+
+PositionLog Parser::empty_log() const {
   PositionLog log;
   log.path = name_;
   log.has_speed = header_.has(kSpeed);
   log.has_noise = header_.has(kSigma) || header_.has(kRee);
-  // One row per remaining line at most: reserve once, no growth copies.
-  const std::size_t max_rows = csv_.lines_left();
-  log.rows.reserve(max_rows);
-  log.line.reserve(max_rows);
-  if (header_.has(kTruthPe)) log.truth.reserve(max_rows);
-  if (header_.has(kPu)) log.up.reserve(max_rows);
+  return log;
+}
 
-  std::string_view prev_t_text;
-  std::size_t prev_line = 0;
-  double prev_t = 0.0;
+PositionLog Parser::parse() {
+  read_header();
+  const std::size_t header_line = csv_.line();
+  PositionLog log = empty_log();
+  PreviousRow prev;
+  const std::string_view body = csv_.rest();
+  // The second half from a line start near the middle.
+  const std::size_t mid =
+      body.size() >= kParallelBytes ? body.find('\n', body.size() / 2) : body.npos;
+  if (mid == body.npos || mid + 1 >= body.size()) {
+    parse_rows(log, prev);
+  } else {
+    const std::string_view first = body.substr(0, mid + 1), second = body.substr(mid + 1);
+    const std::size_t lines_before =
+        header_line + static_cast<std::size_t>(std::count(first.begin(), first.end(), '\n'));
+    Parser head(*this, first, header_line), tail(*this, second, lines_before);
+    // Room for both halves, so that joining them copies the second once.
+    reserve(log, lines_before - header_line + tail.csv_.lines_left());
+    PositionLog later = empty_log();
+    PreviousRow tail_prev;
+    std::exception_ptr tail_error;
+    std::thread reader([&] {
+      try {
+        tail.parse_rows(later, tail_prev);
+      } catch (...) {
+        tail_error = std::current_exception();
+      }
+    });
+    try {
+      head.parse_rows(log, prev);
+    } catch (...) {
+      reader.join();
+      throw;  // the first half's error: the first in the file
+    }
+    reader.join();
+    if (tail_error || (!later.rows.empty() && prev.line != 0 && !(later.rows.front().t > prev.t))) {
+      // An error in the second half, or where the halves meet: read it again
+      // after the first, for the error a reading in one pass gives.
+      Parser again(*this, second, lines_before);
+      again.parse_rows(log, prev);
+    } else {
+      const auto join = [](auto& to, auto& from) { to.insert(to.end(), from.begin(), from.end()); };
+      join(log.rows, later.rows);
+      join(log.line, later.line);
+      join(log.truth, later.truth);
+      join(log.up, later.up);
+    }
+  }
+  if (log.rows.empty())
+    throw InputError(name_, 0, 0, cat("no data rows after the header (line ", header_line, ")"));
+  return log;
+}
+
+void Parser::parse_rows(PositionLog& log, PreviousRow& prev) {
+  if (log.rows.capacity() == 0) reserve(log, csv_.lines_left());
 
   while (csv_.next()) {
     Cells cells{};
@@ -311,16 +395,15 @@ PositionLog Parser::parse() {
       fail(header_.col[kT],
            cat("empty time in column ", column_label(kT), "; every row needs a time"));
     m.t = number(cells, kT);
-    if (prev_line != 0 && !(m.t > prev_t)) {
-      const std::string_view how = m.t == prev_t ? " repeats the previous row's time "
+    if (prev.line != 0 && !(m.t > prev.t)) {
+      const std::string_view how = m.t == prev.t ? " repeats the previous row's time "
                                                  : " goes backwards from the previous row's time ";
-      fail(header_.col[kT], cat("time ", cells[kT], how, prev_t_text, " (line ", prev_line,
+      fail(header_.col[kT], cat("time ", cells[kT], how, prev.t_text, " (line ", prev.line,
                                 "); timestamps must strictly increase"));
     }
-    prev_t = m.t;
-    prev_t_text = cells[kT];
-    prev_line = csv_.line();
-
+    prev.t = m.t;
+    prev.t_text = cells[kT];
+    prev.line = csv_.line();
     const bool pe_empty = cells[kPe].empty();
     const bool pn_empty = cells[kPn].empty();
     if (pe_empty && pn_empty) {
@@ -368,9 +451,6 @@ PositionLog Parser::parse() {
     log.rows.push_back(m);
     log.line.push_back(csv_.line());
   }
-  if (log.rows.empty())
-    throw InputError(name_, 0, 0, cat("no data rows after the header (line ", header_line, ")"));
-  return log;
 }
 
 }  // namespace

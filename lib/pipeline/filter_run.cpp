@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 
+#include "core/batch_worker.hpp"
 #include "core/interpolation.hpp"
 #include "filter/model_bank.hpp"
 #include "prediction/forecaster.hpp"
@@ -49,10 +51,31 @@ ForecastSettings forecast_settings(const ResolvedSettings& rs) {
   return f;
 }
 
+// A log this long runs on two threads (RunThreads::Auto): below it, a
+// second thread costs more to start than it saves.
+constexpr std::size_t kTwoThreadRows = 20000;
+constexpr std::size_t kBatchRows = 4096;
+
+// Rows of the track with what the lap predictor made from each: whether it
+// was ready, and per horizon a prediction where ok.
+struct LapBatch {
+  std::size_t first = 0;  ///< the log row of points[0]
+  std::vector<TrackPoint<double>> points;
+  std::vector<unsigned char> ready;
+  std::vector<ModelPrediction> predictions;  ///< horizons.size() per row
+  std::vector<unsigned char> ok;             ///< the same
+  void clear() {
+    points.clear();
+    ready.clear();
+    predictions.clear();
+    ok.clear();
+  }
+};
+
 }  // namespace
 
 FilterRun run_filter(const PositionLog& log, const FilterSettings& settings, RunRows* rows,
-                     const Progress& progress) {
+                     const Progress& progress, RunThreads threads) {
   FilterRun run;
   run.resolved = resolve(settings, log);
   const FilterSettings& s = run.resolved.settings;
@@ -108,13 +131,49 @@ FilterRun run_filter(const PositionLog& log, const FilterSettings& settings, Run
       }
     }
   };
-  with_tracker(run.resolved, NoiseModel<double>::from(s), [&](auto& tracker) {
-    for (std::size_t i = 0; i < n; ++i) {
-      take(i, tracker.step(log.rows[i]));
-      if (progress && (i & 0xFFFF) == 0) progress(i, n);
-    }
-    run.stats = tracker.stats();
-  });
+  const bool two =
+      threads == RunThreads::Two || (threads == RunThreads::Auto && n >= kTwoThreadRows);
+  std::unique_ptr<TrackPredictor> lap = two ? forecaster.detach_lap() : nullptr;
+  if (!lap) {
+    with_tracker(run.resolved, NoiseModel<double>::from(s), [&](auto& tracker) {
+      for (std::size_t i = 0; i < n; ++i) {
+        take(i, tracker.step(log.rows[i]));
+        if (progress && (i & 0xFFFF) == 0) progress(i, n);
+      }
+      run.stats = tracker.stats();
+    });
+  } else {
+    // The filter and the lap predictor here, a batch of rows ahead of the
+    // rest (the other predictors, the scores, the rows handed on) on a
+    // thread of its own: the lap predictor is half of the prediction work.
+    BatchWorker<LapBatch> rest([&](const LapBatch& b) {
+      for (std::size_t j = 0; j < b.points.size(); ++j) {
+        forecaster.replay_lap(b.ready[j] != 0, &b.predictions[j * nh], &b.ok[j * nh]);
+        take(b.first + j, b.points[j]);
+      }
+    });
+    with_tracker(run.resolved, NoiseModel<double>::from(s), [&](auto& tracker) {
+      for (std::size_t i = 0; i < n; ++i) {
+        LapBatch& b = rest.filling();
+        if (b.points.empty()) b.first = i;
+        const TrackPoint<double>& p = b.points.emplace_back(tracker.step(log.rows[i]));
+        lap->observe({p.t, p.status, p.belief.x, p.belief.P});
+        // What the forecaster would ask of it at this row (at every fix: it
+        // asks at every fix the other members are ready at, or a share).
+        const bool ready = lap->ready();
+        const bool fix = p.status == TrackStatus::Updated || p.status == TrackStatus::Reset;
+        b.ready.push_back(ready);
+        for (std::size_t k = 0; k < nh; ++k) {
+          ModelPrediction& m = b.predictions.emplace_back();
+          b.ok.push_back(fix && ready && lap->predict(s.horizons[k], m));
+        }
+        if (b.points.size() >= kBatchRows) rest.hand_over();
+        if (progress && (i & 0xFFFF) == 0) progress(i, n);
+      }
+      run.stats = tracker.stats();
+    });
+    rest.finish();
+  }
   if (progress) progress(n, n);
   if (run.truth.filtered_count)
     run.truth.filtered_rmse = std::sqrt(se_filtered / run.truth.filtered_count);

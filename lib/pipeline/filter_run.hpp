@@ -56,10 +56,19 @@ class RunRows {
 /// Called now and then with (rows done, rows in all).
 using Progress = std::function<void(std::size_t, std::size_t)>;
 
+/// How a run uses the cores: the lap predictor (where the predictor has
+/// one) on the caller's thread beside the filter, the rest of the
+/// predictions and the scores on a second (Two); all on the caller's (One);
+/// or Two for logs long enough to gain from it (Auto). The results are the
+/// same to the bit either way.
+enum class RunThreads { Auto, One, Two };
+
 /// Runs the filter and the predictor over every row of `log`, handing each
-/// row to `rows` (none: the scores only). Throws ConfigError for settings
-/// that do not fit the log.
+/// row to `rows` (none: the scores only), from one thread at a time but not
+/// always the caller's. Throws ConfigError for settings that do not fit the
+/// log.
 FilterRun run_filter(const PositionLog& log, const FilterSettings& settings,
-                     RunRows* rows = nullptr, const Progress& progress = {});
+                     RunRows* rows = nullptr, const Progress& progress = {},
+                     RunThreads threads = RunThreads::Auto);
 
 }  // namespace tsp

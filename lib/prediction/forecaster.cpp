@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <stdexcept>
+#include <utility>
 
 #include "prediction/lap_predictor.hpp"
 #include "prediction/local_predictors.hpp"
@@ -43,6 +44,21 @@ Forecaster::Forecaster(const ForecastSettings& s, std::vector<double> horizons)
     members_.push_back(make_predictor(s.predictor, s.predictors));
   }
   share_.assign(horizons_.size(), std::vector<double>(members_.size(), 1.0));
+}
+
+std::unique_ptr<TrackPredictor> Forecaster::detach_lap() {
+  for (auto& m : members_)
+    if (m->kind() == PredictorKind::Lap) {
+      auto replayed = std::make_unique<ReplayedPredictor>(PredictorKind::Lap, horizons_);
+      replayed_ = replayed.get();
+      return std::exchange(m, std::move(replayed));
+    }
+  return nullptr;
+}
+
+void Forecaster::replay_lap(bool ready, const ModelPrediction* predictions,
+                            const unsigned char* ok) {
+  replayed_->replay(ready, predictions, ok);
 }
 
 void Forecaster::observe(const TrackSample& s, const Vec2* z, const Mat2& R, bool own_noise) {

@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "prediction/ledger.hpp"
+#include "prediction/replayed_predictor.hpp"
 #include "prediction/track_predictor.hpp"
 
 namespace tsp {
@@ -41,6 +42,15 @@ class Forecaster {
   /// some predictor reaches; returns how many.
   std::size_t forecast(double t, std::vector<Prediction>& out);
 
+  /// The lap predictor this forecaster would run (nullptr: it has none),
+  /// handed to the caller to run in its place, on a thread of its own; the
+  /// forecaster then reads what it made through replay_lap(). Before the
+  /// first row only.
+  std::unique_ptr<TrackPredictor> detach_lap();
+  /// What the detached lap predictor made from the row observe() is given
+  /// next: ready() after it, and per horizon a prediction where ok[k].
+  void replay_lap(bool ready, const ModelPrediction* predictions, const unsigned char* ok);
+
   /// Predictions made at horizons[k] by `source`.
   std::size_t made(std::size_t k, PredictorKind source) const {
     return made_[k][static_cast<std::size_t>(source)];
@@ -58,6 +68,7 @@ class Forecaster {
   std::vector<std::size_t> member_of_;       // per candidate
   std::vector<std::vector<double>> share_;   // per horizon and member: last weight share
   bool auto_ = false;
+  ReplayedPredictor* replayed_ = nullptr;  // the lap member, once detached
   void combine(std::size_t k, double t, Prediction& out);
 };
 

@@ -80,7 +80,9 @@ void LapPredictor::observe(const TrackSample& s) {
   // second).
   const double every = followers_.empty() ? 0.25 * s_.lap.search_every : s_.lap.search_every;
   if (s.t - last_search_ >= every) {
-    search();
+    // With every place taken a search could add nothing: skipped (on a
+    // repeated path that is most of them, each a scan of nine cells).
+    if (followers_.size() < static_cast<std::size_t>(s_.lap.passages)) search();
     last_search_ = s.t;
   }
 }
@@ -270,9 +272,11 @@ void LapPredictor::follow() {
     ++n;
   }
   followers_.resize(n);
-  // Two cursors on one passage: keep the nearer.
-  std::sort(followers_.begin(), followers_.end(),
-            [](const Follower& a, const Follower& b) { return a.f < b.f; });
+  // Two cursors on one passage: keep the nearer. (They are nearly always in
+  // order already, and sorting moves each Follower twice even then.)
+  const auto by_place = [](const Follower& a, const Follower& b) { return a.f < b.f; };
+  if (!std::is_sorted(followers_.begin(), followers_.end(), by_place))
+    std::sort(followers_.begin(), followers_.end(), by_place);
   std::size_t m = 0;
   for (std::size_t j = 0; j < followers_.size(); ++j) {
     if (m > 0 && time_at(followers_[j].f) - time_at(followers_[m - 1].f) < 0.5 * s_.lap.min_age) {
@@ -312,30 +316,33 @@ void LapPredictor::search() {
     }
   // Passages: runs of places close in time; the nearest of each.
   std::sort(found.begin(), found.end(), std::greater<>());
-  std::vector<Follower> passages;
+  // (Places, not Followers: a Follower's phase record allocates.)
+  std::vector<Place>& passages = places_;
+  passages.clear();
   for (std::size_t k = 0; k < found.size();) {
     std::size_t end = k + 1;
     while (end < found.size() && at(found[end - 1]).t - at(found[end]).t < 0.5 * s_.lap.min_age)
       ++end;
-    Follower best;
-    best.dist = 1e300;
+    Place best{0, 1e300};
     for (std::size_t j = k; j < end; ++j) {
-      Follower fw;
-      if (project(found[j] > 0 ? found[j] - 1 : 0, found[j], fw.f, fw.dist) && fw.dist < best.dist)
-        best = fw;
+      Place c{};
+      if (project(found[j] > 0 ? found[j] - 1 : 0, found[j], c.f, c.dist) && c.dist < best.dist)
+        best = c;
     }
     if (best.dist <= s_.lap.radius) passages.push_back(best);
     k = end;
   }
   // Newest first, joining the passages already followed.
-  for (const Follower& p : passages) {
+  for (const Place& p : passages) {
     bool known = false;
     for (const Follower& fw : followers_)
       known = known || std::abs(time_at(fw.f) - time_at(p.f)) < 0.5 * s_.lap.min_age;
     if (!known && followers_.size() < static_cast<std::size_t>(s_.lap.passages)) {
-      followers_.push_back(p);
-      followers_.back().add_phase(now.t, time_at(p.f));
-      settle(followers_.back());
+      Follower& fw = followers_.emplace_back();
+      fw.f = p.f;
+      fw.dist = p.dist;
+      fw.add_phase(now.t, time_at(p.f));
+      settle(fw);
     }
   }
 }

@@ -91,6 +91,11 @@ class LapPredictor : public TrackPredictor {
     void add_phase(double t, double p);
     void drop_phase();
   };
+  /// A candidate place on an earlier passage (search()'s).
+  struct Place {
+    double f;     ///< fractional global index
+    double dist;  ///< of the current position from it [m]
+  };
   /// The speed ratio to a passage: the slope of its phase over time, or
   /// while that is short, the ratio of the speeds.
   double ratio(const Follower& fw) const;
@@ -130,6 +135,7 @@ class LapPredictor : public TrackPredictor {
   std::size_t smooth_lo_ = 0, smooth_hi_ = 0, smooth_steps_ = 0;
   bool smooth_open_ = false;
   std::vector<std::size_t> found_;  // search()'s scratch
+  std::vector<Place> places_;       // search()'s scratch
   std::uint32_t segment_ = 0;
   std::unordered_map<std::int64_t, std::vector<std::size_t>> grid_;
   std::size_t indexed_ = 0, stale_ = 0;  ///< grid entries, and those evicted

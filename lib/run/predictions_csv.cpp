@@ -8,7 +8,7 @@ const char* const kPredictionColumns = "t,horizon,pe,pn,p_ee,p_en,p_nn,source";
 
 void write_prediction_row(CsvWriter& w, const PredictionRow& p) {
   w.fixed(p.t, 6);
-  w.exact(p.horizon);
+  w.recurring(p.horizon);
   w.fixed(p.x.x(), 6);
   w.fixed(p.x.y(), 6);
   w.fixed(p.P(0, 0), 6);

@@ -75,20 +75,20 @@ void RunCsvWriter::work() {
       for (const TrackPoint<double>& p : working_.track) {
         write_track_row(track_, p);
         if (track_.size() > kChunk) {
-          track_sink_(track_.str());
+          track_sink_(track_.view());
           track_.clear();
         }
       }
       for (const Prediction& p : working_.predictions) {
         write_prediction_row(predictions_, p);
         if (predictions_.size() > kChunk) {
-          predictions_sink_(predictions_.str());
+          predictions_sink_(predictions_.view());
           predictions_.clear();
         }
       }
       if (last) {
-        track_sink_(track_.str());
-        predictions_sink_(predictions_.str());
+        track_sink_(track_.view());
+        predictions_sink_(predictions_.view());
         track_.clear();
         predictions_.clear();
       }
@@ -104,11 +104,12 @@ void RunCsvWriter::work() {
   }
 }
 
-RunText run_filter_text(const PositionLog& log, const FilterSettings& settings) {
+RunText run_filter_text(const PositionLog& log, const FilterSettings& settings,
+                        RunThreads threads) {
   RunText r;
   RunCsvWriter files([&](std::string_view t) { r.track_csv += t; },
                      [&](std::string_view t) { r.predictions_csv += t; }, settings.model);
-  r.run = run_filter(log, settings, &files);
+  r.run = run_filter(log, settings, &files, {}, threads);
   files.finish();
   return r;
 }

@@ -65,7 +65,8 @@ struct RunText {
   FilterRun run;
   std::string track_csv, predictions_csv;
 };
-RunText run_filter_text(const PositionLog& log, const FilterSettings& settings);
+RunText run_filter_text(const PositionLog& log, const FilterSettings& settings,
+                        RunThreads threads = RunThreads::Auto);
 
 /// summary.json of the run on the log at `log_path` that took `seconds`:
 /// rows, time span, gaps, statuses, resets, model use, the settings resolved

@@ -3,6 +3,7 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -214,6 +215,30 @@ TEST_F(AtomicOutput, ReadFileReadsBytesAndNamesMissingFiles) {
     EXPECT_EQ(std::string(e.what()), (root_ / "nope.csv").string() + ": no such file");
   }
   EXPECT_THROW(read_file(root_), InputError);
+}
+
+// The mapped reading of a log gives read_file()'s bytes and its errors,
+// a pipe included (it cannot be mapped: read as read_file() does).
+TEST_F(AtomicOutput, MappedFileReadsWhatReadFileReads) {
+  const fs::path path = root_ / "bytes.bin";
+  const std::string content("a\r\nb\0c\xff", 7);
+  put(path, content);
+  EXPECT_EQ(MappedFile(path).text(), content);
+  put(path, "");
+  EXPECT_EQ(MappedFile(path).text(), "");
+  try {
+    MappedFile m(root_ / "nope.csv");
+    ADD_FAILURE() << "no InputError";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), (root_ / "nope.csv").string() + ": no such file");
+  }
+  EXPECT_THROW(MappedFile m(root_), InputError);
+  const fs::path fifo = root_ / "fifo";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  std::thread writer([&] { std::ofstream(fifo) << "t,pe,pn\n0,1,2\n"; });
+  const MappedFile piped(fifo);
+  writer.join();
+  EXPECT_EQ(piped.text(), "t,pe,pn\n0,1,2\n");
 }
 
 TEST_F(AtomicOutput, SameFileSeesThroughSpellings) {

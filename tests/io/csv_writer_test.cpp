@@ -158,5 +158,49 @@ TEST(CsvWriter, BuildsRowsCommentsAndHeaders) {
   EXPECT_EQ(w.str(), "1\n");
 }
 
+// A value remembered is written as exact() writes it, -0.0 apart from 0.0,
+// and past the values it remembers it still writes them right.
+TEST(CsvWriter, RecurringWritesWhatExactWrites) {
+  CsvWriter w;
+  std::string expected;
+  const double values[] = {0.5, 1, 2, 3, 0.1, -0.0, 0.0, 1e-7, 123456789.125, 7, 8, 9, 10, 11};
+  for (int pass = 0; pass < 3; ++pass)
+    for (double v : values) {
+      w.recurring(v);
+      w.fixed(1.0, 1);
+      w.end_row();
+      expected += exact(v) + ",1.0\n";
+    }
+  w.recurring(kNaN);
+  w.end_row();
+  expected += "\n";
+  EXPECT_EQ(w.str(), expected);
+  EXPECT_EQ(exact(-0.0), "-0");
+}
+
+// Text past what str() handed out: the writer's room comes back, and a long
+// text (past the room and past the first allocation) is kept whole.
+TEST(CsvWriter, WritesOnAfterStrAndPastItsFirstRoom) {
+  CsvWriter w;
+  w.fixed(1.25, 2);
+  EXPECT_EQ(w.str(), "1.25");
+  w.fixed(-3.5, 1);
+  w.exact(0.1);
+  const std::string long_text(10000, 'x');
+  w.text(long_text);
+  w.integer(5);
+  w.end_row();
+  EXPECT_EQ(w.str(), "1.25,-3.5,0.1," + long_text + ",5\n");
+  EXPECT_EQ(w.view(), w.str());
+  std::string many;
+  CsvWriter v(16);
+  for (int i = 0; i < 100000; ++i) {
+    v.fixed(i * 0.001, 3);
+    v.end_row();
+    many += printf_fixed(i * 0.001, 3) + "\n";
+  }
+  EXPECT_EQ(v.view(), many);
+}
+
 }  // namespace
 }  // namespace tsp

@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <functional>
 #include <iostream>
 #include <random>
 #include <string>
@@ -426,6 +427,75 @@ TEST(PositionLogReaderErrors, EmptyCellsThatMustNotBe) {
               StartsWith("log.csv:2:3: pn is empty but pe is not"));
   EXPECT_THAT(failure_of("t,pe,pn\n0,1,2\n ,1,2\n").what,
               StartsWith("log.csv:3:1: empty time in column 't'"));
+}
+
+// --------------------------------------------------- a large log, in halves
+
+// A log of `rows` rows over several MB, read in two halves at once: with
+// comments and blank lines in the first half, so that a second half
+// counting its lines wrong shows. `edit(i, row)` may change row i's text.
+std::string large_log(std::size_t rows,
+                      const std::function<void(std::size_t, std::string&)>& edit) {
+  std::string text = "# a large log\nt,pe,pn,truth_pe,truth_pn\n";
+  for (std::size_t i = 0; i < rows; ++i) {
+    if (i % 1000 == 10) text += "# a comment\n\n";
+    std::string row = std::to_string(i) + ".5," + std::to_string(i % 977) + ".25,-" +
+                      std::to_string(i % 613) + ".75,1.5,2.5";
+    edit(i, row);
+    text += row + "\n";
+  }
+  return text;
+}
+
+// The file line of row i in large_log(): two lines of header, two more for
+// every comment before it.
+std::size_t line_of_row(std::size_t i) {
+  return 3 + i + 2 * ((i + 990) / 1000);
+}
+
+TEST(PositionLogReaderLarge, ReadsBothHalvesWithTheirLineNumbers) {
+  constexpr std::size_t kRows = 150000;  // ~5 MB: above the size read in halves
+  const std::string text = large_log(kRows, [](std::size_t, std::string&) {});
+  ASSERT_GT(text.size(), 4u << 20);
+  const PositionLog log = parse_position_log(text, kName);
+  ASSERT_EQ(log.rows.size(), kRows);
+  ASSERT_EQ(log.truth.size(), kRows);
+  for (std::size_t i = 0; i < kRows; i += 7) {
+    ASSERT_EQ(log.rows[i].t, static_cast<double>(i) + 0.5) << i;
+    ASSERT_EQ(log.rows[i].z.x(), static_cast<double>(i % 977) + 0.25) << i;
+    ASSERT_EQ(log.rows[i].z.y(), -(static_cast<double>(i % 613) + 0.75)) << i;
+    ASSERT_EQ(log.line[i], line_of_row(i)) << i;
+  }
+}
+
+// An error anywhere, and where the halves meet (somewhere near the middle
+// row: every row around it is tried), is the one a reading in one pass
+// gives: the first in the file, at its line.
+TEST(PositionLogReaderLarge, ReportsTheFirstErrorAtItsLineWhereverItIs) {
+  constexpr std::size_t kRows = 150000;
+  const std::size_t mid = kRows / 2;
+  for (std::size_t bad = mid - 40; bad <= mid + 40; bad += 4) {
+    // Row `bad` repeats the time of the row before.
+    const Failure f = failure_of(large_log(kRows, [&](std::size_t i, std::string& row) {
+      if (i == bad) row = std::to_string(i - 1) + ".5,1,2,3,4";
+    }));
+    ASSERT_EQ(f.line, line_of_row(bad)) << "row " << bad;
+    EXPECT_THAT(f.what, HasSubstr("repeats the previous row's time " + std::to_string(bad - 1) +
+                                  ".5 (line " + std::to_string(line_of_row(bad - 1)) + ")"));
+  }
+  // Two errors, one in each half: the first is reported.
+  const Failure first = failure_of(large_log(kRows, [&](std::size_t i, std::string& row) {
+    if (i == 1000 || i == kRows - 5) row += ",9";
+  }));
+  EXPECT_EQ(first.line, line_of_row(1000));
+  EXPECT_THAT(first.what, HasSubstr("expected 5 fields, found 6"));
+  // One late in the second half alone.
+  const Failure late = failure_of(large_log(kRows, [&](std::size_t i, std::string& row) {
+    if (i == kRows - 5) row = std::to_string(i) + ".5,abc,2,3,4";
+  }));
+  EXPECT_EQ(late.line, line_of_row(kRows - 5));
+  EXPECT_EQ(late.col, 2u);
+  EXPECT_THAT(late.what, HasSubstr("malformed number 'abc'"));
 }
 
 // ------------------------------------------------------------------- speed

@@ -28,8 +28,9 @@ std::vector<PredictionRow> parse_predictions(const std::string& text) {
   double p;
   std::string source;
   PredictionRow r;
-  while (in >> r.t >> comma >> r.horizon >> comma >> r.pe >> comma >> r.pn >> comma >> p >>
-         comma >> p >> comma >> p >> comma && std::getline(in, source))
+  while (in >> r.t >> comma >> r.horizon >> comma >> r.pe >> comma >> r.pn >> comma >> p >> comma >>
+             p >> comma >> p >> comma &&
+         std::getline(in, source))
     rows.push_back(r);
   return rows;
 }
@@ -100,7 +101,8 @@ TEST(RunFilter, AutoTakesTheLapPredictorOnARepeatedPath) {
     const auto& n = run.predictions_by_source[k];
     const double lap = static_cast<double>(n[static_cast<std::size_t>(PredictorKind::Lap)]);
     double all = 0;
-    for (std::size_t c : n) all += static_cast<double>(c);
+    for (std::size_t c : n)
+      all += static_cast<double>(c);
     // The first lap (of about 21 s in 150) has no earlier one.
     EXPECT_GT(lap / all, 0.7) << "horizon " << k;
   }
@@ -110,6 +112,43 @@ TEST(RunFilter, AutoTakesTheLapPredictorOnARepeatedPath) {
   const FilterRun p = run_filter(log, paper);
   for (std::size_t k : {2u, 3u})
     EXPECT_LT(run.truth.prediction_rmse[k], 0.5 * p.truth.prediction_rmse[k]) << k;
+}
+
+// The lap predictor on a thread of its own beside the rest (RunThreads::Two,
+// what a long log gets) must make the very same files as one thread: it is
+// asked at every fix, the forecaster reads back only what it would have
+// asked for. Dropouts, a predictor given alone and predictions at every
+// third fix are the places a replay goes out of step.
+TEST(RunFilter, TwoThreadsWriteTheSameFilesAsOne) {
+  sim::Scenario sc;
+  sc.duration = 100;  // four laps of the eight
+  sc.dropout = 0.05;
+  sc.seed = 12;
+  const PositionLog log = testing::simulated_log(sc);
+  struct Case {
+    const char* predictor;
+    FilterModel model;
+    int every;
+  };
+  for (const Case c : {Case{"auto", FilterModel::Circle, 1}, Case{"lap", FilterModel::Circle, 1},
+                       Case{"auto", FilterModel::Imm, 3}, Case{"paper", FilterModel::Cv, 1}}) {
+    FilterSettings s;
+    s.predictor = c.predictor;
+    s.model = c.model;
+    s.predict_every = c.every;
+    const RunText one = run_filter_text(log, s, RunThreads::One);
+    const RunText two = run_filter_text(log, s, RunThreads::Two);
+    SCOPED_TRACE(std::string(c.predictor) + " every " + std::to_string(c.every));
+    ASSERT_GT(one.predictions_csv.size(), 10000u);
+    EXPECT_TRUE(one.track_csv == two.track_csv);
+    EXPECT_TRUE(one.predictions_csv == two.predictions_csv);
+    EXPECT_EQ(one.run.predictions, two.run.predictions);
+    EXPECT_EQ(one.run.truth.prediction_rmse, two.run.truth.prediction_rmse);
+    EXPECT_EQ(one.run.predictions_by_source, two.run.predictions_by_source);
+    if (std::string(c.predictor) != "paper") {
+      EXPECT_NE(two.predictions_csv.find(",lap\n"), std::string::npos);  // it did replay
+    }
+  }
 }
 
 }  // namespace
