@@ -111,6 +111,7 @@ void LapPredictor::add_point(const TrackSample& s) {
   if (!pts_.empty() && pts_.back().segment == segment_ && s.t - pts_.back().t < kStoreSpacing)
     return;
   pts_.push_back(p);
+  times_.push_back(p.t);
   const std::size_t g = newest();
   if (p.dir.squaredNorm() > 0) index(g);
   // The points half a window back now have their neighbours on both sides.
@@ -160,6 +161,7 @@ void LapPredictor::evict() {
   while (pts_.size() > 1 && pts_.front().t < oldest) {
     if (pts_.front().dir.squaredNorm() > 0) ++stale_;
     pts_.pop_front();
+    times_.pop_front();
     base_ = pts_.first();
   }
   // Entries of evicted points are skipped by the searches; once they are
@@ -370,8 +372,8 @@ double LapPredictor::ratio(const Follower& fw) const {
 double LapPredictor::time_at(double f) const {
   const auto i = static_cast<std::size_t>(f);
   const double u = f - static_cast<double>(i);
-  if (i >= newest()) return at(newest()).t;
-  return (1 - u) * at(i).t + u * at(i + 1).t;
+  if (i >= newest()) return time(newest());
+  return (1 - u) * time(i) + u * time(i + 1);
 }
 
 double LapPredictor::speed_at(double f) const {
@@ -392,24 +394,25 @@ bool LapPredictor::position_at_time(std::size_t g, std::size_t& hint, double t, 
                                     Vec2& dir) const {
   // The first point after t, walking on from the hint (the target moves on
   // with the row, a point or two: sequential, where a search from the match
-  // would touch a dozen cache lines far apart), galloping if it is far.
+  // would touch a dozen cache lines far apart), galloping if it is far; in
+  // the times alone, a cache line holding eight of them.
   std::size_t lo = std::max(hint, g), step = 1;
-  if (lo > newest() || at(lo).t > t) lo = g;
+  if (lo > newest() || time(lo) > t) lo = g;
   std::size_t hi = lo + 1;
-  while (hi <= newest() && at(hi).t <= t) {
+  while (hi <= newest() && time(hi) <= t) {
     lo = hi;
     step *= 2;
     hi = std::min(hi + step, newest() + 1);
   }
   while (lo + 1 < hi) {
     const std::size_t mid = lo + (hi - lo) / 2;
-    if (at(mid).t <= t)
+    if (time(mid) <= t)
       lo = mid;
     else
       hi = mid;
   }
   hint = lo;
-  if (hi > newest() || hi <= base_ || at(lo).t > t) return false;
+  if (hi > newest() || hi <= base_ || time(lo) > t) return false;
   const Point& b = at(hi);
   const Point& a = at(lo);
   if (a.segment != b.segment || a.segment != at(g).segment) return false;  // across a gap

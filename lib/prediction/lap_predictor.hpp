@@ -104,6 +104,7 @@ class LapPredictor : public TrackPredictor {
   void smooth(std::size_t g);
 
   const Point& at(std::size_t g) const { return pts_.at(g); }
+  double time(std::size_t g) const { return times_.at(g); }
   std::size_t newest() const { return pts_.last(); }
   bool eligible(std::size_t g) const;
   void add_point(const TrackSample& s);
@@ -127,6 +128,9 @@ class LapPredictor : public TrackPredictor {
   PredictorSettings s_;
   std::unique_ptr<TrackPredictor> fallback_;
   IndexedRing<Point> pts_;
+  /// pts_'s times again, on their own: the searches along a passage for a
+  /// time read these alone (72,000 points at 20 Hz: 0.6 MB, not 6 MB).
+  IndexedRing<double> times_;
   std::size_t base_ = 0;           ///< global index of the oldest point kept
   std::size_t back_ = 0;           ///< global index of the baseline's start
   std::size_t last_smoothed_ = 0;  ///< global index of the newest point smoothed

@@ -137,7 +137,7 @@ void PredictionLedger::measure(double t, const Vec2& z, const Mat2& R_given, boo
   }
   while (raw_.size() > 1 && raw_.first() < ref_lo_)
     raw_.pop_front();
-  while (reference_.size() > 2 && reference_[1].t < t - 3 * kReferenceHalf)
+  while (reference_.size() > 2 && reference_.at(reference_.first() + 1).t < t - 3 * kReferenceHalf)
     reference_.pop_front();
   if (reference_.size() < 2) return;
   const Ref& newest = reference_.back();
@@ -146,17 +146,25 @@ void PredictionLedger::measure(double t, const Vec2& z, const Mat2& R_given, boo
       std::deque<Pending>& q = pending_[s][k];
       while (!q.empty() && q.front().t_target <= newest.t) {
         const Pending& p = q.front();
-        // The reference on either side of the prediction's time.
-        const auto after = std::lower_bound(reference_.begin(), reference_.end(), p.t_target,
-                                            [](const Ref& r, double time) { return r.t < time; });
-        if (after != reference_.begin() && after != reference_.end()) {
-          const Ref& a = *std::prev(after);
-          const Ref& b = *after;
+        // The reference on either side of the prediction's time: the first
+        // at or after it, by bisection of the ring (a std::deque's
+        // iterators were a third of the ledger's time).
+        std::size_t after = reference_.first(), end = reference_.last() + 1;
+        for (std::size_t hi = end; after < hi;) {
+          const std::size_t mid = after + (hi - after) / 2;
+          if (reference_.at(mid).t < p.t_target)
+            after = mid + 1;
+          else
+            hi = mid;
+        }
+        if (after != reference_.first() && after != end) {
+          const Ref& a = reference_.at(after - 1);
+          const Ref& b = reference_.at(after);
           if (b.t - a.t <= max_interval)
             score(stats_[s][k], p, interpolate(a.t, a.z, b.t, b.z, p.t_target),
                   interpolate(a.t, a.R, b.t, b.R, p.t_target));
-        } else if (after != reference_.end() && after->t == p.t_target) {
-          score(stats_[s][k], p, after->z, after->R);
+        } else if (after != end && reference_.at(after).t == p.t_target) {
+          score(stats_[s][k], p, reference_.at(after).z, reference_.at(after).R);
         }
         q.pop_front();
       }

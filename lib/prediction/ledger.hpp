@@ -126,8 +126,8 @@ class PredictionLedger {
   std::size_t next_smooth_ = 0;  // the next to smooth
   QuadraticSums ref_sums_;       // over raw_ [ref_lo_, ref_end_)
   std::size_t ref_lo_ = 0, ref_end_ = 0, ref_steps_ = 0;
-  std::deque<Ref> reference_;
-  double trace_R_ = 0;  // of the latest measurement
+  IndexedRing<Ref> reference_;  // by global index
+  double trace_R_ = 0;          // of the latest measurement
   RunningNoise noise_;
 };
 

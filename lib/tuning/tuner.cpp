@@ -129,8 +129,11 @@ struct WholeRunObjective {
     s.Q = noise.Q;
     s.R = noise.R;
     std::vector<TruthErrors> runs(which.size());
-    parallel_for(which.size(), threads,
-                 [&](std::size_t k) { runs[k] = run_filter(*data->logs[which[k]], s).truth; });
+    // Logs side by side take the cores already: each run on one thread.
+    const RunThreads per_run = threads > 1 && which.size() > 1 ? RunThreads::One : RunThreads::Auto;
+    parallel_for(which.size(), threads, [&](std::size_t k) {
+      runs[k] = run_filter(*data->logs[which[k]], s, nullptr, {}, per_run).truth;
+    });
     double sum = 0;
     std::size_t terms = 0;
     for (const TruthErrors& e : runs) {

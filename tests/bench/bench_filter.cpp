@@ -178,8 +178,8 @@ void BM_ModelBank(benchmark::State& state, tsp::FilterModel model) {
   set_items(state, d.log.rows.size());
 }
 
-// Tracker + predictor at the default horizons, as run_filter drives them,
-// without formatting any text.
+// Tracker + the paper's predictor at the default horizons, without the
+// other predictors of auto, their record of errors, or any text.
 void BM_TrackerPlusPredictor(benchmark::State& state) {
   const SimLog& d = sim_log();
   const tsp::ResolvedSettings& rs = d.resolved;
@@ -212,7 +212,7 @@ void BM_TrackerPlusPredictor(benchmark::State& state) {
 
 // Everything tsp-filter does but reading and writing files: the run and the
 // text of track.csv and predictions.csv.
-void BM_RunFilter(benchmark::State& state) {
+void BM_RunFilter(benchmark::State& state, tsp::RunThreads threads) {
   const SimLog& d = sim_log();
   std::size_t bytes = 0;
   // Sinks that only count: the text is made in 1 MB chunks as tsp-filter
@@ -221,7 +221,7 @@ void BM_RunFilter(benchmark::State& state) {
     bytes = 0;
     tsp::RunCsvWriter files([&](std::string_view t) { bytes += t.size(); },
                             [&](std::string_view t) { bytes += t.size(); });
-    tsp::FilterRun run = tsp::run_filter(d.log, d.settings, &files);
+    tsp::FilterRun run = tsp::run_filter(d.log, d.settings, &files, {}, threads);
     files.finish();
     benchmark::DoNotOptimize(run.predictions);
   }
@@ -250,10 +250,16 @@ void register_all() {
            benchmark::RegisterBenchmark("BM_ModelBank/ctrv", BM_ModelBank, tsp::FilterModel::Ctrv),
            benchmark::RegisterBenchmark("BM_ModelBank/imm", BM_ModelBank, tsp::FilterModel::Imm),
            benchmark::RegisterBenchmark("BM_TrackerPlusPredictor", BM_TrackerPlusPredictor),
-           benchmark::RegisterBenchmark("BM_RunFilter", BM_RunFilter),
-           benchmark::RegisterBenchmark("BM_ParseLog", BM_ParseLog),
        })
     b->Unit(benchmark::kMillisecond);
+  // On more than one thread: rates by the wall clock, not the caller's CPU.
+  for (auto* b : {
+           benchmark::RegisterBenchmark("BM_RunFilter", BM_RunFilter, tsp::RunThreads::Auto),
+           benchmark::RegisterBenchmark("BM_RunFilter/one_thread", BM_RunFilter,
+                                        tsp::RunThreads::One),
+           benchmark::RegisterBenchmark("BM_ParseLog", BM_ParseLog),
+       })
+    b->Unit(benchmark::kMillisecond)->UseRealTime();
 
   const std::string real = TSP_BENCH_UZH_FPV_CSV;
   std::error_code ec;
