@@ -8,6 +8,7 @@
 //   const FilterRun run = run_filter(log, settings, &files);
 //   run.truth.filtered_rmse;                               // with truth columns
 
+#include <array>
 #include <cstddef>
 #include <functional>
 #include <vector>
@@ -36,6 +37,9 @@ struct FilterRun {
   std::size_t time_gaps = 0;    ///< intervals longer than 1.5 x the median interval
   double longest_gap = 0;       ///< [s]
   std::size_t predictions = 0;  ///< rows of predictions.csv
+  /// Rows of predictions.csv per horizon (as the settings give them) and per
+  /// source (PredictorKind): what auto chose, and how often lap matched.
+  std::vector<std::array<std::size_t, 5>> predictions_by_source;
   bool has_truth = false;
   TruthErrors truth;
 };
@@ -52,10 +56,19 @@ class RunRows {
 /// Called now and then with (rows done, rows in all).
 using Progress = std::function<void(std::size_t, std::size_t)>;
 
+/// How a run uses the cores: the lap predictor (where the predictor has
+/// one) on the caller's thread beside the filter, the rest of the
+/// predictions and the scores on a second (Two); all on the caller's (One);
+/// or Two for logs long enough to gain from it (Auto). The results are the
+/// same to the bit either way.
+enum class RunThreads { Auto, One, Two };
+
 /// Runs the filter and the predictor over every row of `log`, handing each
-/// row to `rows` (none: the scores only). Throws ConfigError for settings
-/// that do not fit the log.
+/// row to `rows` (none: the scores only), from one thread at a time but not
+/// always the caller's. Throws ConfigError for settings that do not fit the
+/// log.
 FilterRun run_filter(const PositionLog& log, const FilterSettings& settings,
-                     RunRows* rows = nullptr, const Progress& progress = {});
+                     RunRows* rows = nullptr, const Progress& progress = {},
+                     RunThreads threads = RunThreads::Auto);
 
 }  // namespace tsp

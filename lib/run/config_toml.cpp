@@ -15,6 +15,7 @@ namespace {
 using Kind = SettingKey::Kind;
 using Values = std::vector<std::string>;
 
+const char* kModel = "Model (circle: the paper's; cv, ctrv, imm: the model bank)";
 const char* kNoise = "Noise (what tsp-tune estimates)";
 const char* kFit = "Motion fit (eq. 4-8)";
 const char* kPredict = "Prediction (eq. 19-21)";
@@ -79,6 +80,15 @@ std::string heading_name(HeadingFrom h) {
   return h == HeadingFrom::Window ? "window" : "last-difference";
 }
 
+// One number; the message without the key, which a captureless lambda does
+// not have at hand (apply_setting puts it in front).
+double number_value(const Values& v) {
+  double x = 0;
+  if (v.size() != 1 || parse_number(v.front(), x) != NumberParse::Ok)
+    throw ConfigError("expected a number, got '" + (v.empty() ? "" : v.front()) + "'");
+  return x;
+}
+
 // A symmetric matrix entry: `en` sets both off-diagonal elements.
 template <Mat2 FilterSettings::*M, int I, int J>
 SettingKey matrix_entry(const char* key, const char* help) {
@@ -89,12 +99,22 @@ SettingKey matrix_entry(const char* key, const char* help) {
           {},
           [](const FilterConfig& c) -> Values { return {exact((c.settings.*M)(I, J))}; },
           [](FilterConfig& c, const Values& v) {
-            // The key is not at hand in a captureless lambda; its value is.
-            double x = 0;
-            if (v.size() != 1 || parse_number(v.front(), x) != NumberParse::Ok)
-              throw ConfigError("expected a number, got '" + (v.empty() ? "" : v.front()) + "'");
-            (c.settings.*M)(I, J) = (c.settings.*M)(J, I) = x;
+            (c.settings.*M)(I, J) = (c.settings.*M)(J, I) = number_value(v);
           }};
+}
+
+// A number of the settings, in config.toml when `written` says so.
+template <double FilterSettings::*F>
+SettingKey real_entry(const char* key, const char* group, const char* help,
+                      bool (*written)(const FilterConfig&)) {
+  return {key,
+          group,
+          help,
+          Kind::Real,
+          {},
+          [](const FilterConfig& c) -> Values { return {exact(c.settings.*F)}; },
+          [](FilterConfig& c, const Values& v) { c.settings.*F = number_value(v); },
+          written};
 }
 
 template <SampleSpan FilterSettings::*S>
@@ -119,6 +139,29 @@ SettingKey column_entry(const char* key, const char* help) {
           [](FilterConfig& c, const Values& v) { c.columns.*F = v.empty() ? "" : v.back(); }};
 }
 
+bool bank(const FilterConfig& c) {
+  return c.settings.model != FilterModel::Circle;
+}
+bool turns(const FilterConfig& c) {
+  return c.settings.model == FilterModel::Ctrv || c.settings.model == FilterModel::Imm;
+}
+
+void model_keys(std::vector<SettingKey>& k) {
+  k.push_back({"model",
+               kModel,
+               "the filter's state model: circle (the paper), cv, ctrv or imm (CV and CT)",
+               Kind::Choice,
+               {"circle", "cv", "ctrv", "imm"},
+               [](const FilterConfig& c) -> Values { return {to_string(c.settings.model)}; },
+               [](FilterConfig& c, const Values& v) {
+                 c.settings.model = parse_filter_model(one(v, "model"));
+               },
+               bank});
+  k.push_back(real_entry<&FilterSettings::imm_stay>(
+      "imm-stay", kModel, "imm: probability of staying in a mode over one second (0.5..1)",
+      [](const FilterConfig& c) { return c.settings.model == FilterModel::Imm; }));
+}
+
 void noise_keys(std::vector<SettingKey>& k) {
   k.push_back(matrix_entry<&FilterSettings::Q, 0, 0>("q-ee", "process noise PSD, east [m^2/s]"));
   k.push_back(
@@ -134,6 +177,10 @@ void noise_keys(std::vector<SettingKey>& k) {
   k.push_back(
       matrix_entry<&FilterSettings::P0, 0, 1>("p0-en", "initial covariance, east-north [m^2]"));
   k.push_back(matrix_entry<&FilterSettings::P0, 1, 1>("p0-nn", "initial covariance, north [m^2]"));
+  k.push_back(real_entry<&FilterSettings::q_accel>(
+      "q-accel", kNoise, "cv, ctrv, imm: white acceleration noise PSD [m^2/s^3]", bank));
+  k.push_back(real_entry<&FilterSettings::q_turn>(
+      "q-turn", kNoise, "ctrv, imm: turn-rate noise PSD [rad^2/s^3]", turns));
 }
 
 void fit_keys(std::vector<SettingKey>& k) {
@@ -244,6 +291,43 @@ void prediction_keys(std::vector<SettingKey>& k) {
        [](FilterConfig& c, const Values& v) {
          c.settings.predict_every = integer(v, "predict-every");
        }});
+  k.push_back(
+      {"predictor",
+       kPredict,
+       "paper (eq. 19-21), cv, ct, lap (along earlier laps) or auto (per horizon, the "
+       "least recent error)",
+       Kind::Choice,
+       {"paper", "cv", "ct", "lap", "auto"},
+       [](const FilterConfig& c) -> Values { return {c.settings.predictor}; },
+       [](FilterConfig& c, const Values& v) {
+         c.settings.predictor = choice(v, "predictor", {"paper", "cv", "ct", "lap", "auto"});
+       }});
+  k.push_back(
+      {"lap-radius",
+       kPredict,
+       "an earlier lap matches within this [m]",
+       Kind::Real,
+       {},
+       [](const FilterConfig& c) -> Values { return {exact(c.settings.lap_radius)}; },
+       [](FilterConfig& c, const Values& v) { c.settings.lap_radius = real(v, "lap-radius"); }});
+  k.push_back(
+      {"lap-passages",
+       kPredict,
+       "earlier laps combined",
+       Kind::Integer,
+       {},
+       [](const FilterConfig& c) -> Values { return {std::to_string(c.settings.lap_passages)}; },
+       [](FilterConfig& c, const Values& v) {
+         c.settings.lap_passages = integer(v, "lap-passages");
+       }});
+  k.push_back(
+      {"lap-memory",
+       kPredict,
+       "seconds of track the lap predictor keeps",
+       Kind::Real,
+       {},
+       [](const FilterConfig& c) -> Values { return {exact(c.settings.lap_memory)}; },
+       [](FilterConfig& c, const Values& v) { c.settings.lap_memory = real(v, "lap-memory"); }});
 }
 
 void robustness_keys(std::vector<SettingKey>& k) {
@@ -312,6 +396,7 @@ void column_keys(std::vector<SettingKey>& k) {
 
 std::vector<SettingKey> make_keys() {
   std::vector<SettingKey> k;
+  model_keys(k);
   noise_keys(k);
   fit_keys(k);
   prediction_keys(k);
@@ -339,7 +424,7 @@ std::string config_toml(const FilterConfig& c, const std::string& header_comment
   std::string group;
   for (const SettingKey& k : setting_keys()) {
     const Values v = k.get(c);
-    if (v.empty()) continue;
+    if (v.empty() || (k.written && !k.written(c))) continue;
     if (k.group != group) {
       group = k.group;
       text += "\n# " + group + "\n";

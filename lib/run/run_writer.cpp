@@ -2,6 +2,7 @@
 
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <utility>
 
 #include "run/predictions_csv.hpp"
 #include "run/track_csv.hpp"
@@ -10,45 +11,105 @@ namespace tsp {
 
 namespace {
 constexpr std::size_t kChunk = 1 << 20;
+constexpr std::size_t kBatch = 1 << 13;  // rows handed over at a time
 }  // namespace
 
-RunCsvWriter::RunCsvWriter(Sink track, Sink predictions)
+RunCsvWriter::RunCsvWriter(Sink track, Sink predictions, FilterModel model)
     : track_sink_(std::move(track)),
       predictions_sink_(std::move(predictions)),
       track_(kChunk + 4096),
       predictions_(kChunk + 4096) {
-  track_.header(kTrackColumns);
+  track_.header(track_header(model));
   predictions_.header(kPredictionColumns);
+  filling_.track.reserve(kBatch);
+  filling_.predictions.reserve(4 * kBatch);
+  worker_ = std::thread([this] { work(); });
+}
+
+RunCsvWriter::~RunCsvWriter() {
+  {
+    std::unique_lock<std::mutex> lock(mutex_);
+    stop_ = true;
+  }
+  cv_.notify_all();
+  worker_.join();
 }
 
 void RunCsvWriter::track(const TrackPoint<double>& p) {
-  write_track_row(track_, p);
-  if (track_.size() > kChunk) {
-    track_sink_(track_.str());
-    track_.clear();
-  }
+  filling_.track.push_back(p);
+  if (filling_.track.size() >= kBatch) hand_over(false);
 }
 
 void RunCsvWriter::prediction(const Prediction& p) {
-  write_prediction_row(predictions_, p);
-  if (predictions_.size() > kChunk) {
-    predictions_sink_(predictions_.str());
-    predictions_.clear();
-  }
+  filling_.predictions.push_back(p);
+}
+
+void RunCsvWriter::hand_over(bool last) {
+  std::unique_lock<std::mutex> lock(mutex_);
+  cv_.wait(lock, [this] { return !busy_; });
+  if (error_) std::rethrow_exception(std::exchange(error_, nullptr));
+  std::swap(filling_, working_);
+  filling_.track.clear();
+  filling_.predictions.clear();
+  busy_ = true;
+  last_ = last;
+  lock.unlock();
+  cv_.notify_all();
 }
 
 void RunCsvWriter::finish() {
-  track_sink_(track_.str());
-  predictions_sink_(predictions_.str());
-  track_.clear();
-  predictions_.clear();
+  hand_over(true);
+  std::unique_lock<std::mutex> lock(mutex_);
+  cv_.wait(lock, [this] { return !busy_; });
+  if (error_) std::rethrow_exception(std::exchange(error_, nullptr));
 }
 
-RunText run_filter_text(const PositionLog& log, const FilterSettings& settings) {
+void RunCsvWriter::work() {
+  for (;;) {
+    std::unique_lock<std::mutex> lock(mutex_);
+    cv_.wait(lock, [this] { return busy_ || stop_; });
+    if (!busy_) return;  // stopped
+    const bool last = last_;
+    lock.unlock();
+    try {
+      for (const TrackPoint<double>& p : working_.track) {
+        write_track_row(track_, p);
+        if (track_.size() > kChunk) {
+          track_sink_(track_.view());
+          track_.clear();
+        }
+      }
+      for (const Prediction& p : working_.predictions) {
+        write_prediction_row(predictions_, p);
+        if (predictions_.size() > kChunk) {
+          predictions_sink_(predictions_.view());
+          predictions_.clear();
+        }
+      }
+      if (last) {
+        track_sink_(track_.view());
+        predictions_sink_(predictions_.view());
+        track_.clear();
+        predictions_.clear();
+      }
+    } catch (...) {
+      lock.lock();
+      error_ = std::current_exception();
+      lock.unlock();
+    }
+    lock.lock();
+    busy_ = false;
+    lock.unlock();
+    cv_.notify_all();
+  }
+}
+
+RunText run_filter_text(const PositionLog& log, const FilterSettings& settings,
+                        RunThreads threads) {
   RunText r;
   RunCsvWriter files([&](std::string_view t) { r.track_csv += t; },
-                     [&](std::string_view t) { r.predictions_csv += t; });
-  r.run = run_filter(log, settings, &files);
+                     [&](std::string_view t) { r.predictions_csv += t; }, settings.model);
+  r.run = run_filter(log, settings, &files, {}, threads);
   files.finish();
   return r;
 }
@@ -79,13 +140,37 @@ std::string summary_json(const std::string& log_path, const PositionLog& log, co
                  {"gap", st.resets_gap},
                  {"gated", st.resets_gated},
                  {"numerical", st.resets_numerical}};
-  j["model_use"] = {{"circle", st.circle}, {"straight", st.straight}, {"still", st.still}};
+  switch (rs.settings.model) {
+    case FilterModel::Circle:
+      j["model_use"] = {{"circle", st.circle}, {"straight", st.straight}, {"still", st.still}};
+      break;
+    case FilterModel::Cv:
+      j["model_use"] = {{"cv", st.cv}};
+      break;
+    case FilterModel::Ctrv:
+      j["model_use"] = {{"ctrv", st.ctrv}};
+      break;
+    case FilterModel::Imm:  // the more probable mode after each step
+      j["model_use"] = {{"cv", st.cv}, {"ct", st.ct}};
+      break;
+  }
+  if (rs.settings.model != FilterModel::Circle) j["model"] = to_string(rs.settings.model);
   j["resolved"] = {{"fit_window_pairs", rs.fit.window},
                    {"baseline_samples", rs.fit.baseline},
                    {"observation_window_pairs", rs.observer.window},
                    {"predictor_baseline_samples", rs.observer.baseline},
                    {"speed_from_column", rs.speed_from_column}};
   j["predictions"] = run.predictions;
+  j["predictor"] = rs.settings.predictor;
+  json by_source = json::array();
+  for (std::size_t k = 0; k < rs.settings.horizons.size(); ++k) {
+    json counts = json::object();
+    for (std::size_t s = 0; s < 4; ++s)
+      if (const std::size_t c = run.predictions_by_source[k][s])
+        counts[to_string(static_cast<PredictorKind>(s))] = c;
+    by_source.push_back({{"horizon", rs.settings.horizons[k]}, {"rows", counts}});
+  }
+  j["predictions_by_source"] = by_source;
   if (run.has_truth) {
     j["truth"] = {{"filtered_rmse", run.truth.filtered_rmse},
                   {"raw_rmse", run.truth.raw_rmse},

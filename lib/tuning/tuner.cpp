@@ -3,6 +3,7 @@
 #include <ceres/autodiff_first_order_function.h>
 #include <ceres/gradient_problem.h>
 #include <ceres/gradient_problem_solver.h>
+#include <ceres/numeric_diff_first_order_function.h>
 
 #include <algorithm>
 #include <atomic>
@@ -15,6 +16,7 @@
 #include <thread>
 
 #include "core/error.hpp"
+#include "pipeline/filter_run.hpp"
 
 namespace tsp::tuning {
 
@@ -58,8 +60,12 @@ void parallel_for(std::size_t n, int threads, const Job& job) {
 template <typename T>
 RunScores<T> run_scores(const TuningProblem::Data& data, std::size_t i,
                         const NoiseModel<T>& noise) {
-  return replay(*data.logs[i], data.traces[i], noise, data.objective == Objective::TruthRmse,
-                data.objective == Objective::Prediction ? &data.targets[i] : nullptr);
+  const bool truth = data.objective == Objective::TruthRmse;
+  const PredictionTarget* target =
+      data.objective == Objective::Prediction ? &data.targets[i] : nullptr;
+  if (data.model != FilterModel::Circle)
+    return replay_model(*data.logs[i], data.resolved[i], noise, truth, target);
+  return replay(*data.logs[i], data.traces[i], noise, truth, target);
 }
 
 // What the objective sums and how many terms: updated rows, rows with an
@@ -110,9 +116,42 @@ struct RunObjective {
   }
 };
 
+// The prediction objective of `which` through tsp-filter's own run (the
+// pooled RMSE at the one horizon), for predictors not written for Jets.
+struct WholeRunObjective {
+  const TuningProblem::Data* data;
+  std::vector<std::size_t> which;
+  int threads = 1;
+
+  bool operator()(const double* theta, double* cost) const {
+    const NoiseModel<double> noise = noise_model(data->parameters, data->fixed, theta);
+    FilterSettings s = data->settings;
+    s.Q = noise.Q;
+    s.R = noise.R;
+    std::vector<TruthErrors> runs(which.size());
+    // Logs side by side take the cores already: each run on one thread.
+    const RunThreads per_run = threads > 1 && which.size() > 1 ? RunThreads::One : RunThreads::Auto;
+    parallel_for(which.size(), threads, [&](std::size_t k) {
+      runs[k] = run_filter(*data->logs[which[k]], s, nullptr, {}, per_run).truth;
+    });
+    double sum = 0;
+    std::size_t terms = 0;
+    for (const TruthErrors& e : runs) {
+      sum += e.prediction_rmse[0] * e.prediction_rmse[0] * double(e.prediction_count[0]);
+      terms += e.prediction_count[0];
+    }
+    if (terms == 0) return false;
+    *cost = std::sqrt(sum / double(terms));
+    return std::isfinite(*cost);
+  }
+};
+
 template <int N>
 ceres::FirstOrderFunction* make(const TuningProblem::Data* data, std::vector<std::size_t> which,
                                 int threads) {
+  if (data->whole_run)
+    return new ceres::NumericDiffFirstOrderFunction<WholeRunObjective, ceres::CENTRAL, N>(
+        new WholeRunObjective{data, std::move(which), threads});
   return new ceres::AutoDiffFirstOrderFunction<RunObjective<N>, N>(
       new RunObjective<N>{data, std::move(which), threads});
 }
@@ -176,22 +215,42 @@ TuningProblem::TuningProblem(const std::vector<const PositionLog*>& logs,
   data_.parameters = parameters_;
   data_.fixed = all_slots(settings_);
   data_.P0 = settings_.P0;
+  data_.model = settings_.model;
+  const auto fails_at_start = [](const PositionLog& log) {
+    return SolverError(log.path +
+                       ": the filter fails at the starting Q and R (innovation covariance not "
+                       "positive definite); start from other values");
+  };
   for (const PositionLog* log : logs_) {
     const ResolvedSettings rs = resolve(settings_, *log);
-    try {
-      data_.traces.push_back(record_motion(*log, rs));
-    } catch (const std::invalid_argument&) {
-      throw SolverError(log->path +
-                        ": the filter fails at the starting Q and R (innovation covariance not "
-                        "positive definite); start from other values");
+    if (data_.model != FilterModel::Circle) {
+      data_.resolved.push_back(rs);
+    } else {
+      try {
+        data_.traces.push_back(record_motion(*log, rs));
+      } catch (const std::invalid_argument&) {
+        throw fails_at_start(*log);
+      }
     }
     if (objective == Objective::Prediction)
       data_.targets.push_back(prediction_target(*log, rs, horizon));
   }
+  if (objective == Objective::Prediction && settings_.predictor != "paper") {
+    data_.whole_run = true;
+    data_.settings = settings_;
+    data_.settings.horizons = {horizon};
+  }
   // The terms do not depend on Q and R: count them once, at the start.
   NoiseModel<double> start = NoiseModel<double>::from(settings_);
-  for (std::size_t i = 0; i < logs_.size(); ++i)
-    data_.terms.push_back(term_count(objective, run_scores(data_, i, start)));
+  for (std::size_t i = 0; i < logs_.size(); ++i) {
+    if (data_.whole_run) {
+      data_.terms.push_back(run_filter(*logs_[i], data_.settings).truth.prediction_count[0]);
+      continue;
+    }
+    const RunScores<double> scores = run_scores(data_, i, start);
+    if (!scores.ok) throw fails_at_start(*logs_[i]);
+    data_.terms.push_back(term_count(objective, scores));
+  }
 }
 
 std::vector<double> TuningProblem::initial() const {
@@ -441,8 +500,9 @@ void set_up_search(Search& search, std::string& scheme) {
   for (const PositionLog& log : logs)
     for (const Measurement& m : log.rows)
       r_used = r_used || (m.has_position && !m.has_noise);
-  search.parameters = NoiseParameters::for_matrices(
-      true, options.objective == Objective::Likelihood && r_used, options.full_covariance);
+  search.parameters = NoiseParameters::for_model(
+      search.base.model, true, options.objective == Objective::Likelihood && r_used,
+      options.full_covariance);
   if (logs.size() >= 2) {
     for (const PositionLog& log : logs)
       search.segments.push_back(log);
@@ -490,7 +550,7 @@ void truth_rmse(const std::vector<PositionLog>& logs, const FilterSettings& star
   std::vector<const PositionLog*> whole;
   for (const PositionLog& log : logs)
     whole.push_back(&log);
-  const NoiseParameters q_only = NoiseParameters::for_matrices(true, false, false);
+  const NoiseParameters q_only = NoiseParameters::for_model(start.model, true, false, false);
   const TuningProblem at_start(whole, start, Objective::TruthRmse, q_only);
   result.start_truth_rmse = at_start.evaluate(at_start.initial());
   const TuningProblem at_chosen(whole, chosen, Objective::TruthRmse, q_only);
@@ -548,11 +608,18 @@ TuneResult tune(const std::vector<PositionLog>& logs, const FilterSettings& star
       best_theta = t;
     }
   };
-  for (double b : options.baselines)
-    for (double w : options.windows)
-      consider("grid", w, b);
-  if (best_row == 0) throw_nothing_fits(search, result.skipped, shortest, short_fit);
-  if (options.refine) {
+  if (start.model != FilterModel::Circle) {
+    // No fit, no grid: the model's noise at the start's spans.
+    std::vector<double> tuned;
+    add(search.run("tuned", search.base, theta, &tuned));
+    best_row = 1;
+  } else {
+    for (double b : options.baselines)
+      for (double w : options.windows)
+        consider("grid", w, b);
+    if (best_row == 0) throw_nothing_fits(search, result.skipped, shortest, short_fit);
+  }
+  if (options.refine && start.model == FilterModel::Circle) {
     const double w0 = result.table[best_row].window.value,
                  b0 = result.table[best_row].baseline.value;
     for (double w : around(options.windows, w0))

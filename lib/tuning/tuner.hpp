@@ -16,12 +16,21 @@
 //   The filter's gain depends on Q relative to R only (scaling Q, R and P0
 //   together scales P and S and leaves x unchanged), so against truth R
 //   stays as given and Q is tuned.
-// - prediction: the RMSE of the predictor (eq. 19-21, on the filtered
-//   states) at one horizon against the truth then [m]; Q tuned as above.
+// - prediction: the RMSE of the predictor at one horizon against the truth
+//   then [m]; Q tuned as above. For the paper's predictor (eq. 19-21, on the
+//   filtered states) by automatic differentiation through the replay; for
+//   the others (cv, ct, lap, auto) through tsp-filter's whole run, with
+//   derivatives by central differences (the lap predictor's matching and
+//   auto's weights are not written for Jets).
 //
 // While tuning, the rotation fit uses measurements and the gate is off
 // (METHOD.md item 4): the decisions of the run then do not depend on Q and
 // R, and the objective is smooth in them. The chosen settings say so.
+//
+// The model bank (settings.model cv, ctrv, imm) tunes q-accel (and q-turn
+// for ctrv and imm) in Q's place, and R, through its own filter on Jets
+// (replay_model). It has no fit, so there is no grid: one candidate, the
+// start's spans, tuned ("tuned" in the table).
 //
 // Held-out score: with several logs, leave one log out; with one, k-fold
 // over time blocks (the log cut into k pieces, each filtered on its own).
@@ -94,13 +103,20 @@ class TuningProblem {
   // The pieces a Ceres functor needs (see tuner.cpp).
   struct Data {
     std::vector<const PositionLog*> logs;
-    std::vector<MotionTrace> traces;
+    FilterModel model = FilterModel::Circle;
+    std::vector<MotionTrace> traces;         ///< per log, circle: the run's decisions
+    std::vector<ResolvedSettings> resolved;  ///< per log, the model bank: its Tracker's
     Objective objective = Objective::Likelihood;
     NoiseParameters parameters;
     std::array<double, kSlots> fixed{};
     Mat2 P0 = Mat2::Zero();
     std::vector<PredictionTarget> targets;  ///< per log, for Objective::Prediction
     std::vector<std::size_t> terms;         ///< per log
+    /// The prediction objective of a predictor other than the paper's (its
+    /// lap matching and choices are not smooth in Q): tsp-filter's whole run
+    /// at the settings, derivatives by central differences.
+    bool whole_run = false;
+    FilterSettings settings;  ///< for whole_run: the run's, one horizon
   };
 
  private:

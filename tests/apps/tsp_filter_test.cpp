@@ -231,15 +231,21 @@ TEST_F(FilterTool, RunsOnEveryBundledLog) {
     // predictions.csv: groups of the four default horizons, in order, each
     // from a row that had a fix.
     const std::string pred_text = slurp(dir / "predictions.csv");
-    EXPECT_EQ(pred_text.rfind("t,horizon,pe,pn\n", 0), 0u) << pred_text.substr(0, 40);
+    EXPECT_EQ(pred_text.rfind("t,horizon,pe,pn,p_ee,p_en,p_nn,source\n", 0), 0u)
+        << pred_text.substr(0, 40);
     const Csv pred = parse_csv(pred_text);
-    EXPECT_EQ(pred.header, (std::vector<std::string>{"t", "horizon", "pe", "pn"}));
+    EXPECT_EQ(pred.header, (std::vector<std::string>{"t", "horizon", "pe", "pn", "p_ee", "p_en",
+                                                     "p_nn", "source"}));
     ASSERT_GT(pred.rows.size(), 0u);
     ASSERT_EQ(pred.rows.size() % kDefaultHorizons.size(), 0u);
     std::set<double> horizons;
     for (std::size_t i = 0; i < pred.rows.size(); ++i) {
       const auto& row = pred.rows[i];
-      ASSERT_EQ(row.size(), 4u) << "prediction row " << i;
+      ASSERT_EQ(row.size(), 8u) << "prediction row " << i;
+      // A covariance (positive definite) and the predictor that made the row.
+      const double pee = num(row[4]), pen = num(row[5]), pnn = num(row[6]);
+      EXPECT_TRUE(pee > 0 && pnn > 0 && pee * pnn - pen * pen > 0) << "row " << i;
+      EXPECT_TRUE(row[7] == "paper" || row[7] == "ct" || row[7] == "lap") << row[7];
       horizons.insert(num(row[1]));
       EXPECT_EQ(num(row[1]), kDefaultHorizons[i % kDefaultHorizons.size()]) << "row " << i;
       EXPECT_EQ(row[0], pred.rows[i - i % kDefaultHorizons.size()][0]) << "row " << i;
@@ -406,6 +412,59 @@ TEST_F(FilterTool, ConfigTomlReplaysSettingsWithManyDigits) {
   const bool same = slurp(first / "track.csv") == slurp(second / "track.csv") &&
                     slurp(first / "predictions.csv") == slurp(second / "predictions.csv");
   EXPECT_TRUE(same) << "config.toml must write numbers that read back exactly";
+}
+
+// ------------------------------------------------------------------ the model bank
+
+// --model cv, ctrv, imm: the paper's columns then mode_cv,mode_ct (the IMM's
+// probabilities, summing to 1; empty for the others), the model in each row
+// and in summary.json, its keys in config.toml, which repeats the run. The
+// paper's run has neither the columns nor the keys.
+TEST_F(FilterTool, ModelBankRunsNameTheirModelAndTheIMMsModes) {
+  const std::string log = (kData / "straight_turn_straight_20hz.csv").string();
+  const fs::path paper = run_ok({log}, "paper");
+  const Csv plain = parse_csv(slurp(paper / "track.csv"));
+  EXPECT_EQ(plain.header.back(), "radius");
+  EXPECT_FALSE(contains(slurp(paper / "config.toml"), "model="));
+  EXPECT_FALSE(contains(slurp(paper / "config.toml"), "q-accel="));
+  for (const std::string model : {"cv", "ctrv", "imm"}) {
+    SCOPED_TRACE(model);
+    const fs::path run = run_ok({log, "--model", model, "--q-accel", "2"}, model);
+    const Csv track = parse_csv(slurp(run / "track.csv"));
+    std::vector<std::string> header = plain.header;
+    header.insert(header.end(), {"mode_cv", "mode_ct"});
+    EXPECT_EQ(track.header, header);
+    ASSERT_EQ(track.rows.size(), plain.rows.size());
+    std::size_t turning = 0;
+    for (std::size_t i = 0; i < track.rows.size(); ++i) {
+      if (track.cell(i, "status") == "lost") continue;
+      ASSERT_EQ(track.cell(i, "model"), model) << i;
+      if (model == "imm") {
+        EXPECT_NEAR(track.num(i, "mode_cv") + track.num(i, "mode_ct"), 1.0, 2e-6) << i;
+      } else {
+        EXPECT_EQ(track.cell(i, "mode_cv"), "") << i;
+      }
+      if (!track.cell(i, "radius").empty()) {
+        ++turning;
+        // The centre lies a radius from the position, square to the heading.
+        const double de = track.num(i, "pe") - track.num(i, "centre_e");
+        const double dn = track.num(i, "pn") - track.num(i, "centre_n");
+        EXPECT_NEAR(std::hypot(de, dn), track.num(i, "radius"), 1e-4 * track.num(i, "radius"));
+        EXPECT_NEAR(de * track.num(i, "heading_e") + dn * track.num(i, "heading_n"), 0,
+                    1e-4 * track.num(i, "radius"));
+      }
+    }
+    EXPECT_EQ(turning == 0, model == "cv") << "only CV never turns";
+    const json summary = json::parse(slurp(run / "summary.json"));
+    EXPECT_EQ(summary.at("model"), model);
+    const std::string config = slurp(run / "config.toml");
+    EXPECT_TRUE(contains(config, "\nmodel=\"" + model + "\"\n")) << config;
+    EXPECT_TRUE(contains(config, "\nq-accel=2\n")) << config;
+    EXPECT_EQ(contains(config, "\nq-turn="), model != "cv") << config;
+    EXPECT_EQ(contains(config, "\nimm-stay="), model == "imm") << config;
+    const fs::path again = run_ok({log, "--config", (run / "config.toml").string()}, model + "2");
+    EXPECT_EQ(slurp(again / "track.csv"), slurp(run / "track.csv"));
+  }
 }
 
 // ------------------------------------------------------------------ 4. determinism
