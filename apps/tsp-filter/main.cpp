@@ -11,6 +11,7 @@
 #include "filter_options.hpp"
 #include "io/atomic_output.hpp"
 #include "io/log_formats.hpp"
+#include "pipeline/smooth_run.hpp"
 #include "run/run_folder.hpp"
 #include "run/run_writer.hpp"
 
@@ -26,7 +27,7 @@ const char* kDescription =
     "Writes into OUTDIR: track.csv (one row per log row), predictions.csv (t, horizon,\n"
     "pe, pn), summary.json (counts, errors against truth when the log has it) and\n"
     "config.toml (every setting, so `tsp-filter LOG -o OUT2 --config OUTDIR/config.toml`\n"
-    "repeats the run).\n"
+    "repeats the run); with --smooth also smoothed.csv, the RTS-smoothed track.\n"
     "\n"
     "Example: tsp-filter data/eight_gerono_20hz.csv -o out/eight --gate 13.8\n";
 
@@ -36,7 +37,7 @@ int main(int argc, char** argv) {
   CLI::App app(kDescription, "tsp-filter");
   app.get_formatter()->column_width(34);
   std::string log_path, out_dir;
-  bool quiet = false;
+  bool quiet = false, smooth = false;
   app.add_option("LOG", log_path, "position log (CSV: t,pe,pn[,...], see README)")
       ->required()
       ->configurable(false);
@@ -44,6 +45,10 @@ int main(int argc, char** argv) {
       ->required()
       ->configurable(false);
   app.add_flag("-q,--quiet", quiet, "print nothing but errors")->configurable(false);
+  app.add_flag("--smooth", smooth,
+               "also write smoothed.csv: the track smoothed by a Rauch-Tung-Striebel pass (not "
+               "with --model imm)")
+      ->configurable(false);
   app.set_config("--config", "", "read settings from a TOML file (as written to config.toml)");
   tsp::cli::FilterOptions options(app);
   app.allow_config_extras(false);  // a misspelt key is an error, not a silent default
@@ -59,6 +64,7 @@ int main(int argc, char** argv) {
   try {
     const auto start = std::chrono::steady_clock::now();
     const tsp::FilterConfig config = options.config();
+    if (smooth) tsp::check_smoothable(config.settings.model);
     std::vector<std::filesystem::path> inputs{log_path};
     if (auto* c = app.get_config_ptr(); c && c->count() > 0)
       inputs.emplace_back(c->as<std::string>());
@@ -77,6 +83,11 @@ int main(int argc, char** argv) {
             std::fprintf(stderr, "\rtsp-filter: %3zu%%", all ? done * 100 / all : 100);
         });
     files.finish();
+    std::vector<tsp::SmoothedPoint> smoothed;
+    if (smooth) {
+      smoothed = tsp::smooth_track(log, config.settings);
+      out.stage(tsp::kSmoothedFile, tsp::smoothed_csv(smoothed));
+    }
     if (show_progress) std::fprintf(stderr, "\r              \r");
 
     const double seconds =
@@ -113,9 +124,13 @@ int main(int argc, char** argv) {
           std::printf("%s %g s: %.2f m", k ? "," : "", run.resolved.settings.horizons[k],
                       run.truth.prediction_rmse[k]);
         std::printf("\n");
+        if (smooth)
+          std::printf("  smoothed vs truth: %.3f m RMSE (smoothed/filtered %.2f)\n",
+                      tsp::smoothed_rmse(log, smoothed),
+                      tsp::smoothed_rmse(log, smoothed) / run.truth.filtered_rmse);
       }
-      std::printf("  wrote %s/{track.csv, predictions.csv (%zu rows), summary.json, config.toml}\n",
-                  out_dir.c_str(), run.predictions);
+      std::printf("  wrote %s/{track.csv, predictions.csv (%zu rows), summary.json, config.toml%s}\n",
+                  out_dir.c_str(), run.predictions, smooth ? ", smoothed.csv" : "");
     }
     return 0;
   } catch (const tsp::ConfigError& e) {

@@ -39,6 +39,34 @@ void check_track_matches_log(const RunInput& in) {
     if (std::abs(track[i].t - rows[i].t) > 1e-6 * std::max(1.0, std::abs(rows[i].t)))
       throw InputError(track_name(in), i + 2, 1,
                        "time differs from its log's row: not the log of this run");
+  const auto& smoothed = in.files.smoothed;
+  const std::string smoothed_name = (in.files.dir / kSmoothedFile).string();
+  if (!smoothed.empty() && smoothed.size() != track.size())
+    throw InputError(smoothed_name, 0, 0,
+                     std::to_string(smoothed.size()) + " rows, but track.csv has " +
+                         std::to_string(track.size()) + ": not the smoothed track of this run");
+  for (std::size_t i = 0; i < smoothed.size(); ++i)
+    if (std::abs(smoothed[i].t - track[i].t) > 1e-6 * std::max(1.0, std::abs(track[i].t)))
+      throw InputError(smoothed_name, i + 2, 1, "time differs from track.csv's row");
+}
+
+// The smoothed track's errors at the rows of `a` (the track's association),
+// beside the filtered track's at the rows where both have an estimate.
+void evaluate_smoothed(const RunInput& in, const Association& a, RunReport& r) {
+  const auto& track = in.files.track;
+  const auto& smoothed = in.files.smoothed;
+  std::vector<Vec2> est, est_truth, filtered;
+  for (std::size_t k = 0; k < a.matched(); ++k) {
+    const std::size_t i = a.index[k];
+    if (!smoothed[i].has_estimate() || !track[i].has_estimate()) continue;
+    est.push_back(smoothed[i].x);
+    filtered.push_back(track[i].x);
+    est_truth.push_back(a.truth[k]);
+  }
+  if (est.empty()) return;
+  r.smoothed = position_errors(est, est_truth);
+  const double forward = position_errors(filtered, est_truth).norm.rmse;
+  r.smoothed_ratio = forward > 0 ? r.smoothed->norm.rmse / forward : kNaN;
 }
 
 void evaluate_track(const RunInput& in, const ReportSettings& settings, RunReport& r) {
@@ -81,6 +109,7 @@ void evaluate_track(const RunInput& in, const ReportSettings& settings, RunRepor
   r.track =
       track_errors(filtered, raw.empty() ? PositionErrors{} : position_errors(raw, raw_truth));
   if (!nees_values.empty()) r.nees = chi_square_test(nees_values, 2);
+  if (!in.files.smoothed.empty()) evaluate_smoothed(in, a, r);
 }
 
 // What predictions are scored against: truth, or without it the later
@@ -216,6 +245,9 @@ RunInput rows_from(const RunInput& in, double from) {
   out.files.track.assign(track.begin() + static_cast<std::ptrdiff_t>(first), track.end());
   out.measurements.assign(in.measurements.begin() + static_cast<std::ptrdiff_t>(first),
                           in.measurements.end());
+  if (!in.files.smoothed.empty())
+    out.files.smoothed.assign(in.files.smoothed.begin() + static_cast<std::ptrdiff_t>(first),
+                              in.files.smoothed.end());
   for (const PredictionRow& p : in.files.predictions)
     if (p.t >= from) out.files.predictions.push_back(p);
   return out;
@@ -353,6 +385,14 @@ std::string summary_csv(const std::vector<RunReport>& runs) {
   stats_header(h, "intercept_");
   h += ",updated,predicted,gated,reset,lost";
   h += ",intercept_decisions,intercept_reachable,miss_count,miss_mean,miss_median,miss_p95";
+  // Runs with a smoothed.csv add its errors at the end; without, the table
+  // is as it was.
+  const bool any_smoothed =
+      std::any_of(runs.begin(), runs.end(), [](const RunReport& r) { return r.smoothed; });
+  if (any_smoothed) {
+    stats_header(h, "smoothed_");
+    h += ",smoothed_ratio";
+  }
   CsvWriter w;
   w.header(h);
   for (const RunReport& r : runs) {
@@ -399,6 +439,10 @@ std::string summary_csv(const std::vector<RunReport>& runs) {
     else
       w.exact(kNaN);
     miss_cells(w, r.interception ? std::optional(r.interception->all) : std::nullopt);
+    if (any_smoothed) {
+      stats_cells(w, r.smoothed ? std::optional(r.smoothed->norm) : std::nullopt);
+      w.fixed(r.smoothed_ratio, kDecimals);
+    }
     w.end_row();
   }
   return w.str();
@@ -609,6 +653,9 @@ std::string console_summary(const std::vector<RunReport>& runs) {
       appendf(s, "  matched %zu estimates to truth, %zu unmatched\n", r.matched, r.unmatched);
       appendf(s, "  error: filtered %.3f m RMSE, raw %.3f m (filtered/raw %.2f)\n",
               r.track->filtered.norm.rmse, r.track->raw.norm.rmse, r.track->ratio);
+      if (r.smoothed)
+        appendf(s, "  smoothed (smoothed.csv): %.3f m RMSE (smoothed/filtered %.2f)\n",
+                r.smoothed->norm.rmse, r.smoothed_ratio);
     } else {
       s += "  no truth: consistency from NIS only, predictions against measurements\n";
     }

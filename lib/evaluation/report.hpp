@@ -106,6 +106,10 @@ struct RunReport {
   bool has_truth = false;
   std::size_t matched = 0, unmatched = 0;  ///< track rows with an estimate, against truth
   std::optional<TrackErrors> track;        ///< with truth
+  /// With truth and a smoothed.csv: the smoothed track's errors, and its
+  /// RMSE over the filtered track's (the rows the smoother has an estimate at).
+  std::optional<PositionErrors> smoothed;
+  double smoothed_ratio = std::numeric_limits<double>::quiet_NaN();
   /// Per horizon, against truth; without truth against the later
   /// measurements (no along/cross split: their direction is noise). Horizons
   /// with no match are left out.
@@ -122,8 +126,8 @@ struct RunReport {
   std::vector<PredictionRow> paths;  ///< predictions at a few instants, for the path plot
 };
 
-/// Evaluates one run. Throws InputError when the track and the log differ
-/// in length or in time, when truth is given but matches no track row, when
+/// Evaluates one run. Throws InputError when the track and the log (or
+/// smoothed.csv, where the run has one) differ in length or in time, when truth is given but matches no track row, when
 /// the run has no prediction at the interception horizon asked for, when
 /// from_t leaves no track row, or when the interceptor's log does not cover
 /// every decision time.

@@ -111,6 +111,10 @@ json run_json(const RunReport& r, const std::filesystem::path& dir, const std::s
       j["raw"] = nullptr;
     j["ratio"] = std::isfinite(r.track->ratio) ? json(r.track->ratio) : json(nullptr);
   }
+  if (r.smoothed) {  // only for a run with smoothed.csv
+    j["smoothed"] = position_json(*r.smoothed);
+    j["smoothed_ratio"] = std::isfinite(r.smoothed_ratio) ? json(r.smoothed_ratio) : json(nullptr);
+  }
   json horizons = json::array();
   for (const HorizonScore& h : r.horizons)
     horizons.push_back(horizon_json(h, r.horizons_against_truth));

@@ -11,6 +11,7 @@
 #include <cmath>
 #include <limits>
 
+#include "filter/smoother.hpp"
 #include "filter/track_point.hpp"
 
 namespace tsp {
@@ -79,8 +80,16 @@ class CircleModel {
     }
     if (std::isfinite(m.speed)) speed_ = m.speed;
     const Vec2T<T> z = m.z.cast<T>();
+    if (record_) record(p.belief, u, T(dt));
     return ekf_step(p.belief, u, T(dt), Q_, m.has_position ? &z : nullptr, R, gate_);
   }
+
+  /// For the smoother (smoother.hpp): each step's prior and its flow's
+  /// transition matrix Phi (motion_model.hpp), the state the position.
+  static constexpr int kStateSize = 2;
+  void record_steps(bool on) { record_ = on; }
+  const RecordedStep<T, 2>& recorded() const { return recorded_; }
+  GaussianBelief<T, 2> state(const TrackPoint<T>& p) const { return {p.belief.x, p.belief.P}; }
 
   /// After an accepted update: the fit takes the row (unless it did before).
   void accepted(const Measurement& m, TrackPoint<T>& p) {
@@ -90,10 +99,22 @@ class CircleModel {
   }
 
  private:
+  // The same propagation as ekf_step's, on a copy: the run's own numbers
+  // are not touched.
+  void record(const Belief<T>& b, const MotionInput<T>& u, const T& dt) {
+    recorded_.F = flow(b.x, u, dt).Phi;
+    Belief<T> prior = b;
+    propagate(prior, u, dt, Q_);
+    recorded_.x_prior = prior.x;
+    recorded_.P_prior = prior.P;
+  }
+
   Mat2T<T> Q_, P0_;
   double gate_;
   bool fit_on_measurements_, speed_from_column_;
   bool fit_first_ = false;
+  bool record_ = false;
+  RecordedStep<T, 2> recorded_;
   CircleFit<T> fit_;
   double speed_ = std::numeric_limits<double>::quiet_NaN();  // last logged speed
 };

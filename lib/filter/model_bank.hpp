@@ -20,6 +20,7 @@
 #include "filter/models/ctrv.hpp"
 #include "filter/models/cv.hpp"
 #include "filter/models/imm.hpp"
+#include "filter/smoother.hpp"
 #include "filter/tracker.hpp"
 
 namespace tsp {
@@ -32,6 +33,12 @@ struct CvMotion {
   static State start(const Vec2T<T>& z, const Mat2T<T>& P) { return cv_start(z, P); }
   static void predict(State& b, const T& dt, const NoiseModel<T>& n) {
     cv_predict(b, dt, n.q_accel);
+  }
+  /// Phi of cv_predict, for the smoother.
+  static MatT<T, 4> transition(const State&, const T& dt) {
+    MatT<T, 4> F = MatT<T, 4>::Identity();
+    F(0, 2) = F(1, 3) = dt;
+    return F;
   }
   /// The second fix of a track is an update like any other.
   static void second_fix(State& b, const Innovation<T>& in, const Vec2T<T>&, const Mat2T<T>& R,
@@ -54,6 +61,8 @@ struct CtrvMotion {
   static void predict(State& b, const T& dt, const NoiseModel<T>& n) {
     ctrv_predict(b, dt, n.q_accel, n.q_turn);
   }
+  /// The Jacobian of ctrv_predict's step at b, for the smoother.
+  static MatT<T, 5> transition(const State& b, const T& dt) { return ctrv_flow(b.x, dt).F; }
   /// Speed and heading from the track's first two fixes (ctrv_two_point).
   static void second_fix(State& b, const Innovation<T>& in, const Vec2T<T>& z, const Mat2T<T>& R,
                          const Mat2T<T>& P_first, const T& elapsed) {
@@ -89,7 +98,12 @@ class SingleModel {
 
   StepOutcome<T> step(const Measurement& m, const Mat2T<T>& R, double dt, TrackPoint<T>& p,
                       TrackStats& stats) {
+    if (record_) recorded_.F = Motion::transition(b_, T(dt));
     Motion::predict(b_, T(dt), noise_);
+    if (record_) {
+      recorded_.x_prior = b_.x;
+      recorded_.P_prior = b_.P;
+    }
     Motion::count(stats);
     StepOutcome<T> o;
     if (m.has_position) {
@@ -113,6 +127,13 @@ class SingleModel {
   T nll() const { return neg_log_likelihood(last_); }
   const typename Motion::State& belief() const { return b_; }
 
+  /// For the smoother (smoother.hpp): each step's prior and Jacobian, the
+  /// whole state.
+  static constexpr int kStateSize = decltype(Motion::State::x)::RowsAtCompileTime;
+  void record_steps(bool on) { record_ = on; }
+  const RecordedStep<T, kStateSize>& recorded() const { return recorded_; }
+  const typename Motion::State& state(const TrackPoint<T>&) const { return b_; }
+
  private:
   void report(TrackPoint<T>& p) const {
     p.belief = b_.position();
@@ -126,6 +147,8 @@ class SingleModel {
   double t_first_ = 0;
   bool awaiting_second_fix_ = false;
   Innovation<T> last_;
+  bool record_ = false;
+  RecordedStep<T, kStateSize> recorded_;
 };
 
 template <typename T>

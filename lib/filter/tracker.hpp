@@ -43,6 +43,7 @@ class Tracker {
   const TrackStats& stats() const { return stats_; }
   const TrackPoint<T>& last() const { return point_; }
   const Model& model() const { return model_; }
+  Model& model() { return model_; }  ///< to switch on its recording (smoother.hpp)
 
  private:
   void restart(const Measurement& m, const Mat2T<T>& R, ResetCause cause);

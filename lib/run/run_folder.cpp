@@ -25,6 +25,8 @@ RunTables read_run_tables(const fs::path& dir) {
   const fs::path track = dir / kTrackFile, predictions = dir / kPredictionsFile;
   run.track = parse_track_csv(read_file(track), track.string());
   run.predictions = parse_predictions_csv(read_file(predictions), predictions.string());
+  if (const fs::path smoothed = dir / kSmoothedFile; fs::exists(smoothed))
+    run.smoothed = parse_smoothed_csv(read_file(smoothed), smoothed.string());
   return run;
 }
 

@@ -15,6 +15,7 @@
 
 #include "run/config_toml.hpp"
 #include "run/predictions_csv.hpp"
+#include "run/smoothed_csv.hpp"
 #include "run/track_csv.hpp"
 
 namespace tsp {
@@ -24,18 +25,21 @@ inline constexpr const char* kTrackFile = "track.csv";
 inline constexpr const char* kPredictionsFile = "predictions.csv";
 inline constexpr const char* kSummaryFile = "summary.json";
 inline constexpr const char* kConfigFile = "config.toml";
+inline constexpr const char* kSmoothedFile = "smoothed.csv";  ///< with --smooth only
 
 struct RunTables {
   std::filesystem::path dir;
   std::vector<TrackRow> track;
   std::vector<PredictionRow> predictions;
+  std::vector<SmoothedPoint> smoothed;  ///< empty: the folder has no smoothed.csv
 };
 
 /// Throws InputError naming `dir` when it is not a folder or lacks one of
 /// track.csv, predictions.csv, summary.json.
 void check_run_folder(const std::filesystem::path& dir);
 
-/// Reads track.csv and predictions.csv (after check_run_folder).
+/// Reads track.csv and predictions.csv (after check_run_folder), and
+/// smoothed.csv where there is one.
 RunTables read_run_tables(const std::filesystem::path& dir);
 
 /// What summary.json says about the run that tsp-report needs.
