@@ -370,6 +370,53 @@ TEST_F(FilterTool, TrackIsLostAfterMaxGapAndRestartsAtTheNextFix) {
   EXPECT_EQ(summary.at("resets").at("gap").get<std::size_t>(), gap_resets);
 }
 
+// --smooth: smoothed.csv beside the other four, one row per log row, lost
+// rows empty, the other files as without it, and a smaller error against
+// truth (computed here from the files).
+TEST_F(FilterTool, SmoothWritesSmoothedCsvAndLeavesTheOtherFilesAsTheyWere) {
+  const fs::path log_path = kData / "straight_turn_straight_20hz.csv";
+  const Csv log = parse_csv(slurp(log_path));
+  const fs::path plain = run_ok({log_path.string(), "--max-gap", "1"}, "plain");
+  const fs::path dir = run_ok({log_path.string(), "--max-gap", "1", "--smooth"}, "smooth");
+  std::set<std::string> outputs = kOutputs;
+  outputs.insert("smoothed.csv");
+  EXPECT_EQ(names_in(dir), outputs);
+  EXPECT_EQ(names_in(plain), kOutputs) << "no smoothed.csv without --smooth";
+  for (const char* f : {"track.csv", "predictions.csv", "config.toml"})
+    EXPECT_EQ(slurp(dir / f), slurp(plain / f)) << f;
+
+  const std::string text = slurp(dir / "smoothed.csv");
+  EXPECT_EQ(text.substr(0, text.find('\n')), "t,pe,pn,p_ee,p_en,p_nn");
+  const Csv smoothed = parse_csv(text), track = parse_csv(slurp(dir / "track.csv"));
+  ASSERT_EQ(smoothed.rows.size(), log.rows.size());
+  double se_smoothed = 0, se_filtered = 0;
+  std::size_t lost = 0;
+  for (std::size_t i = 0; i < smoothed.rows.size(); ++i) {
+    EXPECT_EQ(smoothed.cell(i, "t"), track.cell(i, "t")) << i;
+    if (track.cell(i, "status") == "lost") {
+      ++lost;
+      for (const char* c : {"pe", "pn", "p_ee", "p_en", "p_nn"})
+        EXPECT_EQ(smoothed.cell(i, c), "") << i << " " << c;
+      continue;
+    }
+    const double te = log.num(i, "truth_pe"), tn = log.num(i, "truth_pn");
+    se_smoothed += std::pow(smoothed.num(i, "pe") - te, 2) + std::pow(smoothed.num(i, "pn") - tn, 2);
+    se_filtered += std::pow(track.num(i, "pe") - te, 2) + std::pow(track.num(i, "pn") - tn, 2);
+    EXPECT_GT(smoothed.num(i, "p_ee"), 0) << i;
+    EXPECT_LE(smoothed.num(i, "p_ee"), track.num(i, "p_ee") * (1 + 1e-9)) << i;
+  }
+  EXPECT_GT(lost, 0u) << "the log should lose the track at --max-gap 1";
+  EXPECT_LT(se_smoothed, 0.8 * 0.8 * se_filtered);
+}
+
+TEST_F(FilterTool, SmoothWithTheImmIsRefusedAndWritesNothing) {
+  const fs::path log_path = kData / "circle_10hz.csv";
+  const Result r = run({log_path.string(), "-o", "out", "--smooth", "--model", "imm"});
+  EXPECT_EQ(r.code, 2) << r;
+  expect_one_error_line(r, "--smooth does not work with --model imm");
+  EXPECT_FALSE(fs::exists(work_ / "out"));
+}
+
 // ------------------------------------------------------------------ 3. replay
 
 TEST_F(FilterTool, ConfigTomlReplaysTheRun) {

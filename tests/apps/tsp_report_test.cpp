@@ -13,6 +13,7 @@
 #include <atomic>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -272,6 +273,47 @@ TEST_F(ReportTool, SimulatedRunAgreesWithErrorsComputedHere) {
   EXPECT_NEAR(consistency.num(0, "upper"), 7.377759, 1e-6);
   EXPECT_TRUE(fs::exists(work_ / "rep/report.json"));
   EXPECT_FALSE(fs::exists(work_ / "rep/report.html"));  // --no-plots
+}
+
+// A run with smoothed.csv (tsp-filter --smooth) is scored beside its
+// forward track, computed here from the files; a run without one adds
+// nothing, and a report of such runs alone has the columns of before.
+TEST_F(ReportTool, SmoothedRunShowsItsRmseAndRatio) {
+  const std::string smooth = simulate_and_filter("eight", kEight, {"--smooth"});
+  const std::string plain = simulate_and_filter("plain", kEight);
+  const Result r = run(kReport, {smooth, plain, "-o", "rep", "--no-plots"});
+  ASSERT_EQ(r.code, 0) << r;
+
+  const Csv log = parse_csv(slurp(work_ / "eight.csv"));
+  const Csv track = parse_csv(slurp(work_ / smooth / "track.csv"));
+  const Csv smoothed = parse_csv(slurp(work_ / smooth / "smoothed.csv"));
+  ASSERT_EQ(smoothed.rows.size(), log.rows.size());
+  double se_s = 0, se_f = 0;
+  for (std::size_t i = 0; i < log.rows.size(); ++i) {
+    const double te = log.num(i, "truth_pe"), tn = log.num(i, "truth_pn");
+    se_s += std::pow(smoothed.num(i, "pe") - te, 2) + std::pow(smoothed.num(i, "pn") - tn, 2);
+    se_f += std::pow(track.num(i, "pe") - te, 2) + std::pow(track.num(i, "pn") - tn, 2);
+  }
+  const double rmse = std::sqrt(se_s / double(log.rows.size()));
+  const double ratio = std::sqrt(se_s / se_f);
+  EXPECT_LT(ratio, 0.8);
+
+  const Csv summary = parse_csv(slurp(work_ / "rep/summary.csv"));
+  ASSERT_EQ(summary.rows.size(), 2u);
+  EXPECT_NEAR(summary.num(0, "smoothed_rmse"), rmse, 2e-6);
+  EXPECT_NEAR(summary.num(0, "smoothed_ratio"), ratio, 2e-6);
+  EXPECT_EQ(summary.cell(1, "smoothed_rmse"), "");
+  EXPECT_EQ(summary.cell(1, "smoothed_ratio"), "");
+  char line[128];
+  std::snprintf(line, sizeof line, "smoothed (smoothed.csv): %.3f m RMSE (smoothed/filtered %.2f)",
+                rmse, ratio);
+  EXPECT_NE(r.out.find(line), std::string::npos) << r;
+  EXPECT_EQ(r.out.find("smoothed", r.out.find("tsp-report: plain")), std::string::npos) << r;
+
+  const Result alone = run(kReport, {plain, "-o", "rep2", "--no-plots"});
+  ASSERT_EQ(alone.code, 0) << alone;
+  EXPECT_EQ(slurp(work_ / "rep2/summary.csv").find("smoothed"), std::string::npos);
+  EXPECT_EQ(slurp(work_ / "rep2/report.json").find("smoothed"), std::string::npos);
 }
 
 TEST_F(ReportTool, PlotsAreImagesOfTheirSizeAndThePageEmbedsThem) {
