@@ -45,9 +45,7 @@ int main(int argc, char** argv) {
       ->required()
       ->configurable(false);
   app.add_flag("-q,--quiet", quiet, "print nothing but errors")->configurable(false);
-  app.add_flag("--smooth", smooth,
-               "also write smoothed.csv: the track smoothed by a Rauch-Tung-Striebel pass (not "
-               "with --model imm)")
+  app.add_flag("--smooth", smooth, "also write smoothed.csv (RTS smoother; not with --model imm)")
       ->configurable(false);
   app.set_config("--config", "", "read settings from a TOML file (as written to config.toml)");
   tsp::cli::FilterOptions options(app);
@@ -83,11 +81,9 @@ int main(int argc, char** argv) {
             std::fprintf(stderr, "\rtsp-filter: %3zu%%", all ? done * 100 / all : 100);
         });
     files.finish();
-    std::vector<tsp::SmoothedPoint> smoothed;
-    if (smooth) {
-      smoothed = tsp::smooth_track(log, config.settings);
-      out.stage(tsp::kSmoothedFile, tsp::smoothed_csv(smoothed));
-    }
+    const auto smoothed =
+        smooth ? tsp::smooth_track(log, config.settings) : std::vector<tsp::SmoothedPoint>{};
+    if (smooth) out.stage(tsp::kSmoothedFile, tsp::smoothed_csv(smoothed));
     if (show_progress) std::fprintf(stderr, "\r              \r");
 
     const double seconds =
@@ -129,8 +125,9 @@ int main(int argc, char** argv) {
                       tsp::smoothed_rmse(log, smoothed),
                       tsp::smoothed_rmse(log, smoothed) / run.truth.filtered_rmse);
       }
-      std::printf("  wrote %s/{track.csv, predictions.csv (%zu rows), summary.json, config.toml%s}\n",
-                  out_dir.c_str(), run.predictions, smooth ? ", smoothed.csv" : "");
+      std::printf(
+          "  wrote %s/{track.csv, predictions.csv (%zu rows), summary.json, config.toml%s}\n",
+          out_dir.c_str(), run.predictions, smooth ? ", smoothed.csv" : "");
     }
     return 0;
   } catch (const tsp::ConfigError& e) {

@@ -127,8 +127,8 @@ struct RunReport {
 };
 
 /// Evaluates one run. Throws InputError when the track and the log (or
-/// smoothed.csv, where the run has one) differ in length or in time, when truth is given but matches no track row, when
-/// the run has no prediction at the interception horizon asked for, when
+/// smoothed.csv, where the run has one) differ in length or in time, when truth is given but
+/// matches no track row, when the run has no prediction at the interception horizon asked for, when
 /// from_t leaves no track row, or when the interceptor's log does not cover
 /// every decision time.
 RunReport evaluate_run(const RunInput& in, const ReportSettings& settings);

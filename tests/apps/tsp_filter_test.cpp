@@ -400,7 +400,8 @@ TEST_F(FilterTool, SmoothWritesSmoothedCsvAndLeavesTheOtherFilesAsTheyWere) {
       continue;
     }
     const double te = log.num(i, "truth_pe"), tn = log.num(i, "truth_pn");
-    se_smoothed += std::pow(smoothed.num(i, "pe") - te, 2) + std::pow(smoothed.num(i, "pn") - tn, 2);
+    se_smoothed +=
+        std::pow(smoothed.num(i, "pe") - te, 2) + std::pow(smoothed.num(i, "pn") - tn, 2);
     se_filtered += std::pow(track.num(i, "pe") - te, 2) + std::pow(track.num(i, "pn") - tn, 2);
     EXPECT_GT(smoothed.num(i, "p_ee"), 0) << i;
     EXPECT_LE(smoothed.num(i, "p_ee"), track.num(i, "p_ee") * (1 + 1e-9)) << i;

@@ -15,8 +15,8 @@ namespace tsp::testing {
 
 template <int N>
 struct ChainStep {
-  Eigen::Matrix<double, N, N> F, Q;   ///< from the previous state (unused at k = 0)
-  std::optional<Eigen::Vector2d> z;   ///< a position fix, H = [I 0]
+  Eigen::Matrix<double, N, N> F, Q;  ///< from the previous state (unused at k = 0)
+  std::optional<Eigen::Vector2d> z;  ///< a position fix, H = [I 0]
 };
 
 template <int N>
