@@ -3,6 +3,7 @@
 #include "config_format.hpp"
 #include "core/error.hpp"
 #include "io/config_reader.hpp"
+#include "io/csv_reader.hpp"
 
 namespace tsp::cli {
 
@@ -48,7 +49,8 @@ FilterOptions::FilterOptions(CLI::App& app, const FilterConfig& initial)
   app.add_option("--q", q_, "shorthand: Q = q I [m^2/s]")
       ->group("Noise (what tsp-tune estimates)")
       ->configurable(false);
-  app.add_option("--sigma", sigma_, "shorthand: R = sigma^2 I [m]")
+  app.add_option("--sigma", sigma_,
+                 "shorthand: auto (default: R from the log's positions) or R = sigma^2 I [m]")
       ->group("Noise (what tsp-tune estimates)")
       ->configurable(false);
   app.add_flag("--paper", paper_,
@@ -83,11 +85,25 @@ FilterConfig FilterOptions::config() const {
     if (!(q_ >= 0)) throw ConfigError("--q must be >= 0 m^2/s");
     s.Q = Mat2::Identity() * q_;
   }
+  // R given by value (flag or config file) and no word on where it comes
+  // from: as given (a config from before measurement-noise reads as it did).
+  const bool r_given = given("--r-ee") || given("--r-en") || given("--r-nn");
+  if (r_given && !given("--measurement-noise")) s.noise_from_log = false;
   if (given("--sigma")) {
-    if (given("--r-ee") || given("--r-en") || given("--r-nn"))
+    if (r_given)
       throw ConfigError("--sigma: give either --sigma or --r-ee/--r-en/--r-nn, not both");
-    if (!(sigma_ > 0)) throw ConfigError("--sigma must be > 0 m");
-    s.R = Mat2::Identity() * sigma_ * sigma_;
+    if (given("--measurement-noise"))
+      throw ConfigError("--sigma: give either --sigma or --measurement-noise, not both");
+    double sigma = 0;
+    if (sigma_ == "auto") {
+      s.noise_from_log = true;
+    } else if (parse_number(sigma_, sigma) == NumberParse::Ok && sigma > 0) {
+      s.R = Mat2::Identity() * sigma * sigma;
+      s.noise_from_log = false;
+    } else {
+      throw ConfigError("--sigma: expected auto or a standard deviation > 0 m, got '" + sigma_ +
+                        "'");
+    }
   }
   if (paper_) {
     const FilterSettings p = paper_settings();

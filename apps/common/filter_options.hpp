@@ -44,7 +44,8 @@ class FilterOptions {
   std::deque<std::string> scalars_;
   std::deque<std::vector<std::string>> lists_;
   std::deque<bool> flags_;
-  double q_ = 0, sigma_ = 0;
+  double q_ = 0;
+  std::string sigma_;
   bool paper_ = false;
 };
 

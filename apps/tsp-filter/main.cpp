@@ -82,10 +82,14 @@ int main(int argc, char** argv) {
     const double seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     out.stage(tsp::kSummaryFile, tsp::summary_json(log_path, log, run, seconds));
+    // With R from the log, config.toml's r-* are the estimate (measurement-
+    // noise stays auto: the same log gives it again, another log its own).
+    tsp::FilterConfig written = config;
+    written.settings.R = run.resolved.settings.R;
     out.stage(tsp::kConfigFile,
-              tsp::config_toml(config, "tsp-filter settings of the run on " + log_path +
-                                           "\nrepeat it with: tsp-filter LOG -o OUTDIR --config "
-                                           "config.toml"));
+              tsp::config_toml(written, "tsp-filter settings of the run on " + log_path +
+                                            "\nrepeat it with: tsp-filter LOG -o OUTDIR --config "
+                                            "config.toml"));
     out.commit();
 
     if (!quiet) {
@@ -97,6 +101,26 @@ int main(int argc, char** argv) {
           "  gaps: %zu rows without a measurement, %zu intervals over 1.5x median, longest %.3f "
           "s\n",
           run.gap_rows, run.time_gaps, run.longest_gap);
+      const tsp::ResolvedSettings& rs = run.resolved;
+      switch (rs.noise_source) {
+        case tsp::NoiseSource::Estimated:
+          std::printf(
+              "  measurement noise from the log: sigma %.3f m east, %.3f m north (%zu "
+              "differences; --sigma to set it)\n",
+              rs.noise.sigma.x(), rs.noise.sigma.y(), rs.noise.differences);
+          break;
+        case tsp::NoiseSource::Default:
+          std::printf(
+              "  measurement noise: too few runs of five fixes to estimate it; R = %g, "
+              "%g, %g (--sigma to set it)\n",
+              rs.settings.R(0, 0), rs.settings.R(0, 1), rs.settings.R(1, 1));
+          break;
+        case tsp::NoiseSource::Rows:
+          std::printf("  measurement noise: the log's own, row by row\n");
+          break;
+        case tsp::NoiseSource::Given:
+          break;
+      }
       std::printf("  track: %zu updated, %zu predicted, %zu gated, %zu lost, %zu resets\n",
                   st.updated, st.predicted, st.gated, st.lost,
                   st.resets_first + st.resets_gap + st.resets_gated + st.resets_numerical);

@@ -7,8 +7,75 @@ namespace tsp {
 
 namespace {
 constexpr std::size_t kMinDifferences = 32;
+constexpr double kMadToSigma = 1.482602218505602;  // 1 / Phi^-1(3/4)
+
+// sigma of a zero-mean sample from the median of its absolute values.
+double robust_scale(std::vector<double>& v) {
+  const auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
+  std::nth_element(v.begin(), mid, v.end(),
+                   [](double a, double b) { return std::fabs(a) < std::fabs(b); });
+  return kMadToSigma * std::fabs(*mid);
+}
 constexpr std::size_t kEvery = 512;  // re-estimate after this many new differences
 }  // namespace
+
+NoiseEstimate estimate_noise(const PositionLog& log) {
+  const std::vector<Measurement>& rows = log.rows;
+  // The median interval, for what counts as a gap.
+  std::vector<double> steps;
+  steps.reserve(rows.size());
+  for (std::size_t i = 1; i < rows.size(); ++i)
+    steps.push_back(rows[i].t - rows[i - 1].t);
+  NoiseEstimate out;
+  if (steps.empty()) return out;
+  const auto mid = steps.begin() + static_cast<std::ptrdiff_t>(steps.size() / 2);
+  std::nth_element(steps.begin(), mid, steps.end());
+  const double median_dt = *mid, max_step = 3 * median_dt;
+
+  // Per window of five, the divided difference sum_i w_i z_i with
+  // w_i = 1 / prod_{j != i} (t_i - t_j): zero on any cubic, whatever the
+  // spacing; divided by sqrt(sum w_i^2) it has the noise's variance.
+  std::vector<double> de, dn, plus, minus;
+  for (std::size_t k = 0; k + 4 < rows.size(); ++k) {
+    bool usable = true;
+    for (std::size_t i = k; i <= k + 4 && usable; ++i)
+      usable = rows[i].has_position && (i == k || rows[i].t - rows[i - 1].t <= max_step);
+    if (!usable) continue;
+    double w[5], norm2 = 0;
+    for (std::size_t i = 0; i < 5; ++i) {
+      // Times in median steps from the middle row: well scaled at any rate.
+      double prod = 1;
+      for (std::size_t j = 0; j < 5; ++j)
+        if (j != i) prod *= (rows[k + i].t - rows[k + j].t) / median_dt;
+      w[i] = 1 / prod;
+      norm2 += w[i] * w[i];
+    }
+    Vec2 d = Vec2::Zero();
+    for (std::size_t i = 0; i < 5; ++i)
+      d += w[i] * rows[k + i].z;
+    d /= std::sqrt(norm2);
+    if (!d.allFinite()) continue;
+    de.push_back(d.x());
+    dn.push_back(d.y());
+    // Along the diagonals, for the covariance: var(e + n) - var(e - n) = 4 cov.
+    plus.push_back((d.x() + d.y()) / std::sqrt(2.0));
+    minus.push_back((d.x() - d.y()) / std::sqrt(2.0));
+  }
+  out.differences = de.size();
+  if (out.differences < kMinNoiseDifferences) return out;
+  // Never zero (a noiseless log, or positions rounded to the millimetre):
+  // a tenth of a millimetre, below any logger's resolution.
+  constexpr double kFloor = 1e-4;
+  const double se = std::max(robust_scale(de), kFloor), sn = std::max(robust_scale(dn), kFloor);
+  const double sp = robust_scale(plus), sm = robust_scale(minus);
+  // Kept a covariance: the correlation within +-0.95.
+  const double bound = 0.95 * se * sn;
+  const double cov = std::clamp(0.5 * (sp * sp - sm * sm), -bound, bound);
+  out.sigma = Vec2(se, sn);
+  out.R << se * se, cov, cov, sn * sn;
+  out.ok = true;
+  return out;
+}
 
 void RunningNoise::add(double t, const Vec2& z) {
   const double dt = t - t_last_;

@@ -59,7 +59,11 @@ struct FilterSettings {
   // Noise (the quantities tsp-tune estimates).
   Mat2 Q = Mat2::Identity() * 1.0;   ///< process noise PSD of xi (eq. 9) [m^2/s]
   Mat2 R = Mat2::Identity() * 0.25;  ///< measurement noise when a row has none [m^2]
-  Mat2 P0 = Mat2::Zero();            ///< initial covariance; zero: the first fix's R
+  /// R estimated from the log's own positions when its rows carry no noise
+  /// (`--sigma auto`, measurement-noise = "auto"; measurement_noise.hpp),
+  /// else R as given. 0.25 I was off by 2.8x on the racing laps' 0.09.
+  bool noise_from_log = true;
+  Mat2 P0 = Mat2::Zero();  ///< initial covariance; zero: the first fix's R
   /// cv, ctrv, imm: PSD of the white acceleration noise [m^2/s^3] (per axis
   /// for cv and imm, along the track for ctrv). 5: the smallest of 1, 2, 5,
   /// 10 with which CV and the IMM stay below the raw error on the real

@@ -10,6 +10,7 @@
 
 #include "core/measurement.hpp"
 #include "filter/ekf.hpp"
+#include "filter/measurement_noise.hpp"
 #include "filter/settings.hpp"
 #include "filter/track_status.hpp"
 #include "models/circle_fit.hpp"
@@ -28,8 +29,20 @@ struct NoiseModel {
 };
 
 /// Settings resolved against a log: spans in samples, the speed source.
+/// Where the R a run used came from.
+enum class NoiseSource : unsigned char {
+  Given,      ///< the settings' R
+  Estimated,  ///< from the log's positions (estimate_noise)
+  Rows,       ///< the log's own per-row noise (its R only for rows without)
+  Default,    ///< auto, but too few runs of five fixes to tell: the settings' R
+};
+const char* to_string(NoiseSource s);
+
 struct ResolvedSettings {
+  /// The run's settings; with NoiseSource::Estimated, R is the estimate.
   FilterSettings settings;
+  NoiseSource noise_source = NoiseSource::Given;
+  NoiseEstimate noise;         ///< what the log's positions say (when estimated)
   double median_dt = 0;        ///< [s] of the log's rows
   CircleFitSettings fit;       ///< for the filter's motion input
   CircleFitSettings observer;  ///< for the predictor

@@ -56,7 +56,30 @@ ResolvedSettings resolve(const FilterSettings& s, const PositionLog& log) {
     throw ConfigError(log.path + ": speed-source is 'column' but the log has no speed column");
   rs.speed_from_column = s.speed_source == SpeedSource::Column ||
                          (s.speed_source == SpeedSource::Auto && log.has_speed);
+  if (s.noise_from_log) {
+    if (log.has_noise) {
+      rs.noise_source = NoiseSource::Rows;
+    } else {
+      rs.noise = estimate_noise(log);
+      rs.noise_source = rs.noise.ok ? NoiseSource::Estimated : NoiseSource::Default;
+      if (rs.noise.ok) rs.settings.R = rs.noise.R;
+    }
+  }
   return rs;
+}
+
+const char* to_string(NoiseSource s) {
+  switch (s) {
+    case NoiseSource::Given:
+      return "given";
+    case NoiseSource::Estimated:
+      return "estimated";
+    case NoiseSource::Rows:
+      return "rows";
+    case NoiseSource::Default:
+      return "default";
+  }
+  return "given";
 }
 
 template class Tracker<double>;

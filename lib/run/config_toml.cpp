@@ -167,6 +167,18 @@ void noise_keys(std::vector<SettingKey>& k) {
   k.push_back(
       matrix_entry<&FilterSettings::Q, 0, 1>("q-en", "process noise PSD, east-north [m^2/s]"));
   k.push_back(matrix_entry<&FilterSettings::Q, 1, 1>("q-nn", "process noise PSD, north [m^2/s]"));
+  k.push_back({"measurement-noise",
+               kNoise,
+               "auto: R from the log's own positions, where its rows carry none (the r-* "
+               "below are then the estimate); given: r-ee, r-en, r-nn",
+               Kind::Choice,
+               {"auto", "given"},
+               [](const FilterConfig& c) -> Values {
+                 return {c.settings.noise_from_log ? "auto" : "given"};
+               },
+               [](FilterConfig& c, const Values& v) {
+                 c.settings.noise_from_log = one(v, "measurement-noise") == "auto";
+               }});
   k.push_back(matrix_entry<&FilterSettings::R, 0, 0>(
       "r-ee", "measurement variance, east [m^2], for rows without sigma/r_*"));
   k.push_back(

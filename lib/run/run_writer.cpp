@@ -160,6 +160,19 @@ std::string summary_json(const std::string& log_path, const PositionLog& log, co
                    {"observation_window_pairs", rs.observer.window},
                    {"predictor_baseline_samples", rs.observer.baseline},
                    {"speed_from_column", rs.speed_from_column}};
+  {
+    // Where R came from, and what the log's positions say of their noise.
+    json noise = {{"source", to_string(rs.noise_source)},
+                  {"r_ee", rs.settings.R(0, 0)},
+                  {"r_en", rs.settings.R(0, 1)},
+                  {"r_nn", rs.settings.R(1, 1)}};
+    if (rs.noise_source == NoiseSource::Estimated || rs.noise_source == NoiseSource::Default) {
+      noise["estimate"] = {{"sigma_e", rs.noise.sigma.x()},
+                           {"sigma_n", rs.noise.sigma.y()},
+                           {"differences", rs.noise.differences}};
+    }
+    j["measurement_noise"] = noise;
+  }
   j["predictions"] = run.predictions;
   j["predictor"] = rs.settings.predictor;
   json by_source = json::array();

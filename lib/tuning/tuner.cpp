@@ -1,5 +1,7 @@
 #include "tuning/tuner.hpp"
 
+#include "filter/measurement_noise.hpp"
+
 #include <ceres/autodiff_first_order_function.h>
 #include <ceres/gradient_problem.h>
 #include <ceres/gradient_problem_solver.h>
@@ -210,6 +212,19 @@ TuningProblem::TuningProblem(const std::vector<const PositionLog*>& logs,
     : logs_(logs), settings_(settings), parameters_(parameters) {
   settings_.fit_source = FitSource::Measurements;  // the smooth objective (METHOD.md item 4)
   settings_.gate = 0;
+  if (settings_.noise_from_log) {
+    // R from the logs' own positions (the default): the mean of their
+    // estimates is where R starts (or stays, when it is not tuned), and the
+    // config written gives it, as it gives a tuned Q.
+    Mat2 sum = Mat2::Zero();
+    int n = 0;
+    for (const PositionLog* log : logs_) {
+      const NoiseEstimate e = log->has_noise ? NoiseEstimate{} : estimate_noise(*log);
+      if (e.ok) sum += e.R, ++n;
+    }
+    if (n > 0) settings_.R = sum / n;
+    settings_.noise_from_log = false;
+  }
   data_.logs = logs_;
   data_.objective = objective;
   data_.parameters = parameters_;

@@ -826,6 +826,46 @@ TEST_F(FilterTool, IgnoreUnknownIsReplayedFromConfigToml) {
 
 // ------------------------------------------------------------------ 9. per-row noise
 
+// By default R is the log's own noise, estimated and said so; --sigma S and
+// r-* (flag or an old config.toml without measurement-noise) give it; the
+// config a run writes repeats it.
+TEST_F(FilterTool, MeasurementNoiseFromTheLogByDefaultAndGivenOnRequest) {
+  simulate("eight.csv", {"--sigma", "0.7", "--duration", "120", "--seed", "2"});
+  const auto noise = [&](const fs::path& dir) {
+    return json::parse(slurp(dir / "summary.json"))["measurement_noise"];
+  };
+  const Result r = run({"eight.csv", "-o", "auto"});
+  ASSERT_EQ(r.code, 0) << r;
+  EXPECT_NE(r.out.find("measurement noise from the log: sigma 0."), std::string::npos) << r;
+  const json a = noise(work_ / "auto");
+  EXPECT_EQ(a["source"], "estimated");
+  EXPECT_NEAR(std::sqrt(a["r_ee"].get<double>()), 0.7, 0.07);  // within 10% of the truth
+  EXPECT_NEAR(a["estimate"]["sigma_n"].get<double>(), 0.7, 0.07);
+  const std::string config = slurp(work_ / "auto" / "config.toml");
+  EXPECT_NE(config.find("\nmeasurement-noise=\"auto\"\n"), std::string::npos) << config;
+  // The run's config repeats it: the same track.
+  run_ok({"eight.csv", "--config", "auto/config.toml"}, "again");
+  EXPECT_EQ(slurp(work_ / "again" / "track.csv"), slurp(work_ / "auto" / "track.csv"));
+
+  const json s = noise(run_ok({"eight.csv", "--sigma", "0.5"}, "sigma"));
+  EXPECT_EQ(s["source"], "given");
+  EXPECT_EQ(s["r_ee"].get<double>(), 0.25);
+  const json e = noise(run_ok({"eight.csv", "--r-ee", "0.3"}, "ree"));
+  EXPECT_EQ(e["source"], "given");
+  EXPECT_EQ(e["r_ee"].get<double>(), 0.3);
+  EXPECT_EQ(e["r_nn"].get<double>(), 0.25);
+  // An old config (R given, no measurement-noise key) reads as it did.
+  spit(work_ / "old.toml", "r-ee=0.09\nr-en=0\nr-nn=0.09\n");
+  EXPECT_EQ(noise(run_ok({"eight.csv", "--config", "old.toml"}, "old"))["source"], "given");
+  // Explicitly auto, even with r-* beside it (a run's own config.toml).
+  EXPECT_EQ(noise(run_ok({"eight.csv", "--sigma", "auto"}, "sauto"))["source"], "estimated");
+
+  const Result bad = run({"eight.csv", "-o", "bad", "--sigma", "fuzzy"});
+  EXPECT_EQ(bad.code, 2) << bad;
+  expect_one_error_line(bad, "--sigma: expected auto or a standard deviation > 0 m, got 'fuzzy'");
+  EXPECT_FALSE(fs::exists(work_ / "bad"));
+}
+
 TEST_F(FilterTool, PerRowSigmaSetsTheMeasurementNoise) {
   const fs::path sim = simulate(
       "sim.csv", {"--shape", "circle", "--size", "15", "--speed", "3", "--rate", "10", "--duration",
@@ -852,7 +892,10 @@ TEST_F(FilterTool, PerRowSigmaSetsTheMeasurementNoise) {
   EXPECT_NEAR(num(pt[0]), 0.01, 1e-12);
   EXPECT_NEAR(num(pnt[0]), 0.01, 1e-12);
   EXPECT_NEAR(num(pl[0]), 1.0, 1e-12);
-  EXPECT_NEAR(num(ignored.column("p_ee")[0]), 0.25, 1e-12);
+  // Without its sigma column the log's R comes from its positions.
+  const json noise = json::parse(slurp(work_ / "ignored" / "summary.json"))["measurement_noise"];
+  EXPECT_EQ(noise["source"], "estimated");
+  EXPECT_NEAR(num(ignored.column("p_ee")[0]), noise["r_ee"].get<double>(), 1e-12);
 
   std::size_t compared = 0;
   for (std::size_t i = 1; i < tight.rows.size(); ++i) {

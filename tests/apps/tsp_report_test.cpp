@@ -373,7 +373,8 @@ TEST_F(ReportTool, TruthFileWithATimeOffset) {
 // measurements; taking the measurement noise out of those gives about the
 // error against truth of the same predictions.
 TEST_F(ReportTool, LogWithoutTruthScoresAgainstMeasurements) {
-  const std::string run_dir = simulate_and_filter("eight", kEight);
+  // R given (not estimated from the log), for the noise removed by hand below.
+  const std::string run_dir = simulate_and_filter("eight", kEight, {"--sigma", "0.5"});
   ASSERT_EQ(run(kReport, {run_dir, "-o", "with", "--no-plots"}).code, 0);
   std::string text;
   for (const auto& row : parse_csv(slurp(work_ / "eight.csv")).rows)
@@ -397,7 +398,7 @@ TEST_F(ReportTool, LogWithoutTruthScoresAgainstMeasurements) {
     EXPECT_EQ(truth.cell(i, "against"), "truth");
     EXPECT_EQ(meas.cell(i, "against"), "measurements");
     EXPECT_EQ(meas.cell(i, "along_rmse"), "");  // a measured direction is noise
-    // R = 0.25 I (the run's default), so trace(R) = 0.5 m^2.
+    // R = 0.25 I (--sigma 0.5), so trace(R) = 0.5 m^2.
     EXPECT_NEAR(meas.num(i, "noise_ms"), 0.5, 1e-9);
     const double rmse = meas.num(i, "rmse");
     EXPECT_NEAR(meas.num(i, "rmse_noise_removed"), std::sqrt(rmse * rmse - 0.5), 2e-6);

@@ -79,8 +79,12 @@ TEST(RunFilter, PredictionsUpToATimeDoNotDependOnLaterRows) {
   cut.rows.resize(keep);
   cut.truth.resize(keep);
   cut.line.resize(keep);
-  const RunText full = run_filter_text(log, FilterSettings{});
-  const RunText part = run_filter_text(cut, FilterSettings{});
+  // R given: by default it is estimated from the whole log, a setting like
+  // a tuned one, and the cut log would have its own.
+  FilterSettings s;
+  s.noise_from_log = false;
+  const RunText full = run_filter_text(log, s);
+  const RunText part = run_filter_text(cut, s);
   ASSERT_GT(part.predictions_csv.size(), 1000u);
   // Every line of the cut run's predictions is the full run's, in order.
   EXPECT_EQ(full.predictions_csv.compare(0, part.predictions_csv.size(), part.predictions_csv), 0);

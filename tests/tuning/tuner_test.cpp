@@ -15,11 +15,20 @@
 
 #include "../filter/test_logs.hpp"
 #include "core/error.hpp"
+#include "filter/measurement_noise.hpp"
 #include "filter/model_bank.hpp"
 #include "pipeline/filter_run.hpp"
 
 namespace tsp::tuning {
 namespace {
+
+// The settings with R as given: these tests start from a stated R (the
+// default estimates it from the log, EstimateNoise and the test below).
+FilterSettings given_r() {
+  FilterSettings s;
+  s.noise_from_log = false;
+  return s;
+}
 
 using testing::simulated_log;
 
@@ -83,24 +92,24 @@ void expect_gradient_matches_central_differences(const TuningProblem& problem,
 
 TEST(TuningProblem, LikelihoodGradientMatchesCentralDifferences) {
   const PositionLog log = simulated_log(eight(20));
-  const TuningProblem diagonal({&log}, FilterSettings{}, Objective::Likelihood,
+  const TuningProblem diagonal({&log}, given_r(), Objective::Likelihood,
                                NoiseParameters::for_matrices(true, true, false));
   expect_gradient_matches_central_differences(diagonal, {-0.3, 0.2, -0.9, -0.5});
-  const TuningProblem full({&log}, FilterSettings{}, Objective::Likelihood,
+  const TuningProblem full({&log}, given_r(), Objective::Likelihood,
                            NoiseParameters::for_matrices(true, true, true));
   expect_gradient_matches_central_differences(full, {-0.3, 0.2, 0.1, -0.9, -0.5, -0.05});
 }
 
 TEST(TuningProblem, TruthRmseGradientMatchesCentralDifferences) {
   const PositionLog log = simulated_log(eight(20));
-  const TuningProblem problem({&log}, FilterSettings{}, Objective::TruthRmse,
+  const TuningProblem problem({&log}, given_r(), Objective::TruthRmse,
                               NoiseParameters::for_matrices(true, false, false));
   expect_gradient_matches_central_differences(problem, {-0.4, 0.3});
 }
 
 TEST(TuningProblem, PredictionGradientMatchesCentralDifferences) {
   const PositionLog log = simulated_log(eight(20));
-  const TuningProblem problem({&log}, FilterSettings{}, Objective::Prediction,
+  const TuningProblem problem({&log}, given_r(), Objective::Prediction,
                               NoiseParameters::for_matrices(true, false, false), 1.0);
   expect_gradient_matches_central_differences(problem, {-0.4, 0.3});
 }
@@ -111,7 +120,7 @@ TEST(TuningProblem, TruthObjectivesAreTheFiltersErrorsAgainstTruth) {
   sc.dropout = 0.05;
   sc.jitter = 0.005;
   const PositionLog log = simulated_log(sc);
-  FilterSettings s;
+  FilterSettings s = given_r();
   s.Q = Mat2{{0.5, 0}, {0, 0.8}};
   s.horizons = {1.5};
   s.predictor = "paper";  // the one tsp-tune's prediction objective runs on Jets
@@ -129,7 +138,7 @@ TEST(TuningProblem, TruthObjectivesAreTheFiltersErrorsAgainstTruth) {
 TEST(TuningProblem, PredictionObjectiveOfOtherPredictorsIsTheWholeRunsError) {
   const PositionLog log = simulated_log(eight(60));
   for (const char* predictor : {"cv", "lap", "auto"}) {
-    FilterSettings s;
+    FilterSettings s = given_r();
     s.predictor = predictor;
     s.horizons = {2.0};
     const TruthErrors e = run_filter(log, s).truth;
@@ -142,7 +151,7 @@ TEST(TuningProblem, PredictionObjectiveOfOtherPredictorsIsTheWholeRunsError) {
 
 TEST(TuningProblem, ObjectiveAtTheStartIsTheTrackersLikelihood) {
   const PositionLog log = simulated_log(eight(20));
-  FilterSettings s;
+  FilterSettings s = given_r();
   s.Q = Mat2{{0.5, 0}, {0, 0.8}};
   s.P0 = Mat2{{4.0, 0}, {0, 4.0}};  // a restart's covariance, not R: kept while tuning
   const TuningProblem problem({&log}, s, Objective::Likelihood,
@@ -157,7 +166,7 @@ TEST(TuningProblem, LikelihoodRecoversROnTheCircle) {
   sc.duration = 60;
   sc.sigma = 0.5;
   const PositionLog log = simulated_log(sc);
-  FilterSettings start;
+  FilterSettings start = given_r();
   start.R = Mat2::Identity() * 1.0;  // four times the truth
   const TuningProblem problem({&log}, start, Objective::Likelihood,
                               NoiseParameters::for_matrices(true, true, false));
@@ -170,7 +179,7 @@ TEST(TuningProblem, LikelihoodRecoversROnTheCircle) {
 TEST(TuningProblem, LikelihoodRecoversDifferentRPerAxisOnAStraightLine) {
   const double se = 0.3, sn = 0.6;
   const PositionLog log = straight_line(se, sn, 20, 60);
-  const TuningProblem problem({&log}, FilterSettings{}, Objective::Likelihood,
+  const TuningProblem problem({&log}, given_r(), Objective::Likelihood,
                               NoiseParameters::for_matrices(true, true, false));
   const FilterSettings tuned = problem.settings_for(problem.solve(problem.initial()).theta);
   EXPECT_NEAR(tuned.R(0, 0), se * se, 0.1 * se * se);
@@ -186,7 +195,7 @@ TEST(TuningProblem, FullCovarianceRecoversACorrelatedR) {
     const Vec2 e = log.rows[i].z - log.truth[i];
     log.rows[i].z = log.truth[i] + Vec2(c * e.x() - c * e.y(), c * e.x() + c * e.y());
   }
-  const TuningProblem problem({&log}, FilterSettings{}, Objective::Likelihood,
+  const TuningProblem problem({&log}, given_r(), Objective::Likelihood,
                               NoiseParameters::for_matrices(true, true, true));
   const FilterSettings tuned = problem.settings_for(problem.solve(problem.initial()).theta);
   EXPECT_NEAR(tuned.R(0, 0), 0.20, 0.02);
@@ -198,7 +207,7 @@ TEST(TuningProblem, FullCovarianceRecoversACorrelatedR) {
 // Q, both scored by tsp-filter's pipeline (run_filter), not by the tuner.
 TEST(TuningProblem, TruthRmseIsWithinTwoPercentOfABruteForceGrid) {
   const PositionLog log = simulated_log(eight(40));
-  const FilterSettings start;
+  const FilterSettings start = given_r();
   const TuningProblem problem({&log}, start, Objective::TruthRmse,
                               NoiseParameters::for_matrices(true, false, false));
   const FilterSettings tuned = problem.settings_for(problem.solve(problem.initial()).theta);
@@ -225,7 +234,7 @@ TEST(TuningProblem, ModelBankGradientsMatchCentralDifferences) {
   const PositionLog log = simulated_log(sc);
   for (FilterModel m : {FilterModel::Cv, FilterModel::Ctrv, FilterModel::Imm}) {
     SCOPED_TRACE(to_string(m));
-    FilterSettings s;
+    FilterSettings s = given_r();
     s.model = m;
     const NoiseParameters all = NoiseParameters::for_model(m, true, true, false);
     const TuningProblem likelihood({&log}, s, Objective::Likelihood, all);
@@ -246,7 +255,7 @@ TEST(TuningProblem, ModelBankGradientsMatchCentralDifferences) {
 TEST(TuningProblem, ModelBankObjectivesAtTheStartAreTheTrackersOwn) {
   const PositionLog log = simulated_log(eight(20));
   for (FilterModel m : {FilterModel::Cv, FilterModel::Ctrv}) {
-    FilterSettings s;
+    FilterSettings s = given_r();
     s.model = m;
     s.q_accel = 0.7;
     s.q_turn = 0.3;
@@ -277,7 +286,7 @@ TEST(TuningProblem, ModelBankObjectivesAtTheStartAreTheTrackersOwn) {
 TEST(Tune, TheCvModelRecoversROnAConstantVelocityLog) {
   const double se = 0.3, sn = 0.6;
   const PositionLog log = straight_line(se, sn, 20, 60);
-  FilterSettings start;
+  FilterSettings start = given_r();
   start.model = FilterModel::Cv;
   start.R = Mat2::Identity();  // 11x and 2.8x the truth
   const TuneResult r = tune({log}, start, TuneOptions{});
@@ -293,12 +302,26 @@ TEST(Tune, TheCvModelRecoversROnAConstantVelocityLog) {
   EXPECT_LT(r.table[1].held_out, r.table[0].held_out);
 }
 
+// By default the tune starts from R estimated from the log's positions,
+// and the config it gives states that R.
+TEST(TuningProblem, StartsFromTheNoiseTheLogsPositionsShow) {
+  const PositionLog log = simulated_log(eight(30));
+  const TuningProblem problem({&log}, FilterSettings{}, Objective::Likelihood,
+                              NoiseParameters::for_matrices(true, true, false));
+  const FilterSettings start = problem.settings_for(problem.initial());
+  EXPECT_FALSE(start.noise_from_log);
+  EXPECT_EQ(start.R, estimate_noise(log).R);
+  // The eight's 0.5 m, to what 600 rows can tell (EstimateNoise's tests
+  // hold 10% on 4000).
+  EXPECT_NEAR(std::sqrt(start.R(0, 0)), 0.5, 0.075);
+}
+
 // ------------------------------------------------------------------ tune
 
 TEST(Tune, ImprovesTheHeldOutLikelihoodOnAFigureOfEight) {
   const PositionLog log = simulated_log(eight(60));
   TuneOptions options;
-  const TuneResult r = tune({log}, FilterSettings{}, options);
+  const TuneResult r = tune({log}, given_r(), options);
   ASSERT_GE(r.table.size(), 2u);
   EXPECT_EQ(r.table[0].stage, "start");
   EXPECT_NE(r.chosen, 0u);
@@ -339,9 +362,9 @@ TEST(Tune, ImprovesTheHeldOutLikelihoodOnAFigureOfEight) {
 
   // On a log it never saw (another seed), scored by the Tracker's own output.
   const PositionLog unseen = simulated_log(eight(60, 2));
-  EXPECT_LT(nll_from_tracker(unseen, r.settings), nll_from_tracker(unseen, FilterSettings{}));
+  EXPECT_LT(nll_from_tracker(unseen, r.settings), nll_from_tracker(unseen, given_r()));
   EXPECT_LT(run_filter(unseen, r.settings).truth.filtered_rmse,
-            run_filter(unseen, FilterSettings{}).truth.filtered_rmse);
+            run_filter(unseen, given_r()).truth.filtered_rmse);
 }
 
 TEST(Tune, LeavesOneLogOutWithSeveralLogs) {
@@ -350,24 +373,24 @@ TEST(Tune, LeavesOneLogOutWithSeveralLogs) {
   TuneOptions options;
   options.refine = false;
   options.objective = Objective::TruthRmse;
-  const TuneResult r = tune(logs, FilterSettings{}, options);
+  const TuneResult r = tune(logs, given_r(), options);
   EXPECT_EQ(r.held_out_scheme, "leave-one-log-out over 3 logs");
   EXPECT_LT(r.table[r.chosen].held_out, r.table[0].held_out);
   EXPECT_LE(r.chosen_truth_rmse, r.start_truth_rmse);
-  EXPECT_EQ(r.settings.R, FilterSettings{}.R) << "against truth R stays as given";
+  EXPECT_EQ(r.settings.R, given_r().R) << "against truth R stays as given";
 }
 
 TEST(Tune, ImprovesTheHeldOutPredictionError) {
   TuneOptions options;
   options.objective = Objective::Prediction;
   options.horizon = 1.0;
-  const TuneResult r = tune({simulated_log(eight(60))}, FilterSettings{}, options);
+  const TuneResult r = tune({simulated_log(eight(60))}, given_r(), options);
   EXPECT_LT(r.table[r.chosen].held_out, r.table[0].held_out);
-  EXPECT_EQ(r.settings.R, FilterSettings{}.R);
+  EXPECT_EQ(r.settings.R, given_r().R);
 }
 
 TEST(Tune, KeepsTheGateItWasGiven) {
-  FilterSettings start;
+  FilterSettings start = given_r();
   start.gate = 13.8;
   start.fit_source = FitSource::Filtered;
   TuneOptions options;
@@ -383,17 +406,17 @@ TEST(Tune, RefusesALogTooShortForTheWindows) {
   TuneOptions options;
   options.windows = {3};
   // 8 s at 20 Hz, two blocks of 80 rows: fewer than 3 windows of 60 each.
-  EXPECT_THROW(tune({simulated_log(eight(8))}, FilterSettings{}, options), InputError);
+  EXPECT_THROW(tune({simulated_log(eight(8))}, given_r(), options), InputError);
   options.windows = {1};
   options.baselines = {0.25};
-  EXPECT_NO_THROW(tune({simulated_log(eight(8))}, FilterSettings{}, options));
+  EXPECT_NO_THROW(tune({simulated_log(eight(8))}, given_r(), options));
 }
 
 TEST(Tune, RefusesAGridWithNoWindowOfTwoBaselines) {
   TuneOptions options;
   options.windows = {1.5};
   options.baselines = {1.0};  // 30 < 2 x 20 + 2 samples at 20 Hz
-  EXPECT_THROW(tune({simulated_log(eight(30))}, FilterSettings{}, options), ConfigError);
+  EXPECT_THROW(tune({simulated_log(eight(30))}, given_r(), options), ConfigError);
 }
 
 TEST(Tune, LeavesRAloneWhenEveryRowHasItsOwnNoise) {
@@ -403,7 +426,7 @@ TEST(Tune, LeavesRAloneWhenEveryRowHasItsOwnNoise) {
     m.R = Mat2::Identity() * 0.25;
   }
   log.has_noise = true;
-  FilterSettings start;
+  FilterSettings start = given_r();
   start.R = Mat2::Identity() * 7;  // used by no row
   TuneOptions options;
   options.refine = false;
@@ -417,27 +440,27 @@ TEST(Tune, RefusesTruthRmseWithoutTruth) {
   log.truth.clear();
   TuneOptions options;
   options.objective = Objective::TruthRmse;
-  EXPECT_THROW(tune({log}, FilterSettings{}, options), ConfigError);
+  EXPECT_THROW(tune({log}, given_r(), options), ConfigError);
 }
 
 TEST(Tune, SaysSoWhenTheLikelihoodHasNoMaximum) {
   // Noiseless measurements: the likelihood grows without bound as R -> 0.
   PositionLog log = straight_line(0, 0, 20, 30);
-  EXPECT_THROW(tune({log}, FilterSettings{}, TuneOptions{}), SolverError);
+  EXPECT_THROW(tune({log}, given_r(), TuneOptions{}), SolverError);
 }
 
 TEST(Tune, RefusesBadOptions) {
   const PositionLog log = simulated_log(eight(20));
   TuneOptions options;
   options.folds = 1;
-  EXPECT_THROW(tune({log}, FilterSettings{}, options), ConfigError);
+  EXPECT_THROW(tune({log}, given_r(), options), ConfigError);
   options = TuneOptions{};
   options.windows = {};
-  EXPECT_THROW(tune({log}, FilterSettings{}, options), ConfigError);
+  EXPECT_THROW(tune({log}, given_r(), options), ConfigError);
   options = TuneOptions{};
   options.baselines = {-0.5};
-  EXPECT_THROW(tune({log}, FilterSettings{}, options), ConfigError);
-  EXPECT_THROW(tune({}, FilterSettings{}, TuneOptions{}), ConfigError);
+  EXPECT_THROW(tune({log}, given_r(), options), ConfigError);
+  EXPECT_THROW(tune({}, given_r(), TuneOptions{}), ConfigError);
 }
 
 TEST(TimeBlocks, CutsALogIntoConsecutivePiecesWithTheirTruth) {
