@@ -96,6 +96,7 @@ TEST(SmoothTrack, AGapAndARestartSmoothTheSegmentsIndependently) {
       log.rows[i].has_position = false;
     FilterSettings s;
     s.model = model;
+    s.noise_from_log = false;  // R given: the pieces would each estimate their own
     const std::vector<SmoothedPoint> whole = smooth_track(log, s);
 
     PositionLog before = log, after = log;
