@@ -64,6 +64,11 @@ int main(int argc, char** argv) {
     }
     if (!cmd.quiet)
       tuning.progress = [&](const Candidate& c) {
+        if (!c.failed.empty()) {
+          std::fprintf(stderr, "tsp-tune: %-6s %s  failed, skipped: %s\n", c.stage.c_str(),
+                       tsp::tuning::candidate_text(c).c_str(), c.failed.c_str());
+          return;
+        }
         std::fprintf(stderr,
                      "tsp-tune: %-6s %s  R %s  train %.5g  held-out %.5g  (%d iterations, %.2f "
                      "s)\n",

@@ -76,7 +76,7 @@ std::string table_csv(const TuneResult& r) {
   const bool paper = r.settings.model == FilterModel::Circle;
   std::string t = "stage,window,baseline,window_samples,baseline_samples,";
   t.append(paper ? "q_ee,q_en,q_nn" : "q_accel,q_turn");
-  t.append(",r_ee,r_en,r_nn,train,held_out,iterations,seconds,chosen\n");
+  t.append(",r_ee,r_en,r_nn,train,held_out,iterations,seconds,chosen,failed\n");
   for (std::size_t i = 0; i < r.table.size(); ++i) {
     const Candidate& c = r.table[i];
     const Mat2 &Q = c.settings.Q, &R = c.settings.R;
@@ -90,7 +90,15 @@ std::string table_csv(const TuneResult& r) {
     for (double v : {R(0, 0), R(0, 1), R(1, 1), c.train, c.held_out})
       t.append(",").append(fmt("%.9g", v));
     t.append(",").append(std::to_string(c.iterations)).append(",").append(fmt("%.3f", c.seconds));
-    t.append(i == r.chosen ? ",1\n" : ",0\n");
+    t.append(i == r.chosen ? ",1," : ",0,");
+    // The reason as one CSV field: quoted, its quotes doubled.
+    if (!c.failed.empty()) {
+      std::string q = "\"";
+      for (char ch : c.failed)
+        q += ch == '"' ? std::string("\"\"") : std::string(1, ch);
+      t.append(q).append("\"");
+    }
+    t.append("\n");
   }
   return t;
 }

@@ -467,6 +467,22 @@ struct Search {
     if (theta_out) *theta_out = theta;
     return c;
   }
+
+  /// A row for a candidate whose solve failed: its spans and why.
+  Candidate failed(const std::string& stage, const FilterSettings& s,
+                   const std::string& why) const {
+    Candidate c;
+    c.stage = stage;
+    c.window = s.fit_window;
+    c.baseline = s.baseline;
+    const ResolvedSettings rs = resolve(s, logs.front());
+    c.window_samples = s.fit_window.samples(rs.median_dt);
+    c.baseline_samples = rs.fit.baseline;
+    c.settings = s;
+    c.train = c.held_out = kNaN;
+    c.failed = why;
+    return c;
+  }
 };
 
 }  // namespace
@@ -615,7 +631,13 @@ TuneResult tune(const std::vector<PositionLog>& logs, const FilterSettings& star
         break;
     }
     std::vector<double> t;
-    add(search.run(stage, s, best_theta, &t));
+    try {
+      add(search.run(stage, s, best_theta, &t));
+    } catch (const SolverError& e) {
+      // One candidate's failure is not the tune's: kept with its reason, skipped.
+      add(search.failed(stage, s, e.what()));
+      return;
+    }
     const double h = result.table.back().held_out;
     if (std::isfinite(h) && (best_row == 0 || h < best)) {
       best = h;
@@ -632,7 +654,12 @@ TuneResult tune(const std::vector<PositionLog>& logs, const FilterSettings& star
     for (double b : options.baselines)
       for (double w : options.windows)
         consider("grid", w, b);
-    if (best_row == 0) throw_nothing_fits(search, result.skipped, shortest, short_fit);
+    if (best_row == 0) {
+      // The tune fails only when every candidate did.
+      for (const Candidate& c : result.table)
+        if (!c.failed.empty()) throw SolverError("every candidate failed; the first: " + c.failed);
+      throw_nothing_fits(search, result.skipped, shortest, short_fit);
+    }
   }
   if (options.refine && start.model == FilterModel::Circle) {
     const double w0 = result.table[best_row].window.value,

@@ -137,6 +137,9 @@ struct Candidate {
   double held_out = 0;      ///< pooled objective on each fold, tuned without it
   int iterations = 0;       ///< Ceres iterations, all solves of this row
   double seconds = 0;       ///< wall time of this row
+  /// Why its solve failed (a boundary, Ceres, the filter): it is kept in the
+  /// table and skipped; empty when it did not.
+  std::string failed;
 };
 
 struct TuneOptions {

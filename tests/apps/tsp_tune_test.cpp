@@ -86,13 +86,13 @@ TEST_F(TspTune, WritesAConfigThatTspFilterReadsAndATable) {
   ASSERT_GE(table.size(), 3u);
   EXPECT_EQ(table[0],
             "stage,window,baseline,window_samples,baseline_samples,q_ee,q_en,q_nn,r_ee,r_en,r_nn,"
-            "train,held_out,iterations,seconds,chosen");
+            "train,held_out,iterations,seconds,chosen,failed");
   EXPECT_EQ(split(table[1])[0], "start");
   int chosen = 0;
   double best = INFINITY, chosen_held_out = NAN;
   for (std::size_t i = 2; i < table.size(); ++i) {
     const std::vector<std::string> c = split(table[i]);
-    ASSERT_EQ(c.size(), 16u) << table[i];
+    ASSERT_EQ(c.size(), 17u) << table[i];  // the last, failed, empty
     best = std::min(best, std::stod(c[12]));
     if (c[15] == "1") {
       ++chosen;
@@ -154,7 +154,7 @@ TEST_F(TspTune, ModelCvRecoversTheNoiseOfAConstantVelocityLog) {
   ASSERT_EQ(table.size(), 3u);
   EXPECT_EQ(table[0],
             "stage,window,baseline,window_samples,baseline_samples,q_accel,q_turn,r_ee,r_en,r_nn,"
-            "train,held_out,iterations,seconds,chosen");
+            "train,held_out,iterations,seconds,chosen,failed");
   EXPECT_EQ(split(table[2])[0], "tuned");
   EXPECT_NEAR(std::stod(split(table[2])[5]), std::stod(kv.at("q-accel")), 1e-6);
 
@@ -181,7 +181,8 @@ TEST_F(TspTune, ErrorsSayWhatAndWriteNothing) {
   const std::vector<Case> cases = {
       {"short.csv -o t.toml --table t.csv", 1, "too short for fit-window"},
       {"no_truth.csv -o t.toml --objective truth-rmse", 2, "needs truth columns"},
-      {"no_truth.csv -o t.toml --table t.csv", 1, "solver failed: the likelihood has no maximum"},
+      {"no_truth.csv -o t.toml --table t.csv", 1,
+       "solver failed: every candidate failed; the first: the likelihood has no maximum"},
       {"eight.csv -o t.toml --folds 1", 2, "--folds must be >= 2"},
       {"eight.csv -o t.toml --objective best", 2, "--objective"},
       {"no_truth.csv -o t.toml --objective prediction", 2, "needs truth columns"},

@@ -49,7 +49,7 @@ TEST(TuneReport, TableHasARowPerCandidateWithTheChosenMarked) {
   EXPECT_EQ(t.header, (std::vector<std::string>{"stage", "window", "baseline", "window_samples",
                                                 "baseline_samples", "q_ee", "q_en", "q_nn", "r_ee",
                                                 "r_en", "r_nn", "train", "held_out", "iterations",
-                                                "seconds", "chosen"}));
+                                                "seconds", "chosen", "failed"}));
   ASSERT_EQ(t.rows.size(), 2u);
   EXPECT_EQ(t.cell(0, "stage"), "start");
   EXPECT_EQ(t.cell(0, "chosen"), "0");

@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <limits>
 #include <random>
 
@@ -17,7 +18,9 @@
 #include "core/error.hpp"
 #include "filter/measurement_noise.hpp"
 #include "filter/model_bank.hpp"
+#include "io/position_log_reader.hpp"
 #include "pipeline/filter_run.hpp"
+#include "tuning/tune_report.hpp"
 
 namespace tsp::tuning {
 namespace {
@@ -441,6 +444,40 @@ TEST(Tune, RefusesTruthRmseWithoutTruth) {
   TuneOptions options;
   options.objective = Objective::TruthRmse;
   EXPECT_THROW(tune({log}, given_r(), options), ConfigError);
+}
+
+// A candidate whose solve fails is kept with its reason and skipped; the
+// tune goes on. On the real racing laps (../shared, skipped without it) one
+// grid candidate's likelihood runs R to zero.
+TEST(Tune, KeepsAFailedCandidateAndGoesOnOnTheRealRacingLaps) {
+  const std::string path = std::string(TSP_REAL_DATA_DIR) + "/uzh-fpv/indoor_forward_3.csv";
+  if (!std::filesystem::exists(path)) GTEST_SKIP() << path << " absent";
+  const ColumnMap columns{.t = "timestamp", .pe = "tx", .pn = "ty", .ignore_unknown = true};
+  PositionLog log = read_position_log(path, columns);
+  std::mt19937_64 rng(7);
+  std::normal_distribution<double> n(0.0, 0.3);
+  log.truth.clear();
+  for (Measurement& m : log.rows) {
+    log.truth.push_back(m.z);
+    m.z += Vec2(n(rng), n(rng));
+  }
+  const TuneResult r = tune({log}, FilterSettings{}, TuneOptions{});
+  std::size_t failed = 0;
+  for (const Candidate& c : r.table)
+    if (!c.failed.empty()) {
+      ++failed;
+      EXPECT_FALSE(std::isfinite(c.held_out));
+      EXPECT_NE(c.failed.find("R goes to zero"), std::string::npos) << c.failed;
+    }
+  RecordProperty("failed_candidates", std::to_string(failed));
+  EXPECT_TRUE(r.table[r.chosen].failed.empty());
+  EXPECT_TRUE(std::isfinite(r.table[r.chosen].held_out));
+  EXPECT_LT(r.table[r.chosen].held_out, r.table[0].held_out);
+  const std::string csv = table_csv(r);
+  EXPECT_NE(csv.find(",chosen,failed\n"), std::string::npos);
+  if (failed > 0) {
+    EXPECT_NE(csv.find(",\"the likelihood has no maximum"), std::string::npos) << csv;
+  }
 }
 
 TEST(Tune, SaysSoWhenTheLikelihoodHasNoMaximum) {
