@@ -413,9 +413,8 @@ struct Search {
     return (a * wa + b * wb) / (wa + wb);
   }
 
-  Candidate run(const std::string& stage, const FilterSettings& s, const std::vector<double>& warm,
-                std::vector<double>* theta_out) const {
-    const auto t0 = std::chrono::steady_clock::now();
+  /// A table row for settings `s`: its stage and spans, nothing scored yet.
+  Candidate row(const std::string& stage, const FilterSettings& s) const {
     Candidate c;
     c.stage = stage;
     c.window = s.fit_window;
@@ -423,6 +422,13 @@ struct Search {
     const ResolvedSettings rs = resolve(s, logs.front());
     c.window_samples = s.fit_window.samples(rs.median_dt);
     c.baseline_samples = rs.fit.baseline;
+    return c;
+  }
+
+  Candidate run(const std::string& stage, const FilterSettings& s, const std::vector<double>& warm,
+                std::vector<double>* theta_out) const {
+    const auto t0 = std::chrono::steady_clock::now();
+    Candidate c = row(stage, s);
     const TuningProblem problem(pieces, s, options.objective, parameters, options.horizon);
     std::vector<double> theta;
     if (stage == "start") {
@@ -471,13 +477,7 @@ struct Search {
   /// A row for a candidate whose solve failed: its spans and why.
   Candidate failed(const std::string& stage, const FilterSettings& s,
                    const std::string& why) const {
-    Candidate c;
-    c.stage = stage;
-    c.window = s.fit_window;
-    c.baseline = s.baseline;
-    const ResolvedSettings rs = resolve(s, logs.front());
-    c.window_samples = s.fit_window.samples(rs.median_dt);
-    c.baseline_samples = rs.fit.baseline;
+    Candidate c = row(stage, s);
     c.settings = s;
     c.train = c.held_out = kNaN;
     c.failed = why;
