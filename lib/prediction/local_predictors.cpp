@@ -81,11 +81,6 @@ double WindowFit::variance_at(double h) const {
 
 // ------------------------------------------------------------------ cv
 
-void ConstantVelocityPredictor::observe(const TrackSample& s) {
-  fit_.observe(s);
-  ready_ = fit_.ready();
-}
-
 bool ConstantVelocityPredictor::predict(double horizon, ModelPrediction& m) const {
   if (!fit_.solve()) return false;
   m.x = fit_.position() + horizon * fit_.velocity();
@@ -96,11 +91,6 @@ bool ConstantVelocityPredictor::predict(double horizon, ModelPrediction& m) cons
 }
 
 // ------------------------------------------------------------------ ct
-
-void ConstantTurnPredictor::observe(const TrackSample& s) {
-  fit_.observe(s);
-  ready_ = fit_.ready();
-}
 
 bool ConstantTurnPredictor::predict(double horizon, ModelPrediction& m) const {
   if (!fit_.solve()) return false;

@@ -69,32 +69,30 @@ class WindowFit {
   bool ready_ = false;
 };
 
-class ConstantVelocityPredictor : public TrackPredictor {
+/// What cv and ct share: the window's least-squares fit, followed row by row.
+class WindowFitPredictor : public TrackPredictor {
  public:
-  explicit ConstantVelocityPredictor(const PredictorSettings& s) : s_(s), fit_(1, s.window) {}
-  PredictorKind kind() const override { return PredictorKind::ConstantVelocity; }
-  void observe(const TrackSample& s) override;
-  bool ready() const override { return ready_; }
-  bool predict(double horizon, ModelPrediction& m) const override;
+  WindowFitPredictor(const PredictorSettings& s, int degree) : s_(s), fit_(degree, s.window) {}
+  void observe(const TrackSample& s) override { fit_.observe(s); }
+  bool ready() const override { return fit_.ready(); }
 
- private:
+ protected:
   PredictorSettings s_;
   WindowFit fit_;
-  bool ready_ = false;
 };
 
-class ConstantTurnPredictor : public TrackPredictor {
+class ConstantVelocityPredictor : public WindowFitPredictor {
  public:
-  explicit ConstantTurnPredictor(const PredictorSettings& s) : s_(s), fit_(2, s.window) {}
-  PredictorKind kind() const override { return PredictorKind::ConstantTurn; }
-  void observe(const TrackSample& s) override;
-  bool ready() const override { return ready_; }
+  explicit ConstantVelocityPredictor(const PredictorSettings& s) : WindowFitPredictor(s, 1) {}
+  PredictorKind kind() const override { return PredictorKind::ConstantVelocity; }
   bool predict(double horizon, ModelPrediction& m) const override;
+};
 
- private:
-  PredictorSettings s_;
-  WindowFit fit_;
-  bool ready_ = false;
+class ConstantTurnPredictor : public WindowFitPredictor {
+ public:
+  explicit ConstantTurnPredictor(const PredictorSettings& s) : WindowFitPredictor(s, 2) {}
+  PredictorKind kind() const override { return PredictorKind::ConstantTurn; }
+  bool predict(double horizon, ModelPrediction& m) const override;
 };
 
 }  // namespace tsp

@@ -19,6 +19,21 @@ struct ChainStep {
   std::optional<Eigen::Vector2d> z;  ///< a position fix, H = [I 0]
 };
 
+// Constant velocity [pe, pn, ve, vn] under white acceleration of PSD q:
+// the exact Phi and Qd for each dt (Bar-Shalom et al., sec. 6.2.2).
+inline ChainStep<4> cv_step(double dt, double q) {
+  ChainStep<4> s;
+  s.F.setIdentity();
+  s.F(0, 2) = s.F(1, 3) = dt;
+  s.Q.setZero();
+  for (int a = 0; a < 2; ++a) {
+    s.Q(a, a) = q * dt * dt * dt / 3;
+    s.Q(a, a + 2) = s.Q(a + 2, a) = q * dt * dt / 2;
+    s.Q(a + 2, a + 2) = q * dt;
+  }
+  return s;
+}
+
 template <int N>
 struct BatchSmoothed {
   std::vector<Eigen::Matrix<double, N, 1>> x;

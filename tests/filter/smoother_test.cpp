@@ -14,6 +14,7 @@ namespace {
 
 using testing::batch_smooth;
 using testing::ChainStep;
+using testing::cv_step;
 
 // A forward Kalman filter over the chain, written here: what the smoother
 // is given (priors, transitions, posteriors), one row per step.
@@ -45,21 +46,6 @@ std::vector<SmootherRow<N>> forward(const VecT<double, N>& m0, const MatT<double
     row.P = P;
   }
   return rows;
-}
-
-// Constant velocity [pe, pn, ve, vn] under white acceleration of PSD q:
-// the exact Phi and Qd for each dt (Bar-Shalom et al., sec. 6.2.2).
-ChainStep<4> cv_step(double dt, double q) {
-  ChainStep<4> s;
-  s.F.setIdentity();
-  s.F(0, 2) = s.F(1, 3) = dt;
-  s.Q.setZero();
-  for (int a = 0; a < 2; ++a) {
-    s.Q(a, a) = q * dt * dt * dt / 3;
-    s.Q(a, a + 2) = s.Q(a + 2, a) = q * dt * dt / 2;
-    s.Q(a + 2, a + 2) = q * dt;
-  }
-  return s;
 }
 
 // A few dozen steps of irregular dt (0.02-0.3 s) with every fifth row

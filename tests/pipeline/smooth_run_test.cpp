@@ -18,6 +18,7 @@ namespace {
 
 using testing::batch_smooth;
 using testing::ChainStep;
+using testing::cv_step;
 
 double rmse_against_truth(const PositionLog& log, const std::vector<SmoothedPoint>& s) {
   double se = 0;
@@ -55,17 +56,8 @@ TEST(SmoothTrack, ConstantVelocityModelEqualsTheDenseBatchSolution) {
 
   std::vector<ChainStep<4>> steps(log.rows.size());
   for (std::size_t k = 1; k < steps.size(); ++k) {
-    const double h = log.rows[k].t - log.rows[k - 1].t;
-    ChainStep<4>& c = steps[k];
-    c.F.setIdentity();
-    c.F(0, 2) = c.F(1, 3) = h;
-    c.Q.setZero();
-    for (int a = 0; a < 2; ++a) {
-      c.Q(a, a) = q * h * h * h / 3;
-      c.Q(a, a + 2) = c.Q(a + 2, a) = q * h * h / 2;
-      c.Q(a + 2, a + 2) = q * h;
-    }
-    if (log.rows[k].has_position) c.z = log.rows[k].z;
+    steps[k] = cv_step(log.rows[k].t - log.rows[k - 1].t, q);
+    if (log.rows[k].has_position) steps[k].z = log.rows[k].z;
   }
   Eigen::Vector4d m0;
   m0 << log.rows[0].z, 0, 0;
