@@ -46,7 +46,9 @@ FilterOptions::FilterOptions(CLI::App& app, const FilterConfig& initial)
     registered_.push_back({&k, opt});
   }
   // Shorthands of the command line only: config.toml has their expansion.
-  app.add_option("--q", q_, "shorthand: Q = q I [m^2/s]")
+  app.add_option("--q", q_,
+                 "shorthand: auto (default: Q matched to the log's innovations) or Q = q I "
+                 "[m^2/s]")
       ->group("Noise (what tsp-tune estimates)")
       ->configurable(false);
   app.add_option("--sigma", sigma_,
@@ -79,11 +81,25 @@ FilterConfig FilterOptions::config() const {
   }
   const auto given = [&](const char* name) { return app_.get_option(name)->count() > 0; };
   FilterSettings& s = c.settings;
+  // Q (or q-accel) given by value with no word on where it comes from: as
+  // given, as for R below.
+  const bool q_given = given("--q-ee") || given("--q-en") || given("--q-nn") ||
+                       (s.model != FilterModel::Circle && given("--q-accel"));
+  if (q_given && !given("--process-noise")) s.process_noise_from_log = false;
   if (given("--q")) {
     if (given("--q-ee") || given("--q-en") || given("--q-nn"))
       throw ConfigError("--q: give either --q or --q-ee/--q-en/--q-nn, not both");
-    if (!(q_ >= 0)) throw ConfigError("--q must be >= 0 m^2/s");
-    s.Q = Mat2::Identity() * q_;
+    if (given("--process-noise"))
+      throw ConfigError("--q: give either --q or --process-noise, not both");
+    double q = 0;
+    if (q_ == "auto") {
+      s.process_noise_from_log = true;
+    } else if (parse_number(q_, q) == NumberParse::Ok && q >= 0) {
+      s.Q = Mat2::Identity() * q;
+      s.process_noise_from_log = false;
+    } else {
+      throw ConfigError("--q: expected auto or a process noise PSD >= 0 m^2/s, got '" + q_ + "'");
+    }
   }
   // R given by value (flag or config file) and no word on where it comes
   // from: as given (a config from before measurement-noise reads as it did).

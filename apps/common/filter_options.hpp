@@ -44,7 +44,7 @@ class FilterOptions {
   std::deque<std::string> scalars_;
   std::deque<std::vector<std::string>> lists_;
   std::deque<bool> flags_;
-  double q_ = 0;
+  std::string q_;
   std::string sigma_;
   bool paper_ = false;
 };

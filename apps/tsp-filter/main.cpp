@@ -93,6 +93,8 @@ int main(int argc, char** argv) {
     // noise stays auto: the same log gives it again, another log its own).
     tsp::FilterConfig written = config;
     written.settings.R = run.resolved.settings.R;
+    written.settings.Q = run.resolved.settings.Q;
+    written.settings.q_accel = run.resolved.settings.q_accel;
     out.stage(tsp::kConfigFile,
               tsp::config_toml(written, "tsp-filter settings of the run on " + log_path +
                                             "\nrepeat it with: tsp-filter LOG -o OUTDIR --config "
@@ -126,6 +128,33 @@ int main(int argc, char** argv) {
           std::printf("  measurement noise: the log's own, row by row\n");
           break;
         case tsp::NoiseSource::Given:
+          break;
+      }
+      switch (rs.process_noise_source) {
+        case tsp::ProcessNoiseSource::Matched: {
+          const tsp::ProcessNoiseMatch& m = rs.process_noise;
+          const char* what = config.settings.model == tsp::FilterModel::Circle
+                                 ? "process noise matched to the innovations: q %.4g m^2/s"
+                                 : "process noise matched to the innovations: q-accel %.4g m^2/s^3";
+          std::printf("  ");
+          std::printf(what, m.q);
+          std::printf(" (median NIS %.3f over %zu updates, %d passes; --q to set it)\n",
+                      m.median_nis, m.innovations, m.passes);
+          if (m.at_bound != 0)
+            std::printf("  warning: the match ran to its %s bound: %s (--q to set it)\n",
+                        m.at_bound < 0 ? "lower" : "upper",
+                        m.at_bound < 0
+                            ? "the model explains the motion with no process noise to speak of"
+                            : "the innovations exceed R by more than any process noise explains; "
+                              "R is likely too small");
+          break;
+        }
+        case tsp::ProcessNoiseSource::Default:
+          std::printf(
+              "  process noise: too few updates to match it; the settings' value (--q to set "
+              "it)\n");
+          break;
+        case tsp::ProcessNoiseSource::Given:
           break;
       }
       std::printf("  track: %zu updated, %zu predicted, %zu gated, %zu lost, %zu resets\n",

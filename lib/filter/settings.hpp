@@ -63,6 +63,11 @@ struct FilterSettings {
   /// (`--sigma auto`, measurement-noise = "auto"; measurement_noise.hpp),
   /// else R as given. 0.25 I was off by 2.8x on the racing laps' 0.09.
   bool noise_from_log = true;
+  /// Q (circle) or q-accel (the model bank) matched to the log's own
+  /// innovations (`--q auto`, process-noise = "auto"; process_noise.hpp),
+  /// else as given. No one value suits slow and fast flights: the real
+  /// racing laps want q = 1 m^2/s, EuRoC's slow flight 0.1.
+  bool process_noise_from_log = true;
   Mat2 P0 = Mat2::Zero();  ///< initial covariance; zero: the first fix's R
   /// cv, ctrv, imm: PSD of the white acceleration noise [m^2/s^3] (per axis
   /// for cv and imm, along the track for ctrv). 5: the smallest of 1, 2, 5,

@@ -11,6 +11,7 @@
 #include "core/measurement.hpp"
 #include "filter/ekf.hpp"
 #include "filter/measurement_noise.hpp"
+#include "filter/process_noise.hpp"
 #include "filter/settings.hpp"
 #include "filter/track_status.hpp"
 #include "models/circle_fit.hpp"
@@ -38,14 +39,25 @@ enum class NoiseSource : unsigned char {
 };
 const char* to_string(NoiseSource s);
 
+/// Where the Q (or the model bank's q-accel) a run used came from.
+enum class ProcessNoiseSource : unsigned char {
+  Given,    ///< the settings' value
+  Matched,  ///< to the log's innovations (match_process_noise)
+  Default,  ///< auto, but too few updates to tell: the settings' value
+};
+const char* to_string(ProcessNoiseSource s);
+
 struct ResolvedSettings {
   /// The run's settings; with NoiseSource::Estimated, R is the estimate.
   FilterSettings settings;
   NoiseSource noise_source = NoiseSource::Given;
-  NoiseEstimate noise;         ///< what the log's positions say (when estimated)
-  double median_dt = 0;        ///< [s] of the log's rows
-  CircleFitSettings fit;       ///< for the filter's motion input
-  CircleFitSettings observer;  ///< for the predictor
+  NoiseEstimate noise;  ///< what the log's positions say (when estimated)
+  /// With ProcessNoiseSource::Matched, Q (or q-accel) is the match.
+  ProcessNoiseSource process_noise_source = ProcessNoiseSource::Given;
+  ProcessNoiseMatch process_noise;  ///< what the innovations say (when matched)
+  double median_dt = 0;             ///< [s] of the log's rows
+  CircleFitSettings fit;            ///< for the filter's motion input
+  CircleFitSettings observer;       ///< for the predictor
   bool speed_from_column = false;
 };
 

@@ -65,6 +65,13 @@ ResolvedSettings resolve(const FilterSettings& s, const PositionLog& log) {
       if (rs.noise.ok) rs.settings.R = rs.noise.R;
     }
   }
+  // Q after R: the match is of the filter with the R it will run with.
+  if (s.process_noise_from_log) {
+    rs.process_noise = match_process_noise(log, rs);
+    rs.process_noise_source =
+        rs.process_noise.ok ? ProcessNoiseSource::Matched : ProcessNoiseSource::Default;
+    if (rs.process_noise.ok) apply_process_noise(rs.settings, rs.process_noise.q);
+  }
   return rs;
 }
 
@@ -77,6 +84,18 @@ const char* to_string(NoiseSource s) {
     case NoiseSource::Rows:
       return "rows";
     case NoiseSource::Default:
+      return "default";
+  }
+  return "given";
+}
+
+const char* to_string(ProcessNoiseSource s) {
+  switch (s) {
+    case ProcessNoiseSource::Given:
+      return "given";
+    case ProcessNoiseSource::Matched:
+      return "matched";
+    case ProcessNoiseSource::Default:
       return "default";
   }
   return "given";

@@ -167,6 +167,19 @@ void noise_keys(std::vector<SettingKey>& k) {
   k.push_back(
       matrix_entry<&FilterSettings::Q, 0, 1>("q-en", "process noise PSD, east-north [m^2/s]"));
   k.push_back(matrix_entry<&FilterSettings::Q, 1, 1>("q-nn", "process noise PSD, north [m^2/s]"));
+  k.push_back({"process-noise",
+               kNoise,
+               "auto: Q (circle) or q-accel (cv, ctrv, imm) matched to the log's innovations "
+               "(median NIS at the chi-square median; the q-* below are then the match); "
+               "given: q-ee, q-en, q-nn or q-accel",
+               Kind::Choice,
+               {"auto", "given"},
+               [](const FilterConfig& c) -> Values {
+                 return {c.settings.process_noise_from_log ? "auto" : "given"};
+               },
+               [](FilterConfig& c, const Values& v) {
+                 c.settings.process_noise_from_log = one(v, "process-noise") == "auto";
+               }});
   k.push_back({"measurement-noise",
                kNoise,
                "auto: R from the log's own positions, where its rows carry none (the r-* "

@@ -172,6 +172,23 @@ std::string summary_json(const std::string& log_path, const PositionLog& log, co
                            {"differences", rs.noise.differences}};
     }
     j["measurement_noise"] = noise;
+    // Where Q (or q-accel) came from, and how the match went.
+    json process = {{"source", to_string(rs.process_noise_source)}};
+    if (rs.settings.model == FilterModel::Circle) {
+      process["q_ee"] = rs.settings.Q(0, 0);
+      process["q_en"] = rs.settings.Q(0, 1);
+      process["q_nn"] = rs.settings.Q(1, 1);
+    } else {
+      process["q_accel"] = rs.settings.q_accel;
+    }
+    if (rs.process_noise_source == ProcessNoiseSource::Matched)
+      process["match"] = {{"median_nis", rs.process_noise.median_nis},
+                          {"innovations", rs.process_noise.innovations},
+                          {"passes", rs.process_noise.passes},
+                          {"at_bound", rs.process_noise.at_bound < 0   ? "lower"
+                                       : rs.process_noise.at_bound > 0 ? "upper"
+                                                                       : "none"}};
+    j["process_noise"] = process;
   }
   j["predictions"] = run.predictions;
   j["predictor"] = rs.settings.predictor;

@@ -1,6 +1,7 @@
 #include "tuning/tuner.hpp"
 
 #include "filter/measurement_noise.hpp"
+#include "filter/process_noise.hpp"
 
 #include <ceres/autodiff_first_order_function.h>
 #include <ceres/gradient_problem.h>
@@ -25,6 +26,24 @@ namespace tsp::tuning {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// Q (or q-accel) matched to the logs (the default, process-noise auto) is
+// where the tune starts: the mean of the logs' matches, then as given, as
+// the tuned value will be.
+FilterSettings with_process_noise_given(const std::vector<const PositionLog*>& logs,
+                                        FilterSettings s) {
+  if (!s.process_noise_from_log) return s;
+  s.process_noise_from_log = false;
+  double sum = 0;
+  int n = 0;
+  for (const PositionLog* log : logs) {
+    FilterSettings with_r = s;
+    const ProcessNoiseMatch m = match_process_noise(*log, resolve(with_r, *log));
+    if (m.ok) sum += m.q, ++n;
+  }
+  if (n > 0) apply_process_noise(s, sum / n);
+  return s;
+}
 // A held-out block shorter than this many fit windows is mostly start-up.
 constexpr int kWindowsPerBlock = 3;
 // A measurement standard deviation below this is no noise at all [m]: the
@@ -209,7 +228,7 @@ Objective parse_objective(const std::string& name) {
 TuningProblem::TuningProblem(const std::vector<const PositionLog*>& logs,
                              const FilterSettings& settings, Objective objective,
                              const NoiseParameters& parameters, double horizon)
-    : logs_(logs), settings_(settings), parameters_(parameters) {
+    : logs_(logs), settings_(with_process_noise_given(logs, settings)), parameters_(parameters) {
   settings_.fit_source = FitSource::Measurements;  // the smooth objective (METHOD.md item 4)
   settings_.gate = 0;
   if (settings_.noise_from_log) {
@@ -593,7 +612,10 @@ void truth_rmse(const std::vector<PositionLog>& logs, const FilterSettings& star
 TuneResult tune(const std::vector<PositionLog>& logs, const FilterSettings& start,
                 const TuneOptions& options) {
   check_tune_inputs(logs, start, options);
-  Search search{logs, options, {}, start, {}, {}, {}, 0};
+  std::vector<const PositionLog*> all;
+  for (const PositionLog& log : logs)
+    all.push_back(&log);
+  Search search{logs, options, {}, with_process_noise_given(all, start), {}, {}, {}, 0};
   TuneResult result;
   set_up_search(search, result.held_out_scheme);
 

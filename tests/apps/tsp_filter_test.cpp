@@ -914,6 +914,49 @@ TEST_F(FilterTool, MeasurementNoiseFromTheLogByDefaultAndGivenOnRequest) {
   EXPECT_FALSE(fs::exists(work_ / "bad"));
 }
 
+// Q is matched to the log's innovations by default, said in the output and
+// summary.json; a value given by flag or config (or an old config with q-*
+// and no process-noise key) wins.
+TEST_F(FilterTool, ProcessNoiseMatchedToTheLogByDefaultAndGivenOnRequest) {
+  simulate("eight.csv", {"--sigma", "0.5", "--duration", "90", "--seed", "4"});
+  const auto process = [&](const fs::path& dir) {
+    return json::parse(slurp(dir / "summary.json"))["process_noise"];
+  };
+  const Result r = run({"eight.csv", "-o", "auto"});
+  ASSERT_EQ(r.code, 0) << r;
+  EXPECT_NE(r.out.find("process noise matched to the innovations: q 0."), std::string::npos) << r;
+  const json a = process(work_ / "auto");
+  EXPECT_EQ(a["source"], "matched");
+  EXPECT_NEAR(a["match"]["median_nis"].get<double>(), 2 * std::log(2.0), 0.03);
+  EXPECT_EQ(a["match"]["at_bound"], "none");
+  // The slow eight wants far less than the old fixed q = 1.
+  EXPECT_LT(a["q_ee"].get<double>(), 0.8);
+  EXPECT_EQ(a["q_ee"], a["q_nn"]);
+  const std::string config = slurp(work_ / "auto" / "config.toml");
+  EXPECT_NE(config.find("\nprocess-noise=\"auto\"\n"), std::string::npos) << config;
+  run_ok({"eight.csv", "--config", "auto/config.toml"}, "again");
+  EXPECT_EQ(slurp(work_ / "again" / "track.csv"), slurp(work_ / "auto" / "track.csv"));
+
+  const json q = process(run_ok({"eight.csv", "--q", "0.5"}, "q"));
+  EXPECT_EQ(q["source"], "given");
+  EXPECT_EQ(q["q_ee"].get<double>(), 0.5);
+  EXPECT_FALSE(q.contains("match"));
+  EXPECT_EQ(process(run_ok({"eight.csv", "--q-ee", "0.3"}, "qee"))["q_nn"].get<double>(), 1.0);
+  spit(work_ / "old.toml", "q-ee=2\nq-en=0\nq-nn=2\n");
+  EXPECT_EQ(process(run_ok({"eight.csv", "--config", "old.toml"}, "old"))["source"], "given");
+  EXPECT_EQ(process(run_ok({"eight.csv", "--q", "auto"}, "qauto"))["source"], "matched");
+  // The model bank matches its acceleration noise instead.
+  const json cv = process(run_ok({"eight.csv", "--model", "cv"}, "cv"));
+  EXPECT_EQ(cv["source"], "matched");
+  EXPECT_TRUE(cv.contains("q_accel"));
+  EXPECT_NE(cv["q_accel"].get<double>(), 5.0);
+
+  const Result bad = run({"eight.csv", "-o", "bad", "--q", "lots"});
+  EXPECT_EQ(bad.code, 2) << bad;
+  expect_one_error_line(bad, "--q: expected auto or a process noise PSD >= 0 m^2/s, got 'lots'");
+  EXPECT_FALSE(fs::exists(work_ / "bad"));
+}
+
 TEST_F(FilterTool, PerRowSigmaSetsTheMeasurementNoise) {
   const fs::path sim = simulate(
       "sim.csv", {"--shape", "circle", "--size", "15", "--speed", "3", "--rate", "10", "--duration",

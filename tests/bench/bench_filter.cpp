@@ -26,6 +26,7 @@
 
 #include "core/measurement.hpp"
 #include "filter/model_bank.hpp"
+#include "filter/process_noise.hpp"
 #include "filter/settings.hpp"
 #include "filter/tracker.hpp"
 #include "io/position_log_reader.hpp"
@@ -230,6 +231,20 @@ void BM_RunFilter(benchmark::State& state, tsp::RunThreads threads) {
                           static_cast<std::int64_t>(bytes));  // bytes of text made
 }
 
+// The process-noise match of the default run (`--q auto`): a few filter
+// passes over 8 blocks of the log (items/s = the log's rows per second of
+// matching, so the figure compares with BM_RunFilter's directly).
+void BM_MatchProcessNoise(benchmark::State& state) {
+  const SimLog& d = sim_log();
+  tsp::ProcessNoiseMatch m;
+  for (auto _ : state) {
+    m = tsp::match_process_noise(d.log, d.resolved);
+    benchmark::DoNotOptimize(m.q);
+  }
+  set_items(state, d.log.rows.size());
+  state.counters["passes"] = m.passes;
+}
+
 // Parsing the log's CSV text (rows/s; bytes/s of input).
 void BM_ParseLog(benchmark::State& state) {
   const SimLog& d = sim_log();
@@ -250,6 +265,7 @@ void register_all() {
            benchmark::RegisterBenchmark("BM_ModelBank/ctrv", BM_ModelBank, tsp::FilterModel::Ctrv),
            benchmark::RegisterBenchmark("BM_ModelBank/imm", BM_ModelBank, tsp::FilterModel::Imm),
            benchmark::RegisterBenchmark("BM_TrackerPlusPredictor", BM_TrackerPlusPredictor),
+           benchmark::RegisterBenchmark("BM_MatchProcessNoise", BM_MatchProcessNoise),
        })
     b->Unit(benchmark::kMillisecond);
   // On more than one thread: rates by the wall clock, not the caller's CPU.

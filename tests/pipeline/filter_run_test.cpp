@@ -79,10 +79,11 @@ TEST(RunFilter, PredictionsUpToATimeDoNotDependOnLaterRows) {
   cut.rows.resize(keep);
   cut.truth.resize(keep);
   cut.line.resize(keep);
-  // R given: by default it is estimated from the whole log, a setting like
-  // a tuned one, and the cut log would have its own.
+  // R and Q given: by default they are estimated from the whole log,
+  // settings like tuned ones, and the cut log would have its own.
   FilterSettings s;
   s.noise_from_log = false;
+  s.process_noise_from_log = false;
   const RunText full = run_filter_text(log, s);
   const RunText part = run_filter_text(cut, s);
   ASSERT_GT(part.predictions_csv.size(), 1000u);

@@ -88,7 +88,9 @@ TEST(SmoothTrack, AGapAndARestartSmoothTheSegmentsIndependently) {
       log.rows[i].has_position = false;
     FilterSettings s;
     s.model = model;
-    s.noise_from_log = false;  // R given: the pieces would each estimate their own
+    // R and Q given: the pieces would each estimate their own.
+    s.noise_from_log = false;
+    s.process_noise_from_log = false;
     const std::vector<SmoothedPoint> whole = smooth_track(log, s);
 
     PositionLog before = log, after = log;

@@ -25,11 +25,13 @@
 namespace tsp::tuning {
 namespace {
 
-// The settings with R as given: these tests start from a stated R (the
-// default estimates it from the log, EstimateNoise and the test below).
+// The settings with R and Q as given: these tests start from a stated R
+// and Q (the default estimates them from the log, EstimateNoise and the
+// test below, and match_process_noise).
 FilterSettings given_r() {
   FilterSettings s;
   s.noise_from_log = false;
+  s.process_noise_from_log = false;
   return s;
 }
 
