@@ -100,6 +100,8 @@ int main(int argc, char** argv) {
                                             "\nrepeat it with: tsp-filter LOG -o OUTDIR --config "
                                             "config.toml"));
     out.commit();
+    for (const std::string& w : run.resolved.warnings)
+      std::fprintf(stderr, "tsp-filter: warning: %s: %s\n", log_path.c_str(), w.c_str());
 
     if (!quiet) {
       const tsp::TrackStats& st = run.stats;

@@ -1,5 +1,6 @@
 #include "filter/settings.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 
@@ -28,7 +29,8 @@ FilterModel parse_filter_model(const std::string& name) {
 }
 
 int SampleSpan::samples(double dt, int min) const {
-  const double n = seconds ? value / dt : value;
+  // Capped far below INT_MAX: resolve() keeps spans within the log anyway.
+  const double n = std::min(seconds ? value / dt : value, 1e9);
   const long r = std::lround(n);
   return r < min ? min : static_cast<int>(r);
 }

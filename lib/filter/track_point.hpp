@@ -7,6 +7,8 @@
 #include <cmath>
 #include <cstddef>
 #include <limits>
+#include <string>
+#include <vector>
 
 #include "core/measurement.hpp"
 #include "filter/ekf.hpp"
@@ -59,6 +61,9 @@ struct ResolvedSettings {
   CircleFitSettings fit;            ///< for the filter's motion input
   CircleFitSettings observer;       ///< for the predictor
   bool speed_from_column = false;
+  /// What resolving changed of the settings, one line each (a span longer
+  /// than the log, taken over the whole log).
+  std::vector<std::string> warnings;
 };
 
 /// Turns spans given in seconds into samples using the log's median row

@@ -1,6 +1,8 @@
 #include "filter/tracker.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <cstdio>
 #include <string>
 
 #include "core/error.hpp"
@@ -19,11 +21,39 @@ double median_interval(const PositionLog& log) {
   return *mid;
 }
 
-// A fit spanning `span` positions with differences `b` apart has span - 2b pairs.
+// Samples in `span` at `dt`, as a double: a span in seconds over a tiny
+// interval is a huge count, not an overflow.
+double samples_in(const SampleSpan& span, double dt) {
+  return span.seconds ? span.value / dt : span.value;
+}
+
+// A fit spanning `span` positions with differences `b` apart has span - 2b
+// pairs. Spans longer than the log (`rows` rows) are taken over the whole
+// log, baseline scaled alike, and said in `warnings`: memory is bounded by
+// the log, not by a setting (1 ns steps made 2 s two billion samples).
 CircleFitSettings fit_settings(const FilterSettings& s, const SampleSpan& span_s,
-                               const SampleSpan& baseline_s, double dt, const char* span_key,
-                               const char* baseline_key) {
+                               const SampleSpan& baseline_s, double dt, std::size_t rows,
+                               const char* span_key, const char* baseline_key,
+                               std::vector<std::string>& warnings) {
   CircleFitSettings f;
+  const double wanted = samples_in(span_s, dt);
+  const double longest = static_cast<double>(std::max<std::size_t>(rows, 4));
+  if (wanted > longest) {
+    const double scale = longest / wanted;
+    const SampleSpan span{longest, false};
+    const SampleSpan baseline{
+        std::max(1.0, std::round(samples_in(baseline_s, dt) * (baseline_s.seconds ? scale : 1))),
+        false};
+    char what[256];
+    std::snprintf(what, sizeof what,
+                  "%s %s is %.3g samples at the log's median interval %.3g s, more than its %zu "
+                  "rows: taken as the whole log (%s %d samples)%s",
+                  span_key, span_s.str().c_str(), wanted, dt, rows, baseline_key,
+                  baseline.samples(dt),
+                  span_s.seconds && dt < 1e-6 ? "; are the times in seconds?" : "");
+    warnings.emplace_back(what);
+    return fit_settings(s, span, baseline, dt, rows, span_key, baseline_key, warnings);
+  }
   f.baseline = baseline_s.samples(dt);
   int span = span_s.samples(dt);
   // A span in seconds on a low-rate log (1 Hz GPS) is stretched to two pairs
@@ -49,9 +79,11 @@ ResolvedSettings resolve(const FilterSettings& s, const PositionLog& log) {
   rs.settings = s;
   rs.median_dt = median_interval(log);
   const double dt = rs.median_dt > 0 ? rs.median_dt : 1.0;
-  rs.fit = fit_settings(s, s.fit_window, s.baseline, dt, "fit-window", "baseline");
-  rs.observer = fit_settings(s, s.observation_window, s.predictor_baseline, dt,
-                             "observation-window", "predictor-baseline");
+  const std::size_t rows = log.rows.size();
+  rs.fit =
+      fit_settings(s, s.fit_window, s.baseline, dt, rows, "fit-window", "baseline", rs.warnings);
+  rs.observer = fit_settings(s, s.observation_window, s.predictor_baseline, dt, rows,
+                             "observation-window", "predictor-baseline", rs.warnings);
   if (s.speed_source == SpeedSource::Column && !log.has_speed)
     throw ConfigError(log.path + ": speed-source is 'column' but the log has no speed column");
   rs.speed_from_column = s.speed_source == SpeedSource::Column ||

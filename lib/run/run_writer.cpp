@@ -190,6 +190,7 @@ std::string summary_json(const std::string& log_path, const PositionLog& log, co
                                                                        : "none"}};
     j["process_noise"] = process;
   }
+  j["warnings"] = rs.warnings;
   j["predictions"] = run.predictions;
   j["predictor"] = rs.settings.predictor;
   json by_source = json::array();

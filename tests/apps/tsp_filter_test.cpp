@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -912,6 +913,27 @@ TEST_F(FilterTool, MeasurementNoiseFromTheLogByDefaultAndGivenOnRequest) {
   EXPECT_EQ(bad.code, 2) << bad;
   expect_one_error_line(bad, "--sigma: expected auto or a standard deviation > 0 m, got 'fuzzy'");
   EXPECT_FALSE(fs::exists(work_ / "bad"));
+}
+
+// Rows 1 ns apart: the spans in seconds would be billions of samples; the
+// run takes them over the whole log, at once, and says why on stderr and
+// in summary.json (it once ran 89 s and died of bad_alloc).
+TEST_F(FilterTool, NanosecondStepsFinishWithAWarningNotAnAllocation) {
+  std::string text = "t,pe,pn\n";
+  for (int i = 0; i < 200; ++i) {
+    char row[64];
+    std::snprintf(row, sizeof row, "%.9f,%.2f,0\n", 1e-9 * i, 0.01 * (i % 7));
+    text += row;
+  }
+  spit(work_ / "ns.csv", text);
+  const Result r = run({"ns.csv", "-o", "ns"});
+  ASSERT_EQ(r.code, 0) << r;
+  EXPECT_NE(r.err.find("tsp-filter: warning: ns.csv: fit-window 2s is 2e+09 samples"),
+            std::string::npos)
+      << r;
+  const json w = json::parse(slurp(work_ / "ns" / "summary.json"))["warnings"];
+  ASSERT_EQ(w.size(), 2u);
+  EXPECT_NE(w[0].get<std::string>().find("are the times in seconds?"), std::string::npos);
 }
 
 // Q is matched to the log's innovations by default, said in the output and

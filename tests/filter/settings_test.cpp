@@ -61,6 +61,35 @@ TEST(Resolve, LowRateLogStretchesSpansGivenInSecondsButNotInSamples) {
   EXPECT_THROW(resolve(s, log), ConfigError);
 }
 
+// Spans longer than the log are taken over the whole log, said in a
+// warning: 1 ns steps once made 2 s two billion samples (bad_alloc after
+// 89 s); a span in samples longer than the log alike.
+TEST(Resolve, SpansLongerThanTheLogAreTakenOverTheWholeLog) {
+  PositionLog log = testing::circle_log(Vec2(0, 0), 10, 0.3, 20, 10);
+  log.rows.resize(200);
+  for (std::size_t i = 0; i < log.rows.size(); ++i)
+    log.rows[i].t = 1e-9 * static_cast<double>(i);
+  FilterSettings s;  // fit window 2 s, baseline 0.5 s: 4:1
+  s.process_noise_from_log = false;
+  const ResolvedSettings rs = resolve(s, log);
+  EXPECT_EQ(rs.fit.window + 2 * rs.fit.baseline, 200);  // positions spanned: the log
+  EXPECT_EQ(rs.fit.baseline, 50);                       // scaled alike
+  EXPECT_EQ(rs.observer.window + 2 * rs.observer.baseline, 200);
+  ASSERT_EQ(rs.warnings.size(), 2u);
+  EXPECT_THAT(rs.warnings[0], HasSubstr("fit-window 2s is 2e+09 samples"));
+  EXPECT_THAT(rs.warnings[0], HasSubstr("are the times in seconds?"));
+  EXPECT_THAT(rs.warnings[1], HasSubstr("observation-window"));
+
+  s.fit_window = {1000, false};
+  s.baseline = {10, false};
+  const ResolvedSettings samples = resolve(s, testing::circle_log(Vec2(0, 0), 10, 0.3, 20, 10));
+  EXPECT_EQ(samples.fit.window + 2 * samples.fit.baseline, 201);  // 10 s at 20 Hz: 201 rows
+  EXPECT_EQ(samples.fit.baseline, 10);                            // in samples: as given
+  EXPECT_EQ(samples.warnings.size(), 1u);
+  EXPECT_TRUE(
+      resolve(FilterSettings{}, testing::circle_log(Vec2(0, 0), 10, 0.3, 20, 10)).warnings.empty());
+}
+
 TEST(Validate, NamesTheSettingOutOfRange) {
   auto message = [](FilterSettings s) {
     try {
