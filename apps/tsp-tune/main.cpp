@@ -65,16 +65,17 @@ int main(int argc, char** argv) {
     if (!cmd.quiet)
       tuning.progress = [&](const Candidate& c) {
         if (!c.failed.empty()) {
-          std::fprintf(stderr, "tsp-tune: %-6s %s  failed, skipped: %s\n", c.stage.c_str(),
+          std::fprintf(stderr, "tsp-tune: %-7s %s  failed, skipped: %s\n", c.stage.c_str(),
                        tsp::tuning::candidate_text(c).c_str(), c.failed.c_str());
           return;
         }
         std::fprintf(stderr,
-                     "tsp-tune: %-6s %s  R %s  train %.5g  held-out %.5g  (%d iterations, %.2f "
-                     "s)\n",
+                     "tsp-tune: %-7s %s  R %s  train %.5g  held-out %.5g  (%d iterations, %.2f "
+                     "s%s%s)\n",
                      c.stage.c_str(), tsp::tuning::candidate_text(c).c_str(),
                      matrix_text(c.settings.R).c_str(), c.train, c.held_out, c.iterations,
-                     c.seconds);
+                     c.seconds, c.at_bound.empty() ? "" : "; at bound: ",
+                     tsp::tuning::at_bound_text(c).c_str());
       };
     const tsp::tuning::TuneResult r = tsp::tuning::tune(logs, start, tuning);
     const Candidate& chosen = r.table[r.chosen];
@@ -86,6 +87,8 @@ int main(int argc, char** argv) {
     if (!cmd.table_path.empty()) out.stage(cmd.table_path, tsp::tuning::table_csv(r));
     out.commit();
 
+    for (const std::string& w : r.warnings)  // even with --quiet: it is about the result
+      std::fprintf(stderr, "tsp-tune: warning: %s\n", w.c_str());
     if (!cmd.quiet) {
       const double seconds =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - start_time).count();
@@ -93,8 +96,16 @@ int main(int argc, char** argv) {
                   logs.size() == 1 ? "" : "s", rows, tsp::tuning::to_string(tuning.objective),
                   r.held_out_scheme.c_str());
       std::printf("  %s\n", tsp::tuning::chosen_text(r).c_str());
-      std::printf("  held-out objective: starting config %.5g, tuned %.5g (%+.5g); train %.5g\n",
-                  first.held_out, chosen.held_out, chosen.held_out - first.held_out, chosen.train);
+      if (r.kept_start)
+        std::printf("  held-out objective: starting config %.5g; no candidate beat it (best %.5g): "
+                    "wrote the starting settings\n",
+                    first.held_out, tsp::tuning::best_tuned(r).held_out);
+      else
+        std::printf("  held-out objective: starting config %.5g, tuned %.5g (%+.5g); train %.5g\n",
+                    first.held_out, chosen.held_out, chosen.held_out - first.held_out,
+                    chosen.train);
+      for (const std::string& b : r.bounds)
+        std::printf("  lower bound: %s\n", b.c_str());
       if (std::isfinite(r.start_truth_rmse))
         std::printf("  filtered RMSE vs truth, all data: starting config %.4f m, tuned %.4f m\n",
                     r.start_truth_rmse, r.chosen_truth_rmse);

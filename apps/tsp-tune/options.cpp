@@ -14,14 +14,21 @@ const char* kDescription =
     "Ceres minimises the objective over Q and R (automatic differentiation through the\n"
     "whole EKF run), and scores the result on data it was not tuned on: leave one log\n"
     "out with several logs, k-fold over time blocks with one. The best held-out row is\n"
-    "chosen. Objectives (lower is better):\n"
+    "chosen, unless the starting config (scored on the same pieces) does as well: then\n"
+    "the starting settings are written, and it says so. Each candidate is solved from\n"
+    "--starts starting Q (the warm start, x0.1, x10), the best training objective kept.\n"
+    "Q and R are bounded below by what the data identify: R by the log's noise\n"
+    "estimate's 95% lower limit, Q where its variance over the fit window is 1% of R;\n"
+    "the output names a parameter on its bound, or one the objective is flat in (a\n"
+    "factor 2 below the likelihood-ratio test's 95% threshold), as not identifiable.\n"
+    "Objectives (lower is better):\n"
     "  likelihood   1/2 mean(v' S^-1 v + log det S) over the innovations; no truth needed\n"
     "  truth-rmse   filtered RMSE against the log's truth columns [m]; Q is tuned, R stays\n"
     "               as given (the track depends on Q relative to R only)\n"
     "  prediction   RMSE of the predictor (--predictor) --horizon seconds ahead against\n"
     "               the truth [m]; Q is tuned, R stays as given; for paper by automatic\n"
     "               differentiation, for the others through the whole run (central\n"
-    "               differences)\n"
+    "               differences); it also tries --observation-windows at the best fit\n"
     "While tuning, the fit uses measurements and the gate is off, so that the objective is\n"
     "smooth in Q and R (METHOD.md item 4); the config keeps fit-source measurements.\n"
     "With --model cv, ctrv or imm (the model bank) it tunes that model's q-accel (and\n"
@@ -87,6 +94,22 @@ void add_tune_options(CLI::App& app, TuneCommand& o) {
       ->configurable(false);
   app.add_flag("--full-covariance", o.tuning.full_covariance,
                "tune full 2x2 Q and R (Cholesky factors), not diagonal ones")
+      ->group(kTuning)
+      ->configurable(false);
+  app.add_option("--starts", o.tuning.starts,
+                 "starting Q per candidate: the warm start, then x0.1 and x10 (1 to 3)")
+      ->capture_default_str()
+      ->group(kTuning)
+      ->configurable(false);
+  app.add_option("--observation-windows", o.tuning.observation_windows,
+                 "--objective prediction: the predictor's observation windows [s] tried at the "
+                 "best fit")
+      ->delimiter(',')
+      ->capture_default_str()
+      ->group(kTuning)
+      ->configurable(false);
+  app.add_flag("--tune-p0", o.tuning.tune_p0,
+               "tune P0's diagonal too (the config then gives p0-ee, p0-nn)")
       ->group(kTuning)
       ->configurable(false);
   app.add_option("--max-iterations", o.tuning.max_iterations, "per Ceres solve")

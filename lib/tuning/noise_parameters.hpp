@@ -11,6 +11,9 @@
 // The model bank (cv, ctrv, imm) has scalar PSDs instead of Q: q-accel and
 // q-turn, each q = exp(2 a) (a the log of its square root, as for the
 // diagonal of Q), and the same R.
+//
+// P0 (tsp-tune --tune-p0) is diagonal, P0 = diag(e^2a, e^2b); its slots
+// start from R's diagonal where the settings' P0 is zero (the first fix's R).
 
 #include <array>
 #include <cmath>
@@ -23,16 +26,44 @@
 namespace tsp::tuning {
 
 /// The slots of the parameter vector, in this order.
-enum NoiseSlot : int { kQee = 0, kQnn, kQen, kRee, kRnn, kRen, kQaccel, kQturn, kSlots };
+enum NoiseSlot : int {
+  kQee = 0,
+  kQnn,
+  kQen,
+  kRee,
+  kRnn,
+  kRen,
+  kQaccel,
+  kQturn,
+  kP0ee,
+  kP0nn,
+  kSlots
+};
+
+/// The slot's name as the table and the warnings give it ("q_ee", "r_nn", "p0_ee").
+inline const char* slot_name(int slot) {
+  static const char* const names[kSlots] = {"q_ee",    "q_nn",   "q_en",  "r_ee",  "r_nn",
+                                            "r_en",    "q_accel", "q_turn", "p0_ee", "p0_nn"};
+  return names[slot];
+}
+/// A slot that is the log of a standard deviation (variance e^2a), not a
+/// Cholesky factor's off-diagonal.
+inline bool is_log_sd(int slot) {
+  return slot != kQen && slot != kRen;
+}
+/// The slots of the process noise: Q, or the model bank's PSDs.
+inline bool is_process_noise(int slot) {
+  return slot == kQee || slot == kQnn || slot == kQen || slot == kQaccel || slot == kQturn;
+}
 
 /// Which slots are tuned; the others stay at the starting values.
 struct NoiseParameters {
-  std::array<bool, kSlots> free{true, true, false, true, true, false, false, false};
+  std::array<bool, kSlots> free{true, true, false, true, true, false, false, false, false, false};
 
   /// Diagonal Q and R (the default), or full 2x2 ones.
   static NoiseParameters for_matrices(bool tune_q, bool tune_r, bool full) {
     NoiseParameters p;
-    p.free = {tune_q, tune_q, tune_q && full, tune_r, tune_r, tune_r && full, false, false};
+    p.free = {tune_q, tune_q, tune_q && full, tune_r, tune_r, tune_r && full, false, false, false, false};
     return p;
   }
   /// The noise of `model`: Q (for_matrices) for circle; q-accel, and q-turn
@@ -44,6 +75,13 @@ struct NoiseParameters {
     p.free[kQturn] = tune_q && (model == FilterModel::Ctrv || model == FilterModel::Imm);
     return p;
   }
+  /// The same with P0's diagonal free too (tsp-tune --tune-p0).
+  NoiseParameters with_p0() const {
+    NoiseParameters p = *this;
+    p.free[kP0ee] = p.free[kP0nn] = true;
+    return p;
+  }
+  bool tunes_p0() const { return free[kP0ee] || free[kP0nn]; }
   int count() const {
     int n = 0;
     for (bool f : free)
@@ -77,7 +115,9 @@ Mat2T<T> from_cholesky(const T& a, const T& b, const T& c) {
 inline std::array<double, kSlots> all_slots(const FilterSettings& s, double floor = 1e-8) {
   const auto q = cholesky_slots(s.Q), r = cholesky_slots(s.R);
   const auto log_sd = [&](double psd) { return 0.5 * std::log(std::max(psd, floor)); };
-  return {q[0], q[1], q[2], r[0], r[1], r[2], log_sd(s.q_accel), log_sd(s.q_turn)};
+  const Mat2& P0 = s.P0.isZero() ? s.R : s.P0;  // zero: the first fix's R
+  return {q[0],           q[1],           q[2],           r[0],           r[1],
+          r[2],           log_sd(s.q_accel), log_sd(s.q_turn), log_sd(P0(0, 0)), log_sd(P0(1, 1))};
 }
 
 /// The free slots of `s`, in slot order: the solver's starting point.
@@ -90,7 +130,8 @@ inline std::vector<double> initial_parameters(const NoiseParameters& p, const Fi
 }
 
 /// The noise model for the free parameters `theta` (p.count() of them),
-/// the other slots taken from `fixed` (all of them); P0 zero (the first fix's R).
+/// the other slots taken from `fixed` (all of them); P0 zero (the first
+/// fix's R) unless its slots are free.
 template <typename T>
 NoiseModel<T> noise_model(const NoiseParameters& p, const std::array<double, kSlots>& fixed,
                           const T* theta) {
@@ -102,6 +143,10 @@ NoiseModel<T> noise_model(const NoiseParameters& p, const std::array<double, kSl
   n.Q = from_cholesky(v[kQee], v[kQnn], v[kQen]);
   n.R = from_cholesky(v[kRee], v[kRnn], v[kRen]);
   n.P0.setZero();
+  if (p.tunes_p0()) {
+    n.P0(0, 0) = exp(T(2) * v[kP0ee]);
+    n.P0(1, 1) = exp(T(2) * v[kP0nn]);
+  }
   n.q_accel = exp(T(2) * v[kQaccel]);
   n.q_turn = exp(T(2) * v[kQturn]);
   return n;
@@ -118,6 +163,7 @@ inline FilterSettings with_noise(const NoiseParameters& p, const FilterSettings&
   if (p.free[kRee] || p.free[kRnn] || p.free[kRen]) out.R = n.R;
   if (p.free[kQaccel]) out.q_accel = n.q_accel;
   if (p.free[kQturn]) out.q_turn = n.q_turn;
+  if (p.tunes_p0()) out.P0 = n.P0;
   return out;
 }
 

@@ -43,19 +43,31 @@ std::string candidate_text(const Candidate& c) {
   return buf;
 }
 
+std::string at_bound_text(const Candidate& c) {
+  std::string t;
+  for (int slot : c.at_bound)
+    t.append(t.empty() ? "" : " ").append(slot_name(slot));
+  return t;
+}
+
 std::string chosen_text(const TuneResult& r) {
   const Candidate& c = r.table[r.chosen];
   const FilterSettings& s = r.settings;
   std::string t = "chosen: ";
   if (s.model == FilterModel::Circle) {
     t.append("fit-window ").append(c.window.str()).append(", baseline ").append(c.baseline.str());
+    if (c.stage == "observe" || c.observation_window.value != r.table[0].observation_window.value)
+      t.append(", observation-window ").append(c.observation_window.str());
     t.append("; Q = ").append(matrix_text(s.Q)).append(" m^2/s");
   } else {
     t.append("model ").append(to_string(s.model));
     t.append("; q-accel = ").append(fmt("%.4g", s.q_accel)).append(" m^2/s^3");
     if (turns(s.model)) t.append(", q-turn = ").append(fmt("%.4g", s.q_turn)).append(" rad^2/s^3");
   }
-  return t.append(", R = ").append(matrix_text(s.R)).append(" m^2");
+  t.append(", R = ").append(matrix_text(s.R)).append(" m^2");
+  if (!s.P0.isZero()) t.append(", P0 = ").append(matrix_text(s.P0)).append(" m^2");
+  if (r.kept_start) t.append(" (the starting settings: no candidate beat them held-out)");
+  return t;
 }
 
 std::string objective_words(Objective o, double horizon) {
@@ -74,9 +86,10 @@ std::string objective_words(Objective o, double horizon) {
 
 std::string table_csv(const TuneResult& r) {
   const bool paper = r.settings.model == FilterModel::Circle;
-  std::string t = "stage,window,baseline,window_samples,baseline_samples,";
+  std::string t = "stage,window,baseline,window_samples,baseline_samples,observation_window,";
   t.append(paper ? "q_ee,q_en,q_nn" : "q_accel,q_turn");
-  t.append(",r_ee,r_en,r_nn,train,held_out,iterations,seconds,chosen,failed\n");
+  t.append(",r_ee,r_en,r_nn,p0_ee,p0_nn,train,held_out,iterations,seconds,starts,start_won,");
+  t.append("at_bound,chosen,failed\n");
   for (std::size_t i = 0; i < r.table.size(); ++i) {
     const Candidate& c = r.table[i];
     const Mat2 &Q = c.settings.Q, &R = c.settings.R;
@@ -84,12 +97,16 @@ std::string table_csv(const TuneResult& r) {
     t.append(c.stage).append(",").append(c.window.str()).append(",").append(c.baseline.str());
     t.append(",").append(std::to_string(c.window_samples));
     t.append(",").append(std::to_string(c.baseline_samples));
+    t.append(",").append(c.observation_window.str());
     if (paper) t.append(",").append(fmt("%.9g", Q(0, 0))).append(",").append(fmt("%.9g", Q(0, 1)));
     t.append(",").append(fmt("%.9g", paper ? Q(1, 1) : c.settings.q_accel));
     if (!paper) t.append(",").append(fmt("%.9g", c.settings.q_turn));
-    for (double v : {R(0, 0), R(0, 1), R(1, 1), c.train, c.held_out})
+    for (double v : {R(0, 0), R(0, 1), R(1, 1), c.settings.P0(0, 0), c.settings.P0(1, 1),
+                     c.train, c.held_out})
       t.append(",").append(fmt("%.9g", v));
     t.append(",").append(std::to_string(c.iterations)).append(",").append(fmt("%.3f", c.seconds));
+    t.append(",").append(std::to_string(c.starts)).append(",").append(c.start_won);
+    t.append(",").append(at_bound_text(c));
     t.append(i == r.chosen ? ",1," : ",0,");
     // The reason as one CSV field: quoted, its quotes doubled.
     if (!c.failed.empty()) {
@@ -120,12 +137,22 @@ std::string config_header(const std::vector<PositionLog>& logs, const TuneOption
           : std::string("\nmodel ") + to_string(r.settings.model) +
                 ": its noise tuned, one candidate (no fit, no spans to choose)\ntuned with no "
                 "gate (the run's decisions then depend on the log alone)";
+  const Candidate& best = best_tuned(r);
+  const std::string scores =
+      r.kept_start ? "starting config " + fmt("%.6g", first.held_out) + "; no candidate beat it (best " +
+                         fmt("%.6g", best.held_out) +
+                         "): these are the starting settings, fit on measurements"
+                   : "starting config " + fmt("%.6g", first.held_out) + ", tuned " +
+                         fmt("%.6g", chosen.held_out) + "; train " + fmt("%.6g", chosen.train);
+  std::string notes;
+  for (const std::string& b : r.bounds)
+    notes.append("\nlower bound: ").append(b);
+  for (const std::string& w : r.warnings)
+    notes.append("\nwarning: ").append(w);
   return "tsp-tune settings, " + data + "\nobjective: " + objective_words(o.objective, o.horizon) +
-         "\nheld-out score (" + r.held_out_scheme + "): starting config " +
-         fmt("%.6g", first.held_out) + ", tuned " + fmt("%.6g", chosen.held_out) + "; train " +
-         fmt("%.6g", chosen.train) + how +
-         "; the gate below is the one given\nuse it with: tsp-filter LOG -o OUTDIR --config " +
-         config_name;
+         "\nheld-out score (" + r.held_out_scheme + "): " + scores + how +
+         "; the gate below is the one given" + notes +
+         "\nuse it with: tsp-filter LOG -o OUTDIR --config " + config_name;
 }
 
 }  // namespace tsp::tuning

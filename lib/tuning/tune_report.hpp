@@ -29,6 +29,14 @@ std::string matrix_text(const Mat2& M);
 /// "q-accel 1.2 q-turn 0.05" (q-turn for ctrv and imm).
 std::string candidate_text(const Candidate& c);
 
+/// The best tuned row (the chosen one, unless the start was kept).
+inline const Candidate& best_tuned(const TuneResult& r) {
+  return r.table[r.best];
+}
+
+/// The slots of c.at_bound by name, space separated ("r_ee r_nn"); empty without.
+std::string at_bound_text(const Candidate& c);
+
 /// "chosen: fit-window 2s, baseline 0.5s; Q = [...] m^2/s, R = [...] m^2", or
 /// for the model bank its q-accel (and q-turn) and R.
 std::string chosen_text(const TuneResult& r);
@@ -37,8 +45,9 @@ std::string chosen_text(const TuneResult& r);
 std::string objective_words(Objective o, double horizon);
 
 /// The tuning table: a header line, then one row per candidate of r.table
-/// (stage, window, baseline, their samples, Q, R, train, held_out,
-/// iterations, seconds, chosen 0/1); for the model bank q_accel, q_turn in
+/// (stage, window, baseline, their samples, observation_window, Q, R, p0_ee,
+/// p0_nn, train, held_out, iterations, seconds, starts, start_won,
+/// at_bound, chosen 0/1, failed); for the model bank q_accel, q_turn in
 /// the place of Q's three columns.
 std::string table_csv(const TuneResult& r);
 

@@ -11,6 +11,7 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <exception>
 #include <limits>
 #include <memory>
@@ -85,20 +86,55 @@ std::size_t term_count(Objective o, const RunScores<T>& s) {
                                      : s.predictions;
 }
 
-// The objective of the logs `which` as a Ceres functor on N free parameters:
+// Free parameters held at a value (their lower bound) while the solver
+// moves the others; empty: none held.
+struct Pins {
+  std::vector<bool> held;     ///< per free parameter
+  std::vector<double> value;  ///< its value where held
+
+  int moving(int count) const {
+    int n = count;
+    for (bool h : held)
+      n -= h;
+    return n;
+  }
+  /// All `count` free parameters from the `moving` ones (`n` of them).
+  template <typename T>
+  std::array<T, kSlots> expand(int count, const T* moving, int n) const {
+    std::array<T, kSlots> all;
+    all.fill(T(0));
+    for (int j = 0, k = 0; j < count; ++j)
+      if (!held.empty() && held[j])
+        all[j] = T(value[j]);
+      else if (k < n)
+        all[j] = moving[k++];
+    return all;
+  }
+};
+
+template <typename T>
+NoiseModel<T> noise_of(const TuningProblem::Data& data, const Pins& pins, const T* theta) {
+  const int count = data.parameters.count();
+  const std::array<T, kSlots> all = pins.expand(count, theta, pins.moving(count));
+  NoiseModel<T> noise = noise_model(data.parameters, data.fixed, all.data());
+  if (!data.parameters.tunes_p0()) noise.P0 = data.P0.cast<T>();  // as given
+  return noise;
+}
+
+// The objective of the logs `which` as a Ceres functor on N moving parameters:
 // the mean negative log-likelihood per updated row, or the RMSE against truth.
 template <int N>
 struct RunObjective {
   const TuningProblem::Data* data;
   std::vector<std::size_t> which;
   int threads = 1;  ///< logs replayed in parallel
+  Pins pins;
 
   template <typename T>
   bool operator()(const T* theta, T* cost) const {
     using std::isfinite;
     using std::sqrt;
-    NoiseModel<T> noise = noise_model(data->parameters, data->fixed, theta);
-    noise.P0 = data->P0.cast<T>();  // not tuned
+    const NoiseModel<T> noise = noise_of(*data, pins, theta);
     std::vector<RunScores<T>> runs(which.size());
     parallel_for(which.size(), threads,
                  [&](std::size_t k) { runs[k] = run_scores(*data, which[k], noise); });
@@ -124,12 +160,14 @@ struct WholeRunObjective {
   const TuningProblem::Data* data;
   std::vector<std::size_t> which;
   int threads = 1;
+  Pins pins;
 
   bool operator()(const double* theta, double* cost) const {
-    const NoiseModel<double> noise = noise_model(data->parameters, data->fixed, theta);
+    const NoiseModel<double> noise = noise_of(*data, pins, theta);
     FilterSettings s = data->settings;
     s.Q = noise.Q;
     s.R = noise.R;
+    s.P0 = noise.P0;
     std::vector<TruthErrors> runs(which.size());
     // Logs side by side take the cores already: each run on one thread.
     const RunThreads per_run = threads > 1 && which.size() > 1 ? RunThreads::One : RunThreads::Auto;
@@ -150,30 +188,31 @@ struct WholeRunObjective {
 
 template <int N>
 ceres::FirstOrderFunction* make(const TuningProblem::Data* data, std::vector<std::size_t> which,
-                                int threads) {
+                                int threads, Pins pins) {
   if (data->whole_run)
     return new ceres::NumericDiffFirstOrderFunction<WholeRunObjective, ceres::CENTRAL, N>(
-        new WholeRunObjective{data, std::move(which), threads});
+        new WholeRunObjective{data, std::move(which), threads, std::move(pins)});
   return new ceres::AutoDiffFirstOrderFunction<RunObjective<N>, N>(
-      new RunObjective<N>{data, std::move(which), threads});
+      new RunObjective<N>{data, std::move(which), threads, std::move(pins)});
 }
 
-// Ceres sizes its Jets at compile time: one instantiation per count of free slots.
+// Ceres sizes its Jets at compile time: one instantiation per count of moving slots.
 ceres::FirstOrderFunction* make_function(const TuningProblem::Data* data,
-                                         std::vector<std::size_t> which, int threads = 1) {
-  switch (data->parameters.count()) {
+                                         std::vector<std::size_t> which, int threads = 1,
+                                         Pins pins = {}) {
+  switch (pins.moving(data->parameters.count())) {
     case 1:
-      return make<1>(data, std::move(which), threads);
+      return make<1>(data, std::move(which), threads, std::move(pins));
     case 2:
-      return make<2>(data, std::move(which), threads);
+      return make<2>(data, std::move(which), threads, std::move(pins));
     case 3:
-      return make<3>(data, std::move(which), threads);
+      return make<3>(data, std::move(which), threads, std::move(pins));
     case 4:
-      return make<4>(data, std::move(which), threads);
+      return make<4>(data, std::move(which), threads, std::move(pins));
     case 5:
-      return make<5>(data, std::move(which), threads);
+      return make<5>(data, std::move(which), threads, std::move(pins));
     case 6:
-      return make<6>(data, std::move(which), threads);
+      return make<6>(data, std::move(which), threads, std::move(pins));
   }
   throw std::invalid_argument("tuning: between 1 and 6 free noise parameters");
 }
@@ -266,6 +305,74 @@ TuningProblem::TuningProblem(const std::vector<const PositionLog*>& logs,
     if (!scores.ok) throw fails_at_start(*logs_[i]);
     data_.terms.push_back(term_count(objective, scores));
   }
+  set_lower_bounds();
+}
+
+// The bounds below which the logs cannot tell a parameter from less of it.
+//
+// R: the likelihood on real laps prefers an R far below the positions' own
+// noise (the motion model's mismatch passes for less noise), so R is held
+// at or above the noise estimate's lower 95% limit (measurement_noise.hpp):
+// sigma = 1.4826 median |d4| has relative standard error 1.17 / sqrt(n)
+// (the MAD's 37% efficiency at the normal) for n independent differences;
+// overlapping fourth differences are correlated (lag 1: -0.8), so n is
+// taken as N / 5, the runs of five that do not overlap (conservative), and
+// sigma_low = (1 - 1.96 x 1.17 / sqrt(N / 5)) sigma, at least half of it.
+//
+// Q (and the model bank's q-accel): a process noise whose variance
+// accumulated over the fit window W is 1% of R, q W = 0.01 R (q-accel:
+// q W^3 / 3 = 0.01 R), is below what a window's positions resolve (their
+// mean alone has variance R / n, n <= 100 samples), so no less is sought.
+void TuningProblem::set_lower_bounds() {
+  lower_.fill(-std::numeric_limits<double>::infinity());
+  const auto log_sd = [](double variance) { return 0.5 * std::log(variance); };
+  const bool tunes_r = parameters_.free[kRee] || parameters_.free[kRnn];
+  if (tunes_r) {
+    Vec2 factor = Vec2::Zero();
+    Mat2 R = Mat2::Zero();
+    std::size_t n = 0, differences = 0;
+    for (const PositionLog* log : logs_) {
+      if (log->has_noise) continue;
+      const NoiseEstimate e = estimate_noise(*log);
+      if (!e.ok) continue;
+      const double f =
+          std::max(0.5, 1 - 1.96 * 1.17 / std::sqrt(static_cast<double>(e.differences) / 5));
+      factor += Vec2(f, f);
+      R += e.R;
+      differences += e.differences;
+      ++n;
+      noiseless_ = noiseless_ || e.sigma.minCoeff() <= 1.001 * kMinSigma;
+    }
+    Mat2 R_low = Mat2::Identity() * kMinSigma * kMinSigma;
+    if (n > 0) {
+      const Mat2 D = (factor / double(n)).asDiagonal();
+      R_low = D * (R / double(n)) * D;
+      if (!parameters_.free[kRen]) R_low(0, 1) = R_low(1, 0) = 0;  // diagonal: per axis
+    }
+    const auto r = cholesky_slots(R_low, kMinSigma * kMinSigma);
+    lower_[kRee] = std::max(r[0], std::log(kMinSigma));
+    lower_[kRnn] = std::max(r[1], std::log(kMinSigma));
+    const std::string why =
+        n > 0 ? "the noise estimate's 95% lower limit, " + std::to_string(differences) +
+                    " fourth differences"
+              : "no noise estimate: 0.1 mm, no noise at all";
+    lower_why_[kRee] = lower_why_[kRnn] = why;
+  }
+  // The fit window in seconds on the first log (the model bank: the start's).
+  const ResolvedSettings rs = resolve(settings_, *logs_.front());
+  const double W = settings_.fit_window.seconds ? settings_.fit_window.value
+                                                : settings_.fit_window.value * rs.median_dt;
+  const double r_ee = settings_.R(0, 0), r_nn = settings_.R(1, 1);
+  const std::string why = "accumulates 1% of R over the " + SampleSpan{W, true}.str() +
+                          " fit window";
+  if (data_.model == FilterModel::Circle) {
+    lower_[kQee] = log_sd(0.01 * r_ee / W);
+    lower_[kQnn] = log_sd(0.01 * r_nn / W);
+    lower_why_[kQee] = lower_why_[kQnn] = why;
+  } else {
+    lower_[kQaccel] = log_sd(3 * 0.01 * 0.5 * (r_ee + r_nn) / (W * W * W));
+    lower_why_[kQaccel] = why;
+  }
 }
 
 std::vector<double> TuningProblem::initial() const {
@@ -298,10 +405,13 @@ TuningProblem::Solution TuningProblem::solve(std::vector<double> start, int max_
   return solve_on(all_of(size()), std::move(start), max_iterations, threads);
 }
 
-TuningProblem::Solution TuningProblem::solve_on(const std::vector<std::size_t>& which,
-                                                std::vector<double> start, int max_iterations,
-                                                int threads) const {
-  ceres::GradientProblem problem(make_function(&data_, which, threads));  // takes ownership
+namespace {
+
+// One Ceres run over the moving parameters `theta` (the others held by `pins`).
+TuningProblem::Solution ceres_solve(const TuningProblem::Data& data,
+                                    const std::vector<std::size_t>& which, const Pins& pins,
+                                    std::vector<double> theta, int max_iterations, int threads) {
+  ceres::GradientProblem problem(make_function(&data, which, threads, pins));  // takes ownership
   ceres::GradientProblemSolver::Options options;
   options.max_num_iterations = max_iterations;
   options.logging_type = ceres::SILENT;
@@ -315,19 +425,68 @@ TuningProblem::Solution TuningProblem::solve_on(const std::vector<std::size_t>& 
   options.parameter_tolerance = 1e-6;
   options.max_num_line_search_step_size_iterations = 6;
   ceres::GradientProblemSolver::Summary summary;
-  ceres::Solve(options, problem, start.data(), &summary);
+  ceres::Solve(options, problem, theta.data(), &summary);
   if (summary.termination_type == ceres::FAILURE ||
       summary.termination_type == ceres::USER_FAILURE || !std::isfinite(summary.final_cost))
     throw SolverError("Ceres stopped: " + summary.message);
-  for (int i = 0, k = 0; i < kSlots; ++i) {
-    if (!parameters_.free[i]) continue;
-    if ((i == kRee || i == kRnn) && start[k] < std::log(kMinSigma))
+  return {std::move(theta), summary.final_cost, static_cast<int>(summary.iterations.size()), {}};
+}
+
+}  // namespace
+
+TuningProblem::Solution TuningProblem::solve_on(const std::vector<std::size_t>& which,
+                                                std::vector<double> start, int max_iterations,
+                                                int threads) const {
+  const int n = parameters_.count();
+  std::vector<int> slot;  // of each free parameter
+  for (int i = 0; i < kSlots; ++i)
+    if (parameters_.free[i]) slot.push_back(i);
+  for (int j = 0; j < n; ++j)
+    start[j] = std::max(start[j], lower_[slot[j]]);
+  Pins pins{std::vector<bool>(n, false), std::vector<double>(n, 0.0)};
+  Solution out{start, kNaN, 0, {}};
+  // The active set: hold what ran below its bound, solve the rest again;
+  // release a held one whose gradient points back inside. Each round holds
+  // or releases one at least, so 2n + 1 rounds end it.
+  for (int round = 0; round <= 2 * n; ++round) {
+    std::vector<double> moving;
+    for (int j = 0; j < n; ++j)
+      if (!pins.held[j]) moving.push_back(out.theta[j]);
+    if (!moving.empty()) {
+      const Solution s = ceres_solve(data_, which, pins, moving, max_iterations, threads);
+      out.iterations += s.iterations;
+      const std::array<double, kSlots> all =
+          pins.expand(n, s.theta.data(), static_cast<int>(s.theta.size()));
+      out.theta.assign(all.begin(), all.begin() + n);
+    }
+    bool changed = false;
+    for (int j = 0; j < n; ++j)
+      if (!pins.held[j] && out.theta[j] < lower_[slot[j]]) {
+        pins.held[j] = changed = true;
+        out.theta[j] = pins.value[j] = lower_[slot[j]];
+      }
+    if (changed) continue;
+    std::vector<double> gradient(n, kNaN);
+    {
+      const std::unique_ptr<ceres::FirstOrderFunction> f(make_function(&data_, which));
+      if (!f->Evaluate(out.theta.data(), &out.cost, gradient.data()))
+        throw SolverError("the filter fails at the solution");
+    }
+    for (int j = 0; j < n; ++j)
+      if (pins.held[j] && gradient[j] < 0) {
+        pins.held[j] = false;
+        changed = true;
+      }
+    if (!changed) break;
+  }
+  for (int j = 0; j < n; ++j)
+    if (pins.held[j]) out.at_bound.push_back(slot[j]);
+  for (int i : out.at_bound)
+    if ((i == kRee || i == kRnn) && noiseless_)
       throw SolverError(
           "the likelihood has no maximum: R goes to zero (the measurements look noiseless); "
           "give R (--sigma) and tune Q with --objective truth-rmse");
-    ++k;
-  }
-  return {std::move(start), summary.final_cost, static_cast<int>(summary.iterations.size())};
+  return out;
 }
 
 // ---------------------------------------------------------------- tune
@@ -344,6 +503,12 @@ std::string TuneOptions::problem() const {
   if (folds < 2) return "--folds must be >= 2";
   if (max_iterations < 1) return "--max-iterations must be >= 1";
   if (!(horizon > 0) || !std::isfinite(horizon)) return "--horizon must be a number of seconds > 0";
+  if (!positive(observation_windows))
+    return "--observation-windows: give one or more spans in seconds > 0";
+  if (starts < 1 || starts > 3) return "--starts must be 1, 2 or 3";
+  if (tune_p0 && full_covariance)
+    return "--tune-p0 with --full-covariance: at most 6 free parameters (P0 is diagonal; tune "
+           "it with diagonal Q and R)";
   return "";
 }
 
@@ -419,6 +584,7 @@ struct Search {
     c.stage = stage;
     c.window = s.fit_window;
     c.baseline = s.baseline;
+    c.observation_window = s.observation_window;
     const ResolvedSettings rs = resolve(s, logs.front());
     c.window_samples = s.fit_window.samples(rs.median_dt);
     c.baseline_samples = rs.fit.baseline;
@@ -437,11 +603,11 @@ struct Search {
       if (!std::isfinite(c.train))
         throw SolverError("the filter fails at the starting Q and R; start from other values");
     } else {
-      const TuningProblem::Solution full =
-          problem.solve(warm, options.max_iterations, options.threads);
+      const TuningProblem::Solution full = solve_from_starts(problem, warm, c);
       theta = full.theta;
       c.train = full.cost;
       c.iterations = full.iterations;
+      c.at_bound = full.at_bound;
       // Each fold: tuned on the other pieces from the all-data optimum, scored on its own.
       std::vector<double> score(folds, kNaN);
       std::vector<std::size_t> count(folds, 0);
@@ -467,11 +633,131 @@ struct Search {
         c.iterations += iterations[f];
       }
       c.held_out = held;
+      describe_bounds(problem, c);
+      warn_where_flat(problem, theta, c);
     }
     c.settings = problem.settings_for(theta);
     c.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (theta_out) *theta_out = theta;
     return c;
+  }
+
+  // The all-data solve from several starts: `warm`, then its process noise
+  // x0.1 and x10 (variances, so the log-sd slots move by log(factor) / 2);
+  // the best training objective wins. Starts run side by side.
+  TuningProblem::Solution solve_from_starts(const TuningProblem& problem,
+                                            const std::vector<double>& warm, Candidate& c) const {
+    static const char* const kNames[] = {"warm", "Qx0.1", "Qx10"};
+    std::vector<std::vector<double>> starts{warm};
+    for (double factor : {0.1, 10.0}) {
+      if (static_cast<int>(starts.size()) >= options.starts) break;
+      std::vector<double> t = warm;
+      for (int i = 0, k = 0; i < kSlots; ++i) {
+        if (!parameters.free[i]) continue;
+        if (is_process_noise(i) && is_log_sd(i)) t[k] += 0.5 * std::log(factor);
+        ++k;
+      }
+      starts.push_back(std::move(t));
+    }
+    std::vector<TuningProblem::Solution> solutions(starts.size());
+    std::vector<std::string> errors(starts.size());
+    const int per_solve = starts.size() > 1 ? 1 : options.threads;
+    parallel_for(starts.size(), options.threads, [&](std::size_t k) {
+      try {
+        solutions[k] = problem.solve(starts[k], options.max_iterations, per_solve);
+      } catch (const SolverError& e) {
+        errors[k] = e.what();
+        solutions[k].cost = kNaN;
+      }
+    });
+    std::size_t best = starts.size();
+    int iterations = 0;
+    for (std::size_t k = 0; k < starts.size(); ++k) {
+      iterations += solutions[k].iterations;
+      if (std::isfinite(solutions[k].cost) &&
+          (best == starts.size() || solutions[k].cost < solutions[best].cost))
+        best = k;
+    }
+    if (best == starts.size()) throw SolverError(errors.front());
+    c.starts = static_cast<int>(starts.size());
+    c.start_won = kNames[best];
+    solutions[best].iterations = iterations;
+    return solutions[best];
+  }
+
+  static const char* unit(int slot) {
+    return slot == kQaccel ? "m^2/s^3" : slot == kQturn ? "rad^2/s^3" : is_process_noise(slot) ? "m^2/s" : "m^2";
+  }
+  static std::string number(double v) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.4g", v);
+    return buf;
+  }
+
+  // The bounds of the free slots, one line per reason, and a warning per
+  // slot that ended on its bound.
+  void describe_bounds(const TuningProblem& problem, Candidate& c) const {
+    std::vector<std::string> whys;
+    for (int i = 0; i < kSlots; ++i) {
+      if (!parameters.free[i] || problem.lower_why(i).empty()) continue;
+      const std::string& why = problem.lower_why(i);
+      if (std::find(whys.begin(), whys.end(), why) != whys.end()) continue;
+      whys.push_back(why);
+      std::string line;
+      int last = i;
+      for (int j = i; j < kSlots; ++j)
+        if (parameters.free[j] && problem.lower_why(j) == why) {
+          line.append(line.empty() ? "" : ", ").append(slot_name(j)).append(" >= ");
+          line.append(number(problem.lower_variance(j)));
+          last = j;
+        }
+      c.bounds.push_back(line + " " + unit(last) + " (" + why + ")");
+    }
+    for (int i : c.at_bound)
+      c.warnings.push_back(std::string(slot_name(i)) +
+                           " is not identifiable from these logs: at its lower bound " +
+                           number(problem.lower_variance(i)) + " " + unit(i) + " (" +
+                           problem.lower_why(i) + ")");
+  }
+
+  // A slot the objective is flat in: a factor 2 either way on its variance
+  // changes the objective by less than the likelihood-ratio test's 95%
+  // threshold (2 N dJ < 3.84 for N terms of a mean negative log-likelihood
+  // J), or by less than 0.1% of an RMSE.
+  void warn_where_flat(const TuningProblem& problem, const std::vector<double>& theta,
+                       Candidate& c) const {
+    const double f0 = problem.evaluate(theta);
+    if (!std::isfinite(f0)) return;
+    std::size_t terms = 0;
+    for (std::size_t i = 0; i < problem.size(); ++i)
+      terms += problem.terms(i);
+    const bool likelihood = options.objective == Objective::Likelihood;
+    const double threshold =
+        likelihood ? 1.92 / static_cast<double>(std::max<std::size_t>(terms, 1)) : 1e-3 * f0;
+    for (int i = 0, k = 0; i < kSlots; ++i) {
+      if (!parameters.free[i]) continue;
+      const int at = k++;
+      if (!is_log_sd(i) ||
+          std::find(c.at_bound.begin(), c.at_bound.end(), i) != c.at_bound.end())
+        continue;
+      double change = 0;
+      for (double step : {0.5 * std::log(2.0), -0.5 * std::log(2.0)}) {
+        std::vector<double> t = theta;
+        t[at] += step;
+        if (t[at] < problem.lower(i)) continue;
+        const double f = problem.evaluate(t);
+        change = std::max(change, std::isfinite(f) ? std::abs(f - f0) : HUGE_VAL);
+      }
+      if (change < threshold)
+        c.warnings.push_back(
+            std::string(slot_name(i)) +
+            " is not identifiable from these logs: the objective is flat in it (a factor 2 "
+            "changes it by " +
+            number(change) + ", below " + number(threshold) +
+            (likelihood ? ", the 95% likelihood-ratio threshold 1.92 / " + std::to_string(terms) +
+                              " terms)"
+                        : ", 0.1% of the RMSE)"));
+    }
   }
 
   /// A row for a candidate whose solve failed: its spans and why.
@@ -534,6 +820,7 @@ void set_up_search(Search& search, std::string& scheme) {
   search.parameters = NoiseParameters::for_model(
       search.base.model, true, options.objective == Objective::Likelihood && r_used,
       options.full_covariance);
+  if (options.tune_p0) search.parameters = search.parameters.with_p0();
   if (logs.size() >= 2) {
     for (const PositionLog& log : logs)
       search.segments.push_back(log);
@@ -611,13 +898,16 @@ TuneResult tune(const std::vector<PositionLog>& logs, const FilterSettings& star
   // Why nothing fitted, for the message: the shortest window too long for a piece.
   double shortest = std::numeric_limits<double>::infinity();
   Search::Fit short_fit;
-  const auto consider = [&](const std::string& stage, double w, double b) {
-    const FilterSettings s = search.with_spans(w, b);
+  const auto consider = [&](const std::string& stage, double w, double b, SampleSpan observe) {
+    FilterSettings s = search.with_spans(w, b);
+    s.observation_window = observe;
     const ResolvedSettings rs = resolve(s, logs.front());
     const int window_samples = s.fit_window.samples(rs.median_dt);
+    const int observe_samples = observe.samples(rs.median_dt);
     for (const Candidate& c : result.table)  // the same spans in samples: done already
       if (c.stage != "start" && c.window_samples == window_samples &&
-          c.baseline_samples == rs.fit.baseline)
+          c.baseline_samples == rs.fit.baseline &&
+          c.observation_window.samples(rs.median_dt) == observe_samples)
         return;
     const Search::Fit fit = search.fits(s);
     switch (fit.fits) {
@@ -653,7 +943,7 @@ TuneResult tune(const std::vector<PositionLog>& logs, const FilterSettings& star
   } else {
     for (double b : options.baselines)
       for (double w : options.windows)
-        consider("grid", w, b);
+        consider("grid", w, b, start.observation_window);
     if (best_row == 0) {
       // The tune fails only when every candidate did.
       for (const Candidate& c : result.table)
@@ -665,16 +955,37 @@ TuneResult tune(const std::vector<PositionLog>& logs, const FilterSettings& star
     const double w0 = result.table[best_row].window.value,
                  b0 = result.table[best_row].baseline.value;
     for (double w : around(options.windows, w0))
-      consider("refine", w, b0);
+      consider("refine", w, b0, start.observation_window);
     for (double b : around(options.baselines, b0))
-      consider("refine", w0, b);
+      consider("refine", w0, b, start.observation_window);
+  }
+  if (options.objective == Objective::Prediction && start.model == FilterModel::Circle) {
+    // The predictor's observation window at the best spans: it does not
+    // change the filter, only what the objective scores.
+    const double w0 = result.table[best_row].window.value,
+                 b0 = result.table[best_row].baseline.value;
+    for (double o : options.observation_windows)
+      consider("observe", w0, b0, SampleSpan{o, true});
   }
 
-  result.chosen = best_row;
-  result.settings = result.table[best_row].settings;
-  result.settings.gate = start.gate;  // tuned without it; kept as the user set it
+  // The starting config was scored on the same held-out pieces (untuned, so
+  // its score there is its score on all of them): a tune that does not beat
+  // it writes the start, not a worse config.
+  const Candidate& best_tuned = result.table[best_row];
+  result.bounds = best_tuned.bounds;
+  result.warnings = best_tuned.warnings;
+  result.best = best_row;
+  result.kept_start = !(best_tuned.held_out < result.table[0].held_out);
+  result.chosen = result.kept_start ? 0 : best_row;
+  if (result.kept_start) {
+    result.settings = start;
+    result.settings.fit_source = FitSource::Measurements;  // as it was scored
+  } else {
+    result.settings = best_tuned.settings;
+    result.settings.gate = start.gate;  // tuned without it; kept as the user set it
+  }
 
-  truth_rmse(logs, search.base, result.table[best_row].settings, result);
+  truth_rmse(logs, search.base, result.table[result.chosen].settings, result);
   return result;
 }
 

@@ -36,6 +36,7 @@
 // over time blocks (the log cut into k pieces, each filtered on its own).
 
 #include <array>
+#include <cmath>
 #include <cstddef>
 #include <functional>
 #include <stdexcept>
@@ -84,14 +85,26 @@ class TuningProblem {
     std::vector<double> theta;
     double cost = 0;
     int iterations = 0;
+    std::vector<int> at_bound;  ///< slots (NoiseSlot) that ended on their lower bound
   };
-  /// Minimises from `start`; throws SolverError when Ceres fails or the
-  /// optimum is degenerate (R going to zero: a noiseless log).
-  /// `threads` replay that many logs at a time.
+  /// Minimises from `start` (raised to the lower bounds) within the lower
+  /// bounds: a slot that runs below its bound is held there and the others
+  /// solved again (an active set), and released when the gradient points
+  /// back inside. Throws SolverError when Ceres fails or R ends on its bound
+  /// on a log whose noise estimate is its floor (a noiseless log: the
+  /// likelihood has no maximum). `threads` replay that many logs at a time.
   Solution solve(std::vector<double> start, int max_iterations = 200, int threads = 1) const;
   /// The same on the subset `which` of the logs.
   Solution solve_on(const std::vector<std::size_t>& which, std::vector<double> start,
                     int max_iterations = 200, int threads = 1) const;
+
+  /// The lower bound of a free or fixed slot (NoiseSlot, in its own units:
+  /// the log of a standard deviation), -inf where there is none.
+  double lower(int slot) const { return lower_[slot]; }
+  /// Why the bound of `slot` is where it is, in words; empty without one.
+  const std::string& lower_why(int slot) const { return lower_why_[slot]; }
+  /// The bound of `slot` as a variance (R, P0 [m^2]; Q [m^2/s]; q-accel [m^2/s^3]).
+  double lower_variance(int slot) const { return std::exp(2 * lower_[slot]); }
 
   /// The settings with the noise of `theta`.
   FilterSettings settings_for(const std::vector<double>& theta) const;
@@ -120,16 +133,21 @@ class TuningProblem {
   };
 
  private:
+  void set_lower_bounds();
   std::vector<const PositionLog*> logs_;
   FilterSettings settings_;
   NoiseParameters parameters_;
   Data data_;
+  std::array<double, kSlots> lower_{};
+  std::array<std::string, kSlots> lower_why_{};
+  bool noiseless_ = false;  ///< some log's noise estimate is at its floor
 };
 
 /// One row of the tuning table.
 struct Candidate {
-  std::string stage;  ///< "start", "grid" or "refine"
+  std::string stage;  ///< "start", "grid", "refine" or "observe" (prediction: observation windows)
   SampleSpan window, baseline;
+  SampleSpan observation_window;  ///< the predictor's (searched by the prediction objective)
   int window_samples = 0;  ///< on the first log
   int baseline_samples = 0;
   FilterSettings settings;  ///< Q and R tuned on all the data
@@ -140,6 +158,11 @@ struct Candidate {
   /// Why its solve failed (a boundary, Ceres, the filter): it is kept in the
   /// table and skipped; empty when it did not.
   std::string failed;
+  int starts = 0;           ///< starting points of its all-data solve
+  std::string start_won;    ///< the one with the best training objective: "warm", "Qx0.1", "Qx10"
+  std::vector<int> at_bound;  ///< slots (NoiseSlot) on their lower bound after the all-data solve
+  std::vector<std::string> bounds;    ///< its lower bounds in words (TuneResult::bounds)
+  std::vector<std::string> warnings;  ///< its unidentifiable parameters (TuneResult::warnings)
 };
 
 struct TuneOptions {
@@ -152,6 +175,13 @@ struct TuneOptions {
   bool full_covariance = false;  ///< full 2x2 Q and R (Cholesky), not diagonal
   int max_iterations = 200;      ///< per Ceres solve
   int threads = 2;               ///< folds (and the logs of one solve) run in parallel
+  /// Starting points per candidate: the warm start (the best so far), then
+  /// its process noise x0.1 and x10; the best training objective is kept.
+  int starts = 3;
+  /// Objective::Prediction: the predictor's observation windows [s] tried at
+  /// the best fit-window and baseline ("observe" rows).
+  std::vector<double> observation_windows{1.0, 2.0, 3.0};
+  bool tune_p0 = false;  ///< tune P0's diagonal too (written as p0-*)
   /// Called after each candidate (the row just added to the table).
   std::function<void(const Candidate&)> progress;
   /// Empty when valid, else what is wrong, naming the option.
@@ -167,6 +197,16 @@ struct TuneResult {
   /// Filtered RMSE against truth on all the data, start and chosen; NaN
   /// without truth in every log.
   double start_truth_rmse = 0, chosen_truth_rmse = 0;
+  /// No candidate beat the starting config held-out: its settings are
+  /// written (chosen is 0).
+  bool kept_start = false;
+  std::size_t best = 0;  ///< the best held-out tuned row (chosen, unless kept_start)
+  /// The chosen candidate's lower bounds, one line per kind, in words.
+  std::vector<std::string> bounds;
+  /// A parameter the logs cannot identify, named: on its lower bound, or
+  /// the objective flat in it (a factor 2 changes it by less than the
+  /// likelihood-ratio test's 95% threshold, or 0.1% of an RMSE).
+  std::vector<std::string> warnings;
 };
 
 /// The whole tune. Throws ConfigError (bad options, no truth for a truth
