@@ -104,6 +104,10 @@ int main(int argc, char** argv) {
         std::printf("  held-out objective: starting config %.5g, tuned %.5g (%+.5g); train %.5g\n",
                     first.held_out, chosen.held_out, chosen.held_out - first.held_out,
                     chosen.train);
+      if (const std::size_t n = tsp::tuning::best_tuned(r).outliers)
+        std::printf("  %zu innovations beyond chi2(2) 99.9%% at the start (NIS scaled to its median) "
+                    "left out of the likelihood as outliers\n",
+                    n);
       for (const std::string& b : r.bounds)
         std::printf("  lower bound: %s\n", b.c_str());
       if (std::isfinite(r.start_truth_rmse))

@@ -1,5 +1,8 @@
 #include "tuning/replay.hpp"
 
+#include <algorithm>
+#include <cmath>
+
 #include "core/interpolation.hpp"
 
 #include <limits>
@@ -44,6 +47,25 @@ PredictionTarget prediction_target(const PositionLog& log, const ResolvedSetting
         [&](std::size_t k) -> const Vec2& { return log.truth[k]; }, log.rows[i].t + horizon, at,
         target.truth[i]);
   return target;
+}
+
+std::size_t mark_outliers(const PositionLog& log, MotionTrace& trace,
+                          const NoiseModel<double>& noise) {
+  std::vector<double> nis;
+  trace.outlier.clear();
+  replay(log, trace, noise, false, nullptr, &nis);
+  std::vector<double> finite;
+  for (double x : nis)
+    if (std::isfinite(x)) finite.push_back(x);
+  if (finite.empty()) return 0;
+  std::nth_element(finite.begin(), finite.begin() + finite.size() / 2, finite.end());
+  const double median = finite[finite.size() / 2];
+  const double limit = 13.8 * std::max(1.0, median / 1.386);
+  trace.outlier.assign(nis.size(), 0);
+  std::size_t marked = 0;
+  for (std::size_t i = 0; i < nis.size(); ++i)
+    if (std::isfinite(nis[i]) && nis[i] > limit) trace.outlier[i] = 1, ++marked;
+  return marked;
 }
 
 }  // namespace tsp::tuning

@@ -42,6 +42,9 @@ struct MotionTrace {
   std::vector<MotionInput<double>> model;  ///< per row: the fitted input after it
   bool speed_from_column = false;
   std::size_t updated = 0;  ///< rows with an innovation
+  /// Per row, or empty: an update the likelihood leaves out (an outlier at
+  /// the start, mark_outliers); the filter still takes it, as the run does.
+  std::vector<char> outlier;
 };
 
 /// Runs Tracker<double> over `log` and records its decisions. Throws
@@ -71,6 +74,7 @@ struct RunScores {
   std::size_t updated = 0;      ///< terms of nll
   std::size_t compared = 0;     ///< terms of squared_error
   std::size_t predictions = 0;  ///< terms of prediction_error
+  std::size_t outliers = 0;     ///< updates left out of nll (MotionTrace::outlier)
   bool ok = true;               ///< false: S was not positive definite at some row
 };
 
@@ -112,9 +116,12 @@ class RowScorer {
 /// `truth` adds the squared error against the log's truth columns;
 /// `prediction` runs the predictor (eq. 19-21) on the filtered states, as
 /// tsp-filter does, and adds its squared error at the target's horizon.
+/// `nis`, for T = double: each row's NIS (NaN where it did not update).
 template <typename T>
 RunScores<T> replay(const PositionLog& data, const MotionTrace& trace, const NoiseModel<T>& noise,
-                    bool truth = false, const PredictionTarget* prediction = nullptr) {
+                    bool truth = false, const PredictionTarget* prediction = nullptr,
+                    std::vector<double>* nis = nullptr) {
+  if (nis) nis->assign(data.rows.size(), std::numeric_limits<double>::quiet_NaN());
   RunScores<T> out;
   Belief<T> b;
   double t_prev = 0, speed = std::numeric_limits<double>::quiet_NaN();
@@ -141,9 +148,15 @@ RunScores<T> replay(const PositionLog& data, const MotionTrace& trace, const Noi
         return out;
       }
       if (updated) {
-        // The Gaussian log-likelihood of the innovation without its constant.
-        out.nll += neg_log_likelihood(o.innovation);
-        ++out.updated;
+        if constexpr (std::is_same_v<T, double>)
+          if (nis) (*nis)[i] = o.innovation.nis;
+        if (!trace.outlier.empty() && trace.outlier[i]) {
+          ++out.outliers;
+        } else {
+          // The Gaussian log-likelihood of the innovation without its constant.
+          out.nll += neg_log_likelihood(o.innovation);
+          ++out.updated;
+        }
       }
     }
     if (std::isfinite(m.speed)) speed = m.speed;
@@ -151,6 +164,15 @@ RunScores<T> replay(const PositionLog& data, const MotionTrace& trace, const Noi
   }
   return out;
 }
+
+/// Marks in `trace` the updates whose NIS at `noise` (the start) is beyond
+/// chi2(2)'s 99.9% point, 13.8, once the NIS are scaled so that their median
+/// is chi2(2)'s, 1.386 (a start that is off by a factor does not make every
+/// row an outlier). No Gaussian Q or R explains such a jump; left in the
+/// likelihood, one 5 m outlier among 0.3 m noise drives Q up tenfold.
+/// Returns how many it marked.
+std::size_t mark_outliers(const PositionLog& log, MotionTrace& trace,
+                          const NoiseModel<double>& noise);
 
 /// A model of the bank (cv, ctrv, imm: `rs.settings.model`) over the log
 /// `data` at the noise `noise`, by its own Tracker: no fit decides anything

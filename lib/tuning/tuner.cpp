@@ -247,7 +247,7 @@ Objective parse_objective(const std::string& name) {
 
 TuningProblem::TuningProblem(const std::vector<const PositionLog*>& logs,
                              const FilterSettings& settings, Objective objective,
-                             const NoiseParameters& parameters, double horizon)
+                             const NoiseParameters& parameters, double horizon, bool robust)
     : logs_(logs), settings_(settings), parameters_(parameters) {
   settings_.fit_source = FitSource::Measurements;  // the smooth objective (METHOD.md item 4)
   settings_.gate = 0;
@@ -296,6 +296,9 @@ TuningProblem::TuningProblem(const std::vector<const PositionLog*>& logs,
   }
   // The terms do not depend on Q and R: count them once, at the start.
   NoiseModel<double> start = NoiseModel<double>::from(settings_);
+  if (robust && objective == Objective::Likelihood && data_.model == FilterModel::Circle)
+    for (std::size_t i = 0; i < logs_.size(); ++i)
+      outliers_ += mark_outliers(*logs_[i], data_.traces[i], start);
   for (std::size_t i = 0; i < logs_.size(); ++i) {
     if (data_.whole_run) {
       data_.terms.push_back(run_filter(*logs_[i], data_.settings).truth.prediction_count[0]);
@@ -595,7 +598,8 @@ struct Search {
                 std::vector<double>* theta_out) const {
     const auto t0 = std::chrono::steady_clock::now();
     Candidate c = row(stage, s);
-    const TuningProblem problem(pieces, s, options.objective, parameters, options.horizon);
+    const TuningProblem problem(pieces, s, options.objective, parameters, options.horizon, true);
+    c.outliers = problem.outliers();
     std::vector<double> theta;
     if (stage == "start") {
       theta = problem.initial();

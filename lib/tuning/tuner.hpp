@@ -69,8 +69,14 @@ class TuningProblem {
   /// tuned; `horizon` [s] is the prediction objective's. Throws ConfigError
   /// for settings that do not fit a log, SolverError when the filter fails
   /// at the starting noise.
+  /// `robust`: the likelihood leaves out the updates that are outliers at
+  /// the start (mark_outliers); the filter still takes them.
   TuningProblem(const std::vector<const PositionLog*>& logs, const FilterSettings& settings,
-                Objective objective, const NoiseParameters& parameters, double horizon = 1.0);
+                Objective objective, const NoiseParameters& parameters, double horizon = 1.0,
+                bool robust = false);
+
+  /// Updates the likelihood leaves out (robust), over all logs.
+  std::size_t outliers() const { return outliers_; }
 
   const NoiseParameters& parameters() const { return parameters_; }
   /// The free parameters of the settings given (the solver's start).
@@ -141,6 +147,7 @@ class TuningProblem {
   std::array<double, kSlots> lower_{};
   std::array<std::string, kSlots> lower_why_{};
   bool noiseless_ = false;  ///< some log's noise estimate is at its floor
+  std::size_t outliers_ = 0;
 };
 
 /// One row of the tuning table.
@@ -150,6 +157,7 @@ struct Candidate {
   SampleSpan observation_window;  ///< the predictor's (searched by the prediction objective)
   int window_samples = 0;  ///< on the first log
   int baseline_samples = 0;
+  std::size_t outliers = 0;  ///< updates the likelihood left out (outliers at the start)
   FilterSettings settings;  ///< Q and R tuned on all the data
   double train = 0;         ///< objective on all the data, tuned on all of it
   double held_out = 0;      ///< pooled objective on each fold, tuned without it
