@@ -69,13 +69,13 @@ int main(int argc, char** argv) {
                        tsp::tuning::candidate_text(c).c_str(), c.failed.c_str());
           return;
         }
-        std::fprintf(stderr,
-                     "tsp-tune: %-7s %s  R %s  train %.5g  held-out %.5g  (%d iterations, %.2f "
-                     "s%s%s)\n",
-                     c.stage.c_str(), tsp::tuning::candidate_text(c).c_str(),
-                     matrix_text(c.settings.R).c_str(), c.train, c.held_out, c.iterations,
-                     c.seconds, c.at_bound.empty() ? "" : "; at bound: ",
-                     tsp::tuning::at_bound_text(c).c_str());
+        std::fprintf(
+            stderr,
+            "tsp-tune: %-7s %s  R %s  train %.5g  held-out %.5g  (%d iterations, %.2f "
+            "s%s%s)\n",
+            c.stage.c_str(), tsp::tuning::candidate_text(c).c_str(),
+            matrix_text(c.settings.R).c_str(), c.train, c.held_out, c.iterations, c.seconds,
+            c.at_bound.empty() ? "" : "; at bound: ", tsp::tuning::at_bound_text(c).c_str());
       };
     const tsp::tuning::TuneResult r = tsp::tuning::tune(logs, start, tuning);
     const Candidate& chosen = r.table[r.chosen];
@@ -97,17 +97,19 @@ int main(int argc, char** argv) {
                   r.held_out_scheme.c_str());
       std::printf("  %s\n", tsp::tuning::chosen_text(r).c_str());
       if (r.kept_start)
-        std::printf("  held-out objective: starting config %.5g; no candidate beat it (best %.5g): "
-                    "wrote the starting settings\n",
-                    first.held_out, tsp::tuning::best_tuned(r).held_out);
+        std::printf(
+            "  held-out objective: starting config %.5g; no candidate beat it (best %.5g): "
+            "wrote the starting settings\n",
+            first.held_out, tsp::tuning::best_tuned(r).held_out);
       else
         std::printf("  held-out objective: starting config %.5g, tuned %.5g (%+.5g); train %.5g\n",
                     first.held_out, chosen.held_out, chosen.held_out - first.held_out,
                     chosen.train);
       if (const std::size_t n = tsp::tuning::best_tuned(r).outliers)
-        std::printf("  %zu innovations beyond chi2(2) 99.9%% at the start (NIS scaled to its median) "
-                    "left out of the likelihood as outliers\n",
-                    n);
+        std::printf(
+            "  %zu innovations beyond chi2(2) 99.9%% at the start (NIS scaled to its median) "
+            "left out of the likelihood as outliers\n",
+            n);
       for (const std::string& b : r.bounds)
         std::printf("  lower bound: %s\n", b.c_str());
       if (std::isfinite(r.start_truth_rmse))

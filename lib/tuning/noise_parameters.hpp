@@ -42,8 +42,8 @@ enum NoiseSlot : int {
 
 /// The slot's name as the table and the warnings give it ("q_ee", "r_nn", "p0_ee").
 inline const char* slot_name(int slot) {
-  static const char* const names[kSlots] = {"q_ee",    "q_nn",   "q_en",  "r_ee",  "r_nn",
-                                            "r_en",    "q_accel", "q_turn", "p0_ee", "p0_nn"};
+  static const char* const names[kSlots] = {"q_ee", "q_nn",    "q_en",   "r_ee",  "r_nn",
+                                            "r_en", "q_accel", "q_turn", "p0_ee", "p0_nn"};
   return names[slot];
 }
 /// A slot that is the log of a standard deviation (variance e^2a), not a
@@ -63,7 +63,8 @@ struct NoiseParameters {
   /// Diagonal Q and R (the default), or full 2x2 ones.
   static NoiseParameters for_matrices(bool tune_q, bool tune_r, bool full) {
     NoiseParameters p;
-    p.free = {tune_q, tune_q, tune_q && full, tune_r, tune_r, tune_r && full, false, false, false, false};
+    p.free = {tune_q,         tune_q, tune_q && full, tune_r, tune_r,
+              tune_r && full, false,  false,          false,  false};
     return p;
   }
   /// The noise of `model`: Q (for_matrices) for circle; q-accel, and q-turn
@@ -116,8 +117,16 @@ inline std::array<double, kSlots> all_slots(const FilterSettings& s, double floo
   const auto q = cholesky_slots(s.Q), r = cholesky_slots(s.R);
   const auto log_sd = [&](double psd) { return 0.5 * std::log(std::max(psd, floor)); };
   const Mat2& P0 = s.P0.isZero() ? s.R : s.P0;  // zero: the first fix's R
-  return {q[0],           q[1],           q[2],           r[0],           r[1],
-          r[2],           log_sd(s.q_accel), log_sd(s.q_turn), log_sd(P0(0, 0)), log_sd(P0(1, 1))};
+  return {q[0],
+          q[1],
+          q[2],
+          r[0],
+          r[1],
+          r[2],
+          log_sd(s.q_accel),
+          log_sd(s.q_turn),
+          log_sd(P0(0, 0)),
+          log_sd(P0(1, 1))};
 }
 
 /// The free slots of `s`, in slot order: the solver's starting point.

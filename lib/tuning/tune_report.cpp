@@ -101,8 +101,8 @@ std::string table_csv(const TuneResult& r) {
     if (paper) t.append(",").append(fmt("%.9g", Q(0, 0))).append(",").append(fmt("%.9g", Q(0, 1)));
     t.append(",").append(fmt("%.9g", paper ? Q(1, 1) : c.settings.q_accel));
     if (!paper) t.append(",").append(fmt("%.9g", c.settings.q_turn));
-    for (double v : {R(0, 0), R(0, 1), R(1, 1), c.settings.P0(0, 0), c.settings.P0(1, 1),
-                     c.train, c.held_out})
+    for (double v :
+         {R(0, 0), R(0, 1), R(1, 1), c.settings.P0(0, 0), c.settings.P0(1, 1), c.train, c.held_out})
       t.append(",").append(fmt("%.9g", v));
     t.append(",").append(std::to_string(c.iterations)).append(",").append(fmt("%.3f", c.seconds));
     t.append(",").append(std::to_string(c.starts)).append(",").append(c.start_won);
@@ -139,8 +139,8 @@ std::string config_header(const std::vector<PositionLog>& logs, const TuneOption
                 "gate (the run's decisions then depend on the log alone)";
   const Candidate& best = best_tuned(r);
   const std::string scores =
-      r.kept_start ? "starting config " + fmt("%.6g", first.held_out) + "; no candidate beat it (best " +
-                         fmt("%.6g", best.held_out) +
+      r.kept_start ? "starting config " + fmt("%.6g", first.held_out) +
+                         "; no candidate beat it (best " + fmt("%.6g", best.held_out) +
                          "): these are the starting settings, fit on measurements"
                    : "starting config " + fmt("%.6g", first.held_out) + ", tuned " +
                          fmt("%.6g", chosen.held_out) + "; train " + fmt("%.6g", chosen.train);

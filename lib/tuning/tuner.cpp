@@ -355,10 +355,9 @@ void TuningProblem::set_lower_bounds() {
     const auto r = cholesky_slots(R_low, kMinSigma * kMinSigma);
     lower_[kRee] = std::max(r[0], std::log(kMinSigma));
     lower_[kRnn] = std::max(r[1], std::log(kMinSigma));
-    const std::string why =
-        n > 0 ? "the noise estimate's 95% lower limit, " + std::to_string(differences) +
-                    " fourth differences"
-              : "no noise estimate: 0.1 mm, no noise at all";
+    const std::string why = n > 0 ? "the noise estimate's 95% lower limit, " +
+                                        std::to_string(differences) + " fourth differences"
+                                  : "no noise estimate: 0.1 mm, no noise at all";
     lower_why_[kRee] = lower_why_[kRnn] = why;
   }
   // The fit window in seconds on the first log (the model bank: the start's).
@@ -366,8 +365,8 @@ void TuningProblem::set_lower_bounds() {
   const double W = settings_.fit_window.seconds ? settings_.fit_window.value
                                                 : settings_.fit_window.value * rs.median_dt;
   const double r_ee = settings_.R(0, 0), r_nn = settings_.R(1, 1);
-  const std::string why = "accumulates 1% of R over the " + SampleSpan{W, true}.str() +
-                          " fit window";
+  const std::string why =
+      "accumulates 1% of R over the " + SampleSpan{W, true}.str() + " fit window";
   if (data_.model == FilterModel::Circle) {
     lower_[kQee] = log_sd(0.01 * r_ee / W);
     lower_[kQnn] = log_sd(0.01 * r_nn / W);
@@ -690,7 +689,10 @@ struct Search {
   }
 
   static const char* unit(int slot) {
-    return slot == kQaccel ? "m^2/s^3" : slot == kQturn ? "rad^2/s^3" : is_process_noise(slot) ? "m^2/s" : "m^2";
+    return slot == kQaccel          ? "m^2/s^3"
+           : slot == kQturn         ? "rad^2/s^3"
+           : is_process_noise(slot) ? "m^2/s"
+                                    : "m^2";
   }
   static std::string number(double v) {
     char buf[32];
@@ -718,10 +720,9 @@ struct Search {
       c.bounds.push_back(line + " " + unit(last) + " (" + why + ")");
     }
     for (int i : c.at_bound)
-      c.warnings.push_back(std::string(slot_name(i)) +
-                           " is not identifiable from these logs: at its lower bound " +
-                           number(problem.lower_variance(i)) + " " + unit(i) + " (" +
-                           problem.lower_why(i) + ")");
+      c.warnings.push_back(
+          std::string(slot_name(i)) + " is not identifiable from these logs: at its lower bound " +
+          number(problem.lower_variance(i)) + " " + unit(i) + " (" + problem.lower_why(i) + ")");
   }
 
   // A slot the objective is flat in: a factor 2 either way on its variance
@@ -741,8 +742,7 @@ struct Search {
     for (int i = 0, k = 0; i < kSlots; ++i) {
       if (!parameters.free[i]) continue;
       const int at = k++;
-      if (!is_log_sd(i) ||
-          std::find(c.at_bound.begin(), c.at_bound.end(), i) != c.at_bound.end())
+      if (!is_log_sd(i) || std::find(c.at_bound.begin(), c.at_bound.end(), i) != c.at_bound.end())
         continue;
       double change = 0;
       for (double step : {0.5 * std::log(2.0), -0.5 * std::log(2.0)}) {

@@ -155,19 +155,19 @@ struct Candidate {
   std::string stage;  ///< "start", "grid", "refine" or "observe" (prediction: observation windows)
   SampleSpan window, baseline;
   SampleSpan observation_window;  ///< the predictor's (searched by the prediction objective)
-  int window_samples = 0;  ///< on the first log
+  int window_samples = 0;         ///< on the first log
   int baseline_samples = 0;
   std::size_t outliers = 0;  ///< updates the likelihood left out (outliers at the start)
-  FilterSettings settings;  ///< Q and R tuned on all the data
-  double train = 0;         ///< objective on all the data, tuned on all of it
-  double held_out = 0;      ///< pooled objective on each fold, tuned without it
-  int iterations = 0;       ///< Ceres iterations, all solves of this row
-  double seconds = 0;       ///< wall time of this row
+  FilterSettings settings;   ///< Q and R tuned on all the data
+  double train = 0;          ///< objective on all the data, tuned on all of it
+  double held_out = 0;       ///< pooled objective on each fold, tuned without it
+  int iterations = 0;        ///< Ceres iterations, all solves of this row
+  double seconds = 0;        ///< wall time of this row
   /// Why its solve failed (a boundary, Ceres, the filter): it is kept in the
   /// table and skipped; empty when it did not.
   std::string failed;
-  int starts = 0;           ///< starting points of its all-data solve
-  std::string start_won;    ///< the one with the best training objective: "warm", "Qx0.1", "Qx10"
+  int starts = 0;             ///< starting points of its all-data solve
+  std::string start_won;      ///< the one with the best training objective: "warm", "Qx0.1", "Qx10"
   std::vector<int> at_bound;  ///< slots (NoiseSlot) on their lower bound after the all-data solve
   std::vector<std::string> bounds;    ///< its lower bounds in words (TuneResult::bounds)
   std::vector<std::string> warnings;  ///< its unidentifiable parameters (TuneResult::warnings)

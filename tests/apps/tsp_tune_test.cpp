@@ -85,25 +85,27 @@ TEST_F(TspTune, WritesAConfigThatTspFilterReadsAndATable) {
   const std::vector<std::string> table = lines_of(slurp(dir_ / "table.csv"));
   ASSERT_GE(table.size(), 3u);
   EXPECT_EQ(table[0],
-            "stage,window,baseline,window_samples,baseline_samples,q_ee,q_en,q_nn,r_ee,r_en,r_nn,"
-            "train,held_out,iterations,seconds,chosen,failed");
+            "stage,window,baseline,window_samples,baseline_samples,observation_window,q_ee,q_en,"
+            "q_nn,r_ee,r_en,r_nn,p0_ee,p0_nn,train,held_out,iterations,seconds,starts,start_won,"
+            "at_bound,chosen,failed");
   EXPECT_EQ(split(table[1])[0], "start");
   int chosen = 0;
   double best = INFINITY, chosen_held_out = NAN;
   for (std::size_t i = 2; i < table.size(); ++i) {
     const std::vector<std::string> c = split(table[i]);
-    ASSERT_EQ(c.size(), 17u) << table[i];  // the last, failed, empty
-    best = std::min(best, std::stod(c[12]));
-    if (c[15] == "1") {
+    ASSERT_EQ(c.size(), 23u) << table[i];  // the last, failed, empty
+    best = std::min(best, std::stod(c[15]));
+    EXPECT_EQ(c[18], "3") << "three starts";
+    if (c[21] == "1") {
       ++chosen;
-      chosen_held_out = std::stod(c[12]);
+      chosen_held_out = std::stod(c[15]);
       EXPECT_EQ("\"" + c[1] + "\"", kv.at("fit-window"));
-      EXPECT_NEAR(std::stod(c[8]), std::stod(kv.at("r-ee")), 1e-6);
+      EXPECT_NEAR(std::stod(c[9]), std::stod(kv.at("r-ee")), 1e-6);
     }
   }
   EXPECT_EQ(chosen, 1);
   EXPECT_EQ(chosen_held_out, best);
-  EXPECT_LT(chosen_held_out, std::stod(split(table[1])[12])) << "better than the start";
+  EXPECT_LT(chosen_held_out, std::stod(split(table[1])[15])) << "better than the start";
 
   const Result f = run(kFilter + " eight.csv -o out --config tuned.toml -q");
   EXPECT_EQ(f.code, 0) << f.err;
@@ -153,10 +155,11 @@ TEST_F(TspTune, ModelCvRecoversTheNoiseOfAConstantVelocityLog) {
   const std::vector<std::string> table = lines_of(slurp(dir_ / "table.csv"));
   ASSERT_EQ(table.size(), 3u);
   EXPECT_EQ(table[0],
-            "stage,window,baseline,window_samples,baseline_samples,q_accel,q_turn,r_ee,r_en,r_nn,"
-            "train,held_out,iterations,seconds,chosen,failed");
+            "stage,window,baseline,window_samples,baseline_samples,observation_window,q_accel,"
+            "q_turn,r_ee,r_en,r_nn,p0_ee,p0_nn,train,held_out,iterations,seconds,starts,start_won,"
+            "at_bound,chosen,failed");
   EXPECT_EQ(split(table[2])[0], "tuned");
-  EXPECT_NEAR(std::stod(split(table[2])[5]), std::stod(kv.at("q-accel")), 1e-6);
+  EXPECT_NEAR(std::stod(split(table[2])[6]), std::stod(kv.at("q-accel")), 1e-6);
 
   const Result f = run(kFilter + " line.csv -o out --config tuned.toml -q");
   ASSERT_EQ(f.code, 0) << f.err;

@@ -46,10 +46,29 @@ TuneResult made_up_result() {
 
 TEST(TuneReport, TableHasARowPerCandidateWithTheChosenMarked) {
   const tsp::testing::Csv t = tsp::testing::parse_csv(tsp::tuning::table_csv(made_up_result()));
-  EXPECT_EQ(t.header, (std::vector<std::string>{"stage", "window", "baseline", "window_samples",
-                                                "baseline_samples", "q_ee", "q_en", "q_nn", "r_ee",
-                                                "r_en", "r_nn", "train", "held_out", "iterations",
-                                                "seconds", "chosen", "failed"}));
+  EXPECT_EQ(t.header, (std::vector<std::string>{"stage",
+                                                "window",
+                                                "baseline",
+                                                "window_samples",
+                                                "baseline_samples",
+                                                "observation_window",
+                                                "q_ee",
+                                                "q_en",
+                                                "q_nn",
+                                                "r_ee",
+                                                "r_en",
+                                                "r_nn",
+                                                "p0_ee",
+                                                "p0_nn",
+                                                "train",
+                                                "held_out",
+                                                "iterations",
+                                                "seconds",
+                                                "starts",
+                                                "start_won",
+                                                "at_bound",
+                                                "chosen",
+                                                "failed"}));
   ASSERT_EQ(t.rows.size(), 2u);
   EXPECT_EQ(t.cell(0, "stage"), "start");
   EXPECT_EQ(t.cell(0, "chosen"), "0");

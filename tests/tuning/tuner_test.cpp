@@ -500,6 +500,186 @@ TEST(Tune, RefusesBadOptions) {
   EXPECT_THROW(tune({}, given_r(), TuneOptions{}), ConfigError);
 }
 
+// ------------------------------------------------- bounds, starts, the start kept
+
+// A zigzag the circle model cannot follow (1.5 Hz wiggles of 1.5 m on a
+// straight line), with 2 cm of noise: the likelihood explains the mismatch
+// with Q and runs R towards zero.
+PositionLog zigzag(double sigma = 0.02, double duration = 40) {
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> gauss(0.0, sigma);
+  PositionLog log;
+  log.path = "zigzag";
+  for (int k = 0; k < static_cast<int>(duration * 20); ++k) {
+    Measurement m;
+    m.t = k / 20.0;
+    const double w = 2 * M_PI * 1.5 * m.t;
+    const Vec2 truth(3.0 * m.t + 1.5 * std::cos(1.3 * w), 1.5 * std::sin(w));
+    m.z = truth + Vec2(gauss(rng), gauss(rng));
+    log.rows.push_back(m);
+    log.truth.push_back(truth);
+    log.line.push_back(log.rows.size());
+  }
+  return log;
+}
+
+// R's bound is the noise estimate's lower 95% limit, computed here from the
+// estimate by the formula the tuner states; the solve ends on it, and says so.
+TEST(TuningProblem, HoldsRAtTheNoiseEstimatesLowerLimitWhereTheLikelihoodRunsItToZero) {
+  const PositionLog log = zigzag();
+  const TuningProblem problem({&log}, FilterSettings{}, Objective::Likelihood,
+                              NoiseParameters::for_matrices(true, true, false));
+  const NoiseEstimate e = estimate_noise(log);
+  ASSERT_TRUE(e.ok);
+  const double f = 1 - 1.96 * 1.17 / std::sqrt(e.differences / 5.0);
+  EXPECT_NEAR(problem.lower_variance(kRee), std::pow(f * e.sigma.x(), 2), 1e-12);
+  EXPECT_NEAR(problem.lower_variance(kRnn), std::pow(f * e.sigma.y(), 2), 1e-12);
+  const TuningProblem::Solution s = problem.solve(problem.initial());
+  const FilterSettings tuned = problem.settings_for(s.theta);
+  EXPECT_FALSE(s.at_bound.empty());
+  for (int slot : s.at_bound)
+    EXPECT_TRUE(slot == kRee || slot == kRnn) << slot_name(slot);
+  EXPECT_GE(tuned.R(0, 0), problem.lower_variance(kRee) * (1 - 1e-9));
+  EXPECT_GE(tuned.R(1, 1), problem.lower_variance(kRnn) * (1 - 1e-9));
+  // The bound binds: the unbounded likelihood goes lower still.
+  std::vector<double> below = s.theta;
+  for (std::size_t k = 0; k < s.at_bound.size(); ++k)
+    below[s.at_bound[k] == kRee ? 2 : 3] -= 0.3;
+  EXPECT_LT(problem.evaluate(below), s.cost);
+
+  // Through the tune: the table's row says so and the warning names it.
+  TuneOptions options;
+  options.refine = false;
+  options.windows = {2};
+  options.baselines = {0.5};
+  const TuneResult r = tune({log}, FilterSettings{}, options);
+  ASSERT_EQ(r.table.size(), 2u);
+  EXPECT_EQ(r.table[1].at_bound, s.at_bound);
+  ASSERT_FALSE(r.warnings.empty());
+  const std::string name = slot_name(s.at_bound.front());
+  EXPECT_EQ(r.warnings.front().rfind(name + " is not identifiable from these logs: at its lower "
+                                            "bound",
+                                     0),
+            0u)
+      << r.warnings.front();
+  EXPECT_NE(r.warnings.front().find("the noise estimate's 95% lower limit"), std::string::npos);
+  EXPECT_NE(table_csv(r).find("," + at_bound_text(r.table[1]) + ","), std::string::npos);
+}
+
+// P0 matters at the first fix only: on a long log the objective is flat in
+// it, and the warning says so by name.
+TEST(Tune, WarnsOfAParameterTheObjectiveIsFlatIn) {
+  const PositionLog log = simulated_log(eight(60));
+  TuneOptions options;
+  options.refine = false;
+  options.windows = {2};
+  options.baselines = {0.5};
+  options.tune_p0 = true;
+  const TuneResult r = tune({log}, given_r(), options);
+  ASSERT_EQ(r.table.size(), 2u);
+  EXPECT_NE(r.settings.P0, Mat2::Zero()) << "P0 tuned and written";
+  bool p0_flat = false, q_flat = false;
+  for (const std::string& w : r.warnings) {
+    p0_flat = p0_flat || w.rfind(
+                             "p0_ee is not identifiable from these logs: the objective is "
+                             "flat in it",
+                             0) == 0;
+    q_flat = q_flat || w.rfind("q_", 0) == 0;
+  }
+  EXPECT_TRUE(p0_flat) << (r.warnings.empty() ? "no warnings" : r.warnings.front());
+  EXPECT_FALSE(q_flat) << "Q is what the likelihood identifies";
+}
+
+// From a bad start (Q 10^6 times too large) with one iteration, the start
+// x0.1 gets closer: the best of three starts beats the one start.
+TEST(Tune, SeveralStartsFindABetterOptimumThanOneBadStart) {
+  const PositionLog log = simulated_log(eight(40));
+  FilterSettings start = given_r();
+  start.Q = Mat2::Identity() * 1e6;
+  TuneOptions options;
+  options.refine = false;
+  options.windows = {2};
+  options.baselines = {0.5};
+  options.objective = Objective::TruthRmse;
+  options.max_iterations = 1;
+  options.starts = 1;
+  const TuneResult one = tune({log}, start, options);
+  options.starts = 3;
+  const TuneResult three = tune({log}, start, options);
+  ASSERT_EQ(one.table.size(), 2u);
+  ASSERT_EQ(three.table.size(), 2u);
+  EXPECT_EQ(one.table[1].starts, 1);
+  EXPECT_EQ(one.table[1].start_won, "warm");
+  EXPECT_EQ(three.table[1].starts, 3);
+  EXPECT_EQ(three.table[1].start_won, "Qx0.1");
+  EXPECT_LT(three.table[1].train, 0.95 * one.table[1].train) << "one start " << one.table[1].train;
+}
+
+// The prediction objective searches the predictor's observation window: a
+// long one on a noisy circle (its radius holds), a short one on a small,
+// quick eight (the curvature changes within a second).
+TEST(Tune, ThePredictionObjectiveChoosesTheObservationWindowTheDataFavour) {
+  TuneOptions options;
+  options.objective = Objective::Prediction;
+  options.horizon = 1.0;
+  options.refine = false;
+  options.windows = {2};
+  options.baselines = {0.5};
+  options.observation_windows = {0.75, 3};
+  FilterSettings start = given_r();
+  start.predictor = "paper";
+  start.observation_window = {1.5, true};
+
+  sim::Scenario circle;
+  circle.shape = sim::Shape::Circle;
+  circle.duration = 60;
+  circle.sigma = 1.0;
+  const TuneResult on_circle = tune({simulated_log(circle)}, start, options);
+  sim::Scenario quick = eight(60);
+  quick.size = 6;
+  quick.sigma = 0.05;
+  const TuneResult on_eight = tune({simulated_log(quick)}, start, options);
+  for (const TuneResult* r : {&on_circle, &on_eight}) {
+    std::size_t observe = 0;
+    for (const Candidate& c : r->table)
+      observe += c.stage == "observe";
+    EXPECT_EQ(observe, 2u);
+  }
+  EXPECT_EQ(on_circle.settings.observation_window.value, 3.0);
+  EXPECT_EQ(on_eight.settings.observation_window.value, 0.75);
+}
+
+// A grid of poor windows does not beat a good start held-out: the start is
+// written, not the best of a worse lot.
+TEST(Tune, WritesTheStartWhenNothingBeatsItHeldOut) {
+  sim::Scenario sc;
+  sc.shape = sim::Shape::Circle;
+  sc.duration = 60;
+  sc.sigma = 0.8;
+  const PositionLog log = simulated_log(sc);
+  FilterSettings start = given_r();
+  start.R = Mat2::Identity() * 0.64;
+  start.Q = Mat2::Identity() * 0.3;
+  start.fit_window = {4.5, true};
+  start.baseline = {1.0, true};
+  TuneOptions options;
+  options.objective = Objective::TruthRmse;
+  options.refine = false;
+  options.windows = {0.75};
+  options.baselines = {0.25};
+  const TuneResult r = tune({log}, start, options);
+  ASSERT_EQ(r.table.size(), 2u);
+  EXPECT_TRUE(std::isfinite(r.table[1].held_out));
+  EXPECT_GT(r.table[1].held_out, r.table[0].held_out);
+  EXPECT_TRUE(r.kept_start);
+  EXPECT_EQ(r.chosen, 0u);
+  EXPECT_EQ(r.best, 1u);
+  EXPECT_EQ(r.settings.fit_window.value, 4.5);
+  EXPECT_EQ(r.settings.Q, start.Q);
+  EXPECT_EQ(r.settings.R, start.R);
+  EXPECT_NE(chosen_text(r).find("the starting settings"), std::string::npos);
+}
+
 TEST(TimeBlocks, CutsALogIntoConsecutivePiecesWithTheirTruth) {
   const PositionLog log = simulated_log(eight(10));  // 200 rows
   const std::vector<PositionLog> blocks = time_blocks(log, 3);
