@@ -21,6 +21,8 @@ const char* kDescription =
     "estimate's 95% lower limit, Q where its variance over the fit window is 1% of R;\n"
     "the output names a parameter on its bound, or one the objective is flat in (a\n"
     "factor 2 below the likelihood-ratio test's 95% threshold), as not identifiable.\n"
+    "The likelihood leaves out the innovations that are outliers at the start (NIS\n"
+    "beyond chi2(2) 99.9%, scaled to its median); the filter still takes them.\n"
     "Objectives (lower is better):\n"
     "  likelihood   1/2 mean(v' S^-1 v + log det S) over the innovations; no truth needed\n"
     "  truth-rmse   filtered RMSE against the log's truth columns [m]; Q is tuned, R stays\n"

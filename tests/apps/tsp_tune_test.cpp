@@ -166,6 +166,29 @@ TEST_F(TspTune, ModelCvRecoversTheNoiseOfAConstantVelocityLog) {
   EXPECT_NE(slurp(dir_ / "out" / "track.csv").find(",cv,"), std::string::npos);
 }
 
+// The bounds are printed, a parameter the logs cannot identify is named on
+// stderr even with -q, and both are in the config's header; --tune-p0 writes P0.
+TEST_F(TspTune, SaysWhatBoundsItKeptAndWhatTheLogsCannotIdentify) {
+  simulate("eight.csv", "--duration 60 --seed 4");
+  Result r =
+      run(kTune + " eight.csv -o tuned.toml --tune-p0 --windows 2 --baselines 0.5 --no-refine");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("  lower bound: r_ee >= "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("  lower bound: q_ee >= "), std::string::npos) << r.out;
+  EXPECT_NE(r.err.find("tsp-tune: warning: p0_ee is not identifiable from these logs"),
+            std::string::npos)
+      << r.err;
+  const std::string config = slurp(dir_ / "tuned.toml");
+  EXPECT_NE(config.find("# warning: p0_ee is not identifiable"), std::string::npos) << config;
+  EXPECT_NE(config.find("# lower bound: r_ee >= "), std::string::npos) << config;
+  const auto kv = toml_values(config);
+  EXPECT_GT(std::stod(kv.at("p0-ee")), 0.0);
+  r = run(kTune + " eight.csv -o tuned.toml --tune-p0 --windows 2 --baselines 0.5 --no-refine -q");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(r.out.empty()) << r.out;
+  EXPECT_NE(r.err.find("warning: p0_ee"), std::string::npos) << r.err;
+}
+
 TEST_F(TspTune, ErrorsSayWhatAndWriteNothing) {
   simulate("eight.csv", "--shape gerono --duration 30");
   simulate("short.csv", "--shape gerono --duration 4");
