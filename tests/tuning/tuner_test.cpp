@@ -446,10 +446,12 @@ TEST(Tune, RefusesTruthRmseWithoutTruth) {
   EXPECT_THROW(tune({log}, given_r(), options), ConfigError);
 }
 
-// A candidate whose solve fails is kept with its reason and skipped; the
-// tune goes on. On the real racing laps (../shared, skipped without it) one
-// grid candidate's likelihood runs R to zero.
-TEST(Tune, KeepsAFailedCandidateAndGoesOnOnTheRealRacingLaps) {
+// On the real racing laps (../shared, skipped without it) the likelihood
+// ran R to zero in one grid candidate and stopped the whole tune; a failed
+// candidate is now kept with its reason and skipped, and R is held at the
+// noise estimate's lower limit: no candidate fails, some end on the bound,
+// and the tune beats the start held-out.
+TEST(Tune, HoldsRAtItsBoundAndGoesOnOnTheRealRacingLaps) {
   const std::string path = std::string(TSP_REAL_DATA_DIR) + "/uzh-fpv/indoor_forward_3.csv";
   if (!std::filesystem::exists(path)) GTEST_SKIP() << path << " absent";
   const ColumnMap columns{.t = "timestamp", .pe = "tx", .pn = "ty", .ignore_unknown = true};
@@ -462,22 +464,18 @@ TEST(Tune, KeepsAFailedCandidateAndGoesOnOnTheRealRacingLaps) {
     m.z += Vec2(n(rng), n(rng));
   }
   const TuneResult r = tune({log}, FilterSettings{}, TuneOptions{});
-  std::size_t failed = 0;
-  for (const Candidate& c : r.table)
-    if (!c.failed.empty()) {
-      ++failed;
-      EXPECT_FALSE(std::isfinite(c.held_out));
-      EXPECT_NE(c.failed.find("R goes to zero"), std::string::npos) << c.failed;
-    }
-  RecordProperty("failed_candidates", std::to_string(failed));
-  EXPECT_TRUE(r.table[r.chosen].failed.empty());
+  std::size_t failed = 0, bounded = 0;
+  for (const Candidate& c : r.table) {
+    failed += !c.failed.empty();
+    bounded += std::find(c.at_bound.begin(), c.at_bound.end(), kRee) != c.at_bound.end();
+  }
+  EXPECT_EQ(failed, 0u);
+  EXPECT_GT(bounded, 0u) << "the likelihood still pulls R below the measured noise";
   EXPECT_TRUE(std::isfinite(r.table[r.chosen].held_out));
   EXPECT_LT(r.table[r.chosen].held_out, r.table[0].held_out);
   const std::string csv = table_csv(r);
-  EXPECT_NE(csv.find(",chosen,failed\n"), std::string::npos);
-  if (failed > 0) {
-    EXPECT_NE(csv.find(",\"the likelihood has no maximum"), std::string::npos) << csv;
-  }
+  EXPECT_NE(csv.find(",at_bound,chosen,failed\n"), std::string::npos);
+  EXPECT_NE(csv.find(",r_ee"), std::string::npos) << csv;
 }
 
 TEST(Tune, SaysSoWhenTheLikelihoodHasNoMaximum) {
