@@ -457,6 +457,7 @@ TuningProblem::Solution TuningProblem::solve_on(const std::vector<std::size_t>& 
     if (!moving.empty()) {
       const Solution s = ceres_solve(data_, which, pins, moving, max_iterations, threads);
       out.iterations += s.iterations;
+      out.cost = s.cost;
       const std::array<double, kSlots> all =
           pins.expand(n, s.theta.data(), static_cast<int>(s.theta.size()));
       out.theta.assign(all.begin(), all.begin() + n);
@@ -468,6 +469,7 @@ TuningProblem::Solution TuningProblem::solve_on(const std::vector<std::size_t>& 
         out.theta[j] = pins.value[j] = lower_[slot[j]];
       }
     if (changed) continue;
+    if (std::none_of(pins.held.begin(), pins.held.end(), [](bool h) { return h; })) break;
     std::vector<double> gradient(n, kNaN);
     {
       const std::unique_ptr<ceres::FirstOrderFunction> f(make_function(&data_, which));
