@@ -34,6 +34,18 @@
 //
 // Held-out score: with several logs, leave one log out; with one, k-fold
 // over time blocks (the log cut into k pieces, each filtered on its own).
+// The starting config is scored on the same pieces; when no candidate beats
+// it there, the start is what the tune gives (TuneResult::kept_start).
+//
+// A tune never gives up on one candidate: Q and R are bounded below by what
+// the logs identify (TuningProblem::set_lower_bounds says why), each
+// candidate is solved from TuneOptions::starts starting points, a failed
+// one is kept with its reason, and a parameter on its bound or one the
+// objective is flat in is named in TuneResult::warnings.
+//
+// Common mistake: reading a warning-free tune as "every parameter
+// identified" when R was not tuned (truth objectives, per-row noise): only
+// the free parameters are checked.
 
 #include <array>
 #include <cmath>

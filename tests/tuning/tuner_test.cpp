@@ -387,6 +387,10 @@ TEST(Tune, ImprovesTheHeldOutPredictionError) {
   TuneOptions options;
   options.objective = Objective::Prediction;
   options.horizon = 1.0;
+  // The whole run per evaluation (predictor auto): one start and the start's
+  // observation window keep it to a test's time (both are tested below).
+  options.starts = 1;
+  options.observation_windows = {2.0};
   const TuneResult r = tune({simulated_log(eight(60))}, given_r(), options);
   EXPECT_LT(r.table[r.chosen].held_out, r.table[0].held_out);
   EXPECT_EQ(r.settings.R, given_r().R);
