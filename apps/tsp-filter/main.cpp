@@ -11,6 +11,8 @@
 #include "filter_options.hpp"
 #include "io/atomic_output.hpp"
 #include "io/log_formats.hpp"
+#include "io/read_file.hpp"
+#include "io/ulog.hpp"
 #include "pipeline/smooth_run.hpp"
 #include "run/run_folder.hpp"
 #include "run/run_writer.hpp"
@@ -29,20 +31,37 @@ const char* kDescription =
     "config.toml (every setting, so `tsp-filter LOG -o OUT2 --config OUTDIR/config.toml`\n"
     "repeats the run); with --smooth also smoothed.csv, the RTS-smoothed track.\n"
     "\n"
+    "A PX4 ULog is read too: vehicle_local_position[0] by default, turned from NED to ENU;\n"
+    "--list-topics FILE lists a ULog's topics and fields for --ulog-topic and --ulog-fields.\n"
+    "\n"
     "Example: tsp-filter data/eight_gerono_20hz.csv -o out/eight --gate 13.8\n";
+
+// --list-topics: each topic instance of a ULog with its rows, time span and fields.
+int list_topics(const std::string& path) {
+  try {
+    const tsp::MappedFile file(path);
+    std::fputs(tsp::ulog::topic_table(tsp::ulog::parse(file.text(), path)).c_str(), stdout);
+    return 0;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "tsp-filter: error: %s\n", e.what());
+    return 1;
+  }
+}
 
 }  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app(kDescription, "tsp-filter");
   app.get_formatter()->column_width(34);
-  std::string log_path, out_dir;
+  std::string log_path, out_dir, topics_path;
   bool quiet = false, smooth = false;
-  app.add_option("LOG", log_path, "position log (CSV: t,pe,pn[,...], see README)")
-      ->required()
+  // LOG and --output are required but for --list-topics (checked below).
+  app.add_option("LOG", log_path, "position log (CSV: t,pe,pn[,...], TUM or PX4 ULog; see README)")
       ->configurable(false);
-  app.add_option("-o,--output", out_dir, "output folder (created if missing)")
-      ->required()
+  app.add_option("-o,--output", out_dir, "output folder (created if missing)")->configurable(false);
+  app.add_option("--list-topics", topics_path,
+                 "list a ULog's topics, instances, rows, time spans and fields, and exit")
+      ->type_name("FILE")
       ->configurable(false);
   app.add_flag("-q,--quiet", quiet, "print nothing but errors")->configurable(false);
   app.add_flag("--smooth", smooth, "also write smoothed.csv (RTS smoother; not with --model imm)")
@@ -58,6 +77,12 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "tsp-filter: error: %s (see --help)\n", e.what());
     return 2;
   }
+  if (!topics_path.empty()) return list_topics(topics_path);
+  if (log_path.empty() || out_dir.empty()) {
+    std::fprintf(stderr, "tsp-filter: error: %s is required (see --help)\n",
+                 log_path.empty() ? "LOG" : "--output");
+    return 2;
+  }
 
   try {
     const auto start = std::chrono::steady_clock::now();
@@ -69,7 +94,7 @@ int main(int argc, char** argv) {
     // Refuse a bad output folder before the work, and stage every file so
     // that all of them appear or none does.
     tsp::OutputSet out(out_dir, inputs);
-    const tsp::PositionLog log = tsp::read_log(log_path, {config.columns});
+    const tsp::PositionLog log = tsp::read_log(log_path, config.read_options());
 
     const bool show_progress = !quiet && ::isatty(STDERR_FILENO) && log.rows.size() > 200000;
     tsp::RunCsvWriter files([&](std::string_view text) { out.append(tsp::kTrackFile, text); },
@@ -106,6 +131,8 @@ int main(int argc, char** argv) {
       std::printf("tsp-filter: %s: %zu rows over %.1f s (median interval %.4f s)\n",
                   log_path.c_str(), log.rows.size(), log.rows.back().t - log.rows.front().t,
                   run.resolved.median_dt);
+      for (const std::string& note : log.notes)
+        std::printf("  %s\n", note.c_str());
       std::printf(
           "  gaps: %zu rows without a measurement, %zu intervals over 1.5x median, longest %.3f "
           "s\n",

@@ -58,8 +58,9 @@ int main(int argc, char** argv) {
 
     std::vector<tsp::PositionLog> logs;
     std::size_t rows = 0;
+    const tsp::LogReadOptions reading = options.config().read_options();
     for (const std::string& path : cmd.log_paths) {
-      logs.push_back(tsp::read_log(path, {options.columns()}));
+      logs.push_back(tsp::read_log(path, reading));
       rows += logs.back().rows.size();
     }
     if (!cmd.quiet)
@@ -82,7 +83,9 @@ int main(int argc, char** argv) {
 
     const std::string header =
         tsp::tuning::config_header(logs, tuning, r, fs::path(cmd.config_path).filename().string());
-    out.stage(cmd.config_path, tsp::config_toml({r.settings, options.columns()}, header));
+    tsp::FilterConfig tuned = options.config();  // the log's reading, with the tuned settings
+    tuned.settings = r.settings;
+    out.stage(cmd.config_path, tsp::config_toml(tuned, header));
     if (!cmd.table_path.empty()) out.stage(cmd.table_path, tsp::tuning::table_csv(r));
     out.commit();
 
@@ -92,6 +95,9 @@ int main(int argc, char** argv) {
       std::printf("tsp-tune: %zu log%s, %zu rows; objective %s; held-out: %s\n", logs.size(),
                   logs.size() == 1 ? "" : "s", rows, tsp::tuning::to_string(tuning.objective),
                   r.held_out_scheme.c_str());
+      for (const tsp::PositionLog& log : logs)
+        for (const std::string& note : log.notes)
+          std::printf("  %s: %s\n", log.path.c_str(), note.c_str());
       std::printf("  %s\n", tsp::tuning::chosen_text(r).c_str());
       std::printf("  held-out objective: starting config %.5g, tuned %.5g (%+.5g); train %.5g\n",
                   first.held_out, chosen.held_out, chosen.held_out - first.held_out, chosen.train);

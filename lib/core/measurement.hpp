@@ -24,11 +24,14 @@ struct Measurement {
 struct PositionLog {
   std::string path;               ///< where it was read from (for messages)
   std::vector<Measurement> rows;  ///< in time order, strictly increasing t
-  std::vector<std::size_t> line;  ///< 1-based source line of each row
+  std::vector<std::size_t> line;  ///< 1-based source line of each row (ULog: its byte offset)
   std::vector<Vec2> truth;        ///< truth [pe, pn] per row; empty without truth columns
   std::vector<double> up;         ///< pu per row; empty without a pu column
   bool has_speed = false;         ///< the log has a speed column
   bool has_noise = false;         ///< the log has sigma or r_ee,r_en,r_nn columns
+  /// What the reader did that the user should be told, one line each (a
+  /// ULog's topic and its turn from NED to ENU, its dropouts).
+  std::vector<std::string> notes;
   bool has_truth() const { return !truth.empty(); }
 };
 

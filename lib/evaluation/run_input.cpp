@@ -17,7 +17,7 @@ RunInput load_run(const fs::path& dir, const std::string& log_path,
                      "the log named by " + (dir / kSummaryFile).string() +
                          " is not there (run tsp-report from where tsp-filter ran)");
   const FilterConfig config = read_run_config(dir);
-  const PositionLog log = read_log(log_path, {config.columns});
+  const PositionLog log = read_log(log_path, config.read_options());
   in.name = name;
   in.measurements = log.rows;
   for (Measurement& m : in.measurements)

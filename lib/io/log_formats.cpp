@@ -1,8 +1,14 @@
 #include "io/log_formats.hpp"
 
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+
 #include "core/error.hpp"
 #include "io/csv_reader.hpp"
 #include "io/read_file.hpp"
+#include "io/ulog.hpp"
 
 namespace tsp {
 
@@ -43,10 +49,193 @@ PositionLog TumFormat::parse(std::string_view text, const std::string& name,
   return log;
 }
 
+void set_ulog_topic(UlogSelection& s, std::string_view text) {
+  const std::size_t colon = text.rfind(':');
+  const std::string_view topic = text.substr(0, colon);
+  unsigned instance = 0;
+  if (colon != std::string_view::npos) {
+    const std::string_view digits = text.substr(colon + 1);
+    const auto [p, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), instance);
+    if (digits.empty() || ec != std::errc() || p != digits.data() + digits.size() || instance > 255)
+      throw ConfigError("ulog-topic: expected NAME or NAME:INSTANCE (0..255), got '" +
+                        std::string(text) + "'");
+  }
+  if (topic.empty() || topic.find_first_of(" ,;") != std::string_view::npos)
+    throw ConfigError("ulog-topic: expected NAME or NAME:INSTANCE, got '" + std::string(text) +
+                      "'");
+  s.topic = std::string(topic);
+  s.instance = instance;
+}
+
+void set_ulog_fields(UlogSelection& s, std::string_view text) {
+  std::vector<std::string> fields;
+  while (!text.empty()) {
+    const std::size_t comma = text.find(',');
+    fields.emplace_back(text.substr(0, comma));
+    text = comma == std::string_view::npos ? std::string_view{} : text.substr(comma + 1);
+    if (comma != std::string_view::npos && text.empty()) fields.emplace_back();
+  }
+  bool bad = !fields.empty() && (fields.size() < 2 || fields.size() > 3);
+  for (const std::string& f : fields)
+    bad = bad || f.empty() || f == "-" || f.find(' ') != std::string::npos;
+  if (bad)
+    throw ConfigError(
+        "ulog-fields: expected EAST,NORTH or EAST,NORTH,UP (field names, '-' in front to negate "
+        "one; e.g. y,x,-z), got '" +
+        ulog_fields_text({"", 0, fields}) + "'");
+  s.fields = std::move(fields);
+}
+
+std::string ulog_topic_text(const UlogSelection& s) {
+  return s.topic + ":" + std::to_string(s.instance);
+}
+
+std::string ulog_fields_text(const UlogSelection& s) {
+  std::string out;
+  for (const std::string& f : s.fields)
+    out += (out.empty() ? "" : ",") + f;
+  return out;
+}
+
+bool UlogFormat::recognises(std::string_view text) const {
+  return ulog::is_ulog(text);
+}
+
+namespace {
+
+// One of the log's coordinates: a number of the topic, negated or not.
+struct Coordinate {
+  ulog::Scalar at;
+  double sign = 1.0;
+  std::string as_named;
+};
+
+std::string seconds(double t) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6f s", t);
+  return buf;
+}
+
+}  // namespace
+
+PositionLog UlogFormat::parse(std::string_view text, const std::string& name,
+                              const LogReadOptions& options) const {
+  const ulog::Log ul = ulog::parse(text, name);
+  const UlogSelection& want = options.ulog;
+  const std::string topic = want.topic + "[" + std::to_string(want.instance) + "]";
+  const ulog::Series* s = ul.find(want.topic, want.instance);
+  if (!s)
+    throw InputError(name, 0, 0,
+                     "no topic " + topic + " in the log (--ulog-topic NAME[:INSTANCE]); it has: " +
+                         ul.series_list());
+  if (s->rows.empty()) throw InputError(name, 0, 0, "topic " + topic + " has no rows");
+
+  const bool turned = want.fields.empty();  // the default: NED x, y, z to ENU
+  std::vector<Coordinate> coords;
+  for (const std::string& f : turned ? std::vector<std::string>{"y", "x", "-z"} : want.fields) {
+    const bool negated = f.front() == '-';
+    const std::string_view path = std::string_view(f).substr(negated ? 1 : 0);
+    if (turned && coords.size() == 2 && !ul.has_scalar(*s, path)) break;  // no up: planar
+    coords.push_back({ul.scalar(*s, path), negated ? -1.0 : 1.0, f});
+  }
+  // PX4's validity flags, where the numbers read are the ones they describe.
+  const auto reads = [&](std::size_t k, const char* field) {
+    return k < coords.size() && coords[k].at.name == field;
+  };
+  const bool has_xy_valid = ((reads(0, "y") && reads(1, "x")) || (reads(0, "x") && reads(1, "y"))) &&
+                            ul.has_scalar(*s, "xy_valid");
+  const bool has_z_valid = reads(2, "z") && ul.has_scalar(*s, "z_valid");
+  const ulog::Scalar xy_valid = has_xy_valid ? ul.scalar(*s, "xy_valid") : ulog::Scalar{};
+  const ulog::Scalar z_valid = has_z_valid ? ul.scalar(*s, "z_valid") : ulog::Scalar{};
+
+  const std::vector<std::uint64_t> t_us = ul.timestamps_us(*s);
+  // What a row holds, for telling a repeat of the row before from a new one.
+  const std::size_t row_bytes = s->format->size - s->format->trailing_padding;
+  PositionLog log;
+  log.path = name;
+  log.rows.reserve(s->rows.size());
+  log.line.reserve(s->rows.size());
+  std::size_t repeated = 0, invalid = 0, not_finite = 0;
+  std::uint64_t last_us = 0;  // of the last row kept
+  for (std::size_t i = 0; i < s->rows.size(); ++i) {
+    const std::size_t at = s->rows[i];
+    if (!log.rows.empty()) {
+      const std::size_t before = log.line.back();
+      if (t_us[i] == last_us && std::memcmp(text.data() + at, text.data() + before,
+                                                row_bytes) == 0) {
+        ++repeated;  // the logger wrote the same sample twice
+        continue;
+      }
+      if (t_us[i] <= last_us)
+        throw InputError(name, 0, 0,
+                         "at byte " + std::to_string(at) + ": " + topic + " time " +
+                             seconds(static_cast<double>(t_us[i]) * 1e-6) +
+                             " does not increase from the row at byte " + std::to_string(before) +
+                             " (" + seconds(log.rows.back().t) +
+                             "); timestamps must strictly increase");
+    }
+    last_us = t_us[i];
+    Measurement m;
+    m.t = static_cast<double>(t_us[i]) * 1e-6;
+    const Vec2 z(coords[0].sign * ul.value(at, coords[0].at),
+                 coords[1].sign * ul.value(at, coords[1].at));
+    if (has_xy_valid && ul.value(at, xy_valid) == 0.0) {
+      m.has_position = false;
+      ++invalid;
+    } else if (!z.allFinite()) {
+      m.has_position = false;
+      ++not_finite;
+    } else {
+      m.z = z;
+    }
+    if (coords.size() == 3)
+      log.up.push_back(has_z_valid && ul.value(at, z_valid) == 0.0
+                           ? std::nan("")
+                           : coords[2].sign * ul.value(at, coords[2].at));
+    log.rows.push_back(m);
+    log.line.push_back(at);
+  }
+
+  std::string read = "read as ULog topic " + topic + ": ";
+  if (turned)
+    read += coords.size() == 3 ? "NED x,y,z -> ENU (pe = y, pn = x, pu = -z)"
+                               : "NED x,y -> ENU (pe = y, pn = x)";
+  else
+    for (std::size_t k = 0; k < coords.size(); ++k)
+      read += std::string(k ? ", " : "") + (k == 0 ? "pe = " : k == 1 ? "pn = " : "pu = ") +
+              coords[k].as_named;
+  std::string others;
+  for (const ulog::Series& o : ul.series)
+    if (o.topic == want.topic && o.instance != want.instance)
+      others += (others.empty() ? "" : ", ") + std::to_string(o.instance);
+  if (!others.empty()) read += "; instances " + others + " too (--ulog-topic NAME:INSTANCE)";
+  log.notes.push_back(read);
+  if (ul.dropouts)
+    log.notes.push_back("ULog dropouts: " + std::to_string(ul.dropouts) + ", " +
+                        std::to_string(ul.dropout_ms) + " ms in all (messages the logger lost)");
+  if (invalid)
+    log.notes.push_back(std::to_string(invalid) + " rows with xy_valid false: gap rows");
+  if (not_finite)
+    log.notes.push_back(std::to_string(not_finite) + " rows without a finite position: gap rows");
+  if (repeated)
+    log.notes.push_back(std::to_string(repeated) +
+                        " rows repeated byte for byte at the same timestamp: dropped");
+  if (ul.appended_parts)
+    log.notes.push_back("ULog appended data: " + std::to_string(ul.appended_parts) +
+                        " parts, read on from each");
+  if (!ul.cut_at.empty())
+    log.notes.push_back(std::to_string(ul.cut_at.size()) +
+                        " messages cut short (the first at byte " +
+                        std::to_string(ul.cut_at.front()) + "): discarded, as the ULog spec says");
+  return log;
+}
+
 const std::vector<const LogFormat*>& log_formats() {
+  static const UlogFormat ulog;
   static const TumFormat tum;
   static const CsvFormat csv;
-  static const std::vector<const LogFormat*> formats{&tum, &csv};
+  // ULog first: its magic is certain, and its bytes are no text to try.
+  static const std::vector<const LogFormat*> formats{&ulog, &tum, &csv};
   return formats;
 }
 

@@ -2,10 +2,13 @@
 // Every format a log or a truth file may come in, behind one interface: each
 // reader makes the same PositionLog from the file's bytes, so every tool
 // that takes a log (tsp-filter, tsp-tune) or a truth file (tsp-report) takes
-// every format. Today: the CSV of the data contract and TUM trajectories.
+// every format. Today: the CSV of the data contract, TUM trajectories and
+// PX4 ULog (lib/io/ulog.hpp).
 //
 //   const PositionLog log = read_log("flight.txt");            // format recognised
 //   const PositionLog csv = read_log("log.csv", {.columns = map, .format = "csv"});
+//   const PositionLog gps = read_log("f.ulg", {.ulog = {.topic = "vehicle_gps_position",
+//                                                       .fields = {"lon", "lat"}}});
 //
 // Adding a format: a LogFormat that recognises its files and parses them,
 // listed in log_formats() before "csv", which takes whatever is left.
@@ -19,9 +22,29 @@
 
 namespace tsp {
 
+/// Which numbers of a PX4 ULog make the log (UlogFormat).
+struct UlogSelection {
+  std::string topic = "vehicle_local_position";
+  unsigned instance = 0;  ///< multi_id: 0 for the first of several sensors or estimators
+  /// east, north[, up]: field paths ("x", "q[2]", "est.x"), a leading '-'
+  /// negating one. Empty: y, x, -z, the turn of a local-position topic
+  /// from north-east-down to east-north-up.
+  std::vector<std::string> fields{};
+};
+
+/// "vehicle_local_position:1" (the instance is 0 when left out) into `s`;
+/// throws ConfigError saying what is expected.
+void set_ulog_topic(UlogSelection& s, std::string_view text);
+/// "east,north[,up]" into `s.fields` (empty text: the default turn).
+void set_ulog_fields(UlogSelection& s, std::string_view text);
+/// The texts set_ulog_topic and set_ulog_fields read back.
+std::string ulog_topic_text(const UlogSelection& s);
+std::string ulog_fields_text(const UlogSelection& s);
+
 struct LogReadOptions {
   ColumnMap columns{};          ///< for the CSV contract's header names
   std::string format = "auto";  ///< a LogFormat's name, or "auto": the first that recognises it
+  UlogSelection ulog{};         ///< for a ULog's topic and fields
 };
 
 class LogFormat {
@@ -54,6 +77,23 @@ PositionLog read_log(const std::string& path, const LogReadOptions& options = {}
 class TumFormat : public LogFormat {
  public:
   const char* name() const override { return "tum"; }
+  bool recognises(std::string_view text) const override;
+  PositionLog parse(std::string_view text, const std::string& name,
+                    const LogReadOptions& options) const override;
+};
+
+/// PX4 ULog (lib/io/ulog.hpp), recognised by its magic. As a log: one topic
+/// instance's rows (options.ulog; vehicle_local_position[0] by default),
+/// t = timestamp / 1e6 s, by default pe = y, pn = x, pu = -z (PX4's local
+/// frame is north-east-down). A row with xy_valid false (when x and y are
+/// read), or a position that is not finite, is a gap row; z_valid false
+/// (when z is read) leaves pu NaN. A row repeated
+/// byte for byte at the same timestamp is dropped (counted in the notes);
+/// any other time that does not increase is an error, as in the CSV. The
+/// notes say what was read, the turn, dropouts and gap rows.
+class UlogFormat : public LogFormat {
+ public:
+  const char* name() const override { return "ulog"; }
   bool recognises(std::string_view text) const override;
   PositionLog parse(std::string_view text, const std::string& name,
                     const LogReadOptions& options) const override;

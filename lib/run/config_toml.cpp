@@ -21,6 +21,7 @@ const char* kFit = "Motion fit (eq. 4-8)";
 const char* kPredict = "Prediction (eq. 19-21)";
 const char* kRobust = "Gaps, gating and restarts";
 const char* kColumns = "Log columns";
+const char* kFormat = "Log format";
 
 // Shortest text that reads back to the same double: config.toml must
 // repeat a run exactly.
@@ -380,6 +381,42 @@ void robustness_keys(std::vector<SettingKey>& k) {
        [](FilterConfig& c, const Values& v) { c.settings.max_gated = real(v, "max-gated"); }});
 }
 
+void format_keys(std::vector<SettingKey>& k) {
+  static const UlogSelection kDefault;
+  k.push_back({"format",
+               kFormat,
+               "the log's format: auto (recognised), ulog (PX4), tum or csv",
+               Kind::Choice,
+               {"auto", "ulog", "tum", "csv"},
+               [](const FilterConfig& c) -> Values { return {c.format}; },
+               [](FilterConfig& c, const Values& v) {
+                 c.format = choice(v, "format", {"auto", "ulog", "tum", "csv"});
+               },
+               [](const FilterConfig& c) { return c.format != "auto"; }});
+  k.push_back({"ulog-topic",
+               kFormat,
+               "a ULog's topic and instance, NAME[:INSTANCE] (default: vehicle_local_position:0)",
+               Kind::Text,
+               {},
+               [](const FilterConfig& c) -> Values { return {ulog_topic_text(c.ulog)}; },
+               [](FilterConfig& c, const Values& v) { set_ulog_topic(c.ulog, one(v, "ulog-topic")); },
+               [](const FilterConfig& c) {
+                 return c.ulog.topic != kDefault.topic || c.ulog.instance != kDefault.instance;
+               }});
+  k.push_back({"ulog-fields",
+               kFormat,
+               "a ULog topic's fields as east,north[,up], '-' to negate one (default: y,x,-z, NED "
+               "to ENU)",
+               Kind::Text,
+               {},
+               [](const FilterConfig& c) -> Values {
+                 return c.ulog.fields.empty() ? Values{} : Values{ulog_fields_text(c.ulog)};
+               },
+               [](FilterConfig& c, const Values& v) {
+                 set_ulog_fields(c.ulog, v.empty() ? "" : v.back());
+               }});
+}
+
 void column_keys(std::vector<SettingKey>& k) {
   k.push_back(column_entry<&ColumnMap::t>(
       "col-t", "header of the time column (default: t, time, timestamp)"));
@@ -426,6 +463,7 @@ std::vector<SettingKey> make_keys() {
   fit_keys(k);
   prediction_keys(k);
   robustness_keys(k);
+  format_keys(k);
   column_keys(k);
   return k;
 }

@@ -20,14 +20,19 @@
 #include <vector>
 
 #include "filter/settings.hpp"
+#include "io/log_formats.hpp"
 #include "io/position_log_reader.hpp"
 
 namespace tsp {
 
-/// Everything a filter run is told: the filter's settings and the log's columns.
+/// Everything a filter run is told: the filter's settings and how to read
+/// its log (the CSV's columns, the format, a ULog's topic and fields).
 struct FilterConfig {
   FilterSettings settings;
   ColumnMap columns;
+  std::string format = "auto";
+  UlogSelection ulog;
+  LogReadOptions read_options() const { return {columns, format, ulog}; }
 };
 
 /// One setting: its key, the group and help line it is listed under, and how

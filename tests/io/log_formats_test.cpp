@@ -1,4 +1,5 @@
-// Logs in every format behind the one interface: the CSV contract and TUM.
+// Logs in every format behind the one interface: the CSV contract and TUM
+// (ULog has its own tests, ulog_test.cpp).
 #include "io/log_formats.hpp"
 
 #include <gtest/gtest.h>
@@ -36,7 +37,7 @@ TEST(LogFormats, TheContractsCsvIsTheFallbackAndFormatsCanBeNamed) {
     parse_log(kTum, "v.txt", {{}, "kml"});
     ADD_FAILURE() << "no error";
   } catch (const ConfigError& e) {
-    EXPECT_STREQ(e.what(), "format: expected auto, tum, csv, got 'kml'");
+    EXPECT_STREQ(e.what(), "format: expected auto, ulog, tum, csv, got 'kml'");
   }
 }
 
