@@ -126,8 +126,8 @@ PositionLog UlogFormat::parse(std::string_view text, const std::string& name,
   const ulog::Series* s = ul.find(want.topic, want.instance);
   if (!s)
     throw InputError(name, 0, 0,
-                     "no topic " + topic + " in the log (--ulog-topic NAME[:INSTANCE]); it has: " +
-                         ul.series_list());
+                     "no topic " + topic +
+                         " in the log (--ulog-topic NAME[:INSTANCE]); it has: " + ul.series_list());
   if (s->rows.empty()) throw InputError(name, 0, 0, "topic " + topic + " has no rows");
 
   const bool turned = want.fields.empty();  // the default: NED x, y, z to ENU
@@ -142,8 +142,9 @@ PositionLog UlogFormat::parse(std::string_view text, const std::string& name,
   const auto reads = [&](std::size_t k, const char* field) {
     return k < coords.size() && coords[k].at.name == field;
   };
-  const bool has_xy_valid = ((reads(0, "y") && reads(1, "x")) || (reads(0, "x") && reads(1, "y"))) &&
-                            ul.has_scalar(*s, "xy_valid");
+  const bool has_xy_valid =
+      ((reads(0, "y") && reads(1, "x")) || (reads(0, "x") && reads(1, "y"))) &&
+      ul.has_scalar(*s, "xy_valid");
   const bool has_z_valid = reads(2, "z") && ul.has_scalar(*s, "z_valid");
   const ulog::Scalar xy_valid = has_xy_valid ? ul.scalar(*s, "xy_valid") : ulog::Scalar{};
   const ulog::Scalar z_valid = has_z_valid ? ul.scalar(*s, "z_valid") : ulog::Scalar{};
@@ -161,8 +162,8 @@ PositionLog UlogFormat::parse(std::string_view text, const std::string& name,
     const std::size_t at = s->rows[i];
     if (!log.rows.empty()) {
       const std::size_t before = log.line.back();
-      if (t_us[i] == last_us && std::memcmp(text.data() + at, text.data() + before,
-                                                row_bytes) == 0) {
+      if (t_us[i] == last_us &&
+          std::memcmp(text.data() + at, text.data() + before, row_bytes) == 0) {
         ++repeated;  // the logger wrote the same sample twice
         continue;
       }
@@ -202,7 +203,10 @@ PositionLog UlogFormat::parse(std::string_view text, const std::string& name,
                                : "NED x,y -> ENU (pe = y, pn = x)";
   else
     for (std::size_t k = 0; k < coords.size(); ++k)
-      read += std::string(k ? ", " : "") + (k == 0 ? "pe = " : k == 1 ? "pn = " : "pu = ") +
+      read += std::string(k ? ", " : "") +
+              (k == 0   ? "pe = "
+               : k == 1 ? "pn = "
+                        : "pu = ") +
               coords[k].as_named;
   std::string others;
   for (const ulog::Series& o : ul.series)
@@ -213,8 +217,7 @@ PositionLog UlogFormat::parse(std::string_view text, const std::string& name,
   if (ul.dropouts)
     log.notes.push_back("ULog dropouts: " + std::to_string(ul.dropouts) + ", " +
                         std::to_string(ul.dropout_ms) + " ms in all (messages the logger lost)");
-  if (invalid)
-    log.notes.push_back(std::to_string(invalid) + " rows with xy_valid false: gap rows");
+  if (invalid) log.notes.push_back(std::to_string(invalid) + " rows with xy_valid false: gap rows");
   if (not_finite)
     log.notes.push_back(std::to_string(not_finite) + " rows without a finite position: gap rows");
   if (repeated)

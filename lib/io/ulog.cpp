@@ -14,10 +14,10 @@ namespace {
 
 constexpr unsigned char kMagic[7] = {'U', 'L', 'o', 'g', 0x01, 0x12, 0x35};
 constexpr std::size_t kHeaderSize = 16;
-constexpr std::size_t kMessageHeader = 3;  // uint16 msg_size, uint8 msg_type
-constexpr std::size_t kFlagBitsSize = 40;  // compat[8], incompat[8], appended_offsets[3]
+constexpr std::size_t kMessageHeader = 3;          // uint16 msg_size, uint8 msg_type
+constexpr std::size_t kFlagBitsSize = 40;          // compat[8], incompat[8], appended_offsets[3]
 constexpr std::size_t kMaxFormatSize = 65535 - 2;  // a data message's size field is 16 bits
-constexpr std::size_t kMaxNesting = 32;  // PX4 nests two deep; deeper is a corrupt file
+constexpr std::size_t kMaxNesting = 32;            // PX4 nests two deep; deeper is a corrupt file
 
 [[noreturn]] void fail(const std::string& file, std::size_t at, const std::string& message) {
   throw InputError(file, 0, 0, "at byte " + std::to_string(at) + ": " + message);
@@ -481,8 +481,9 @@ std::vector<std::uint64_t> Log::timestamps_us(const Series& s) const {
       break;
     default:
       throw InputError(name, 0, 0,
-                       "topic " + s.topic + "'s timestamp is not uint64_t, uint32_t, uint16_t or "
-                                            "uint8_t, as the spec asks");
+                       "topic " + s.topic +
+                           "'s timestamp is not uint64_t, uint32_t, uint16_t or "
+                           "uint8_t, as the spec asks");
   }
   std::vector<std::uint64_t> out;
   out.reserve(s.rows.size());

@@ -10,7 +10,8 @@
 //   const ulog::Log log = ulog::parse(bytes, "flight.ulg");    // InputError
 //   const ulog::Series* s = log.find("vehicle_local_position", 0);
 //   const ulog::Scalar x = log.scalar(*s, "x");                // InputError naming the fields
-//   for (std::size_t at : s->rows) use(log.timestamp_us(*s, ...), log.value(at, x));
+//   const std::vector<std::uint64_t> t = log.timestamps_us(*s);
+//   for (std::size_t i = 0; i < t.size(); ++i) use(t[i], log.value(s->rows[i], x));
 //
 // Every length is checked against the bytes left, so a truncated or hostile
 // file is one InputError "file: at byte N: ...", never a crash or a huge
@@ -85,19 +86,20 @@ struct Series {
 };
 
 struct Log {
-  std::string name;       ///< the file, for messages
+  std::string name;        ///< the file, for messages
   std::string_view bytes;  ///< the file's content; must outlive the Log
   unsigned version = 0;
   std::uint64_t start_us = 0;  ///< the header's timestamp
   std::map<std::string, MessageFormat> formats;
   std::vector<Series> series;  ///< in order of first subscription
-  std::vector<std::pair<std::string, std::string>> info;  ///< char[] info: sys_name, ver_hw, ...
-  std::size_t dropouts = 0;            ///< 'O' messages
-  std::uint64_t dropout_ms = 0;        ///< their total duration
-  std::size_t logged_strings = 0;      ///< 'L' and 'C' messages
-  std::size_t unknown_messages = 0;    ///< of a type the spec does not name (ignored, as it says)
-  std::size_t appended_parts = 0;      ///< appended-data offsets in the 'B' message
-  std::vector<std::size_t> cut_at;     ///< messages cut off by appended data or the file's end
+  /// The char[] info messages: sys_name, ver_hw, ver_sw, ...
+  std::vector<std::pair<std::string, std::string>> info;
+  std::size_t dropouts = 0;          ///< 'O' messages
+  std::uint64_t dropout_ms = 0;      ///< their total duration
+  std::size_t logged_strings = 0;    ///< 'L' and 'C' messages
+  std::size_t unknown_messages = 0;  ///< of a type the spec does not name (ignored, as it says)
+  std::size_t appended_parts = 0;    ///< appended-data offsets in the 'B' message
+  std::vector<std::size_t> cut_at;   ///< messages cut off by appended data or the file's end
 
   /// The series of `topic` and `instance`, or nullptr.
   const Series* find(std::string_view topic, unsigned instance) const;
@@ -112,7 +114,7 @@ struct Log {
   bool has_scalar(const Series& s, std::string_view path) const;
   /// The value at `s` in the row whose data starts at byte `row`.
   double value(std::size_t row, const Scalar& s) const;
-  /// Row `i`'s timestamp in microseconds, wrap-arounds of a narrower
+  /// Each row's timestamp in microseconds, wrap-arounds of a narrower
   /// timestamp unwrapped over the rows before (uint8_t counts milliseconds).
   std::vector<std::uint64_t> timestamps_us(const Series& s) const;
   /// The numbers of `s`'s format as the paths scalar() takes, arrays as

@@ -393,16 +393,17 @@ void format_keys(std::vector<SettingKey>& k) {
                  c.format = choice(v, "format", {"auto", "ulog", "tum", "csv"});
                },
                [](const FilterConfig& c) { return c.format != "auto"; }});
-  k.push_back({"ulog-topic",
-               kFormat,
-               "a ULog's topic and instance, NAME[:INSTANCE] (default: vehicle_local_position:0)",
-               Kind::Text,
-               {},
-               [](const FilterConfig& c) -> Values { return {ulog_topic_text(c.ulog)}; },
-               [](FilterConfig& c, const Values& v) { set_ulog_topic(c.ulog, one(v, "ulog-topic")); },
-               [](const FilterConfig& c) {
-                 return c.ulog.topic != kDefault.topic || c.ulog.instance != kDefault.instance;
-               }});
+  k.push_back(
+      {"ulog-topic",
+       kFormat,
+       "a ULog's topic and instance, NAME[:INSTANCE] (default: vehicle_local_position:0)",
+       Kind::Text,
+       {},
+       [](const FilterConfig& c) -> Values { return {ulog_topic_text(c.ulog)}; },
+       [](FilterConfig& c, const Values& v) { set_ulog_topic(c.ulog, one(v, "ulog-topic")); },
+       [](const FilterConfig& c) {
+         return c.ulog.topic != kDefault.topic || c.ulog.instance != kDefault.instance;
+       }});
   k.push_back({"ulog-fields",
                kFormat,
                "a ULog topic's fields as east,north[,up], '-' to negate one (default: y,x,-z, NED "

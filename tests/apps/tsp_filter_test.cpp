@@ -11,6 +11,7 @@
 #include <atomic>
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -1000,3 +1001,72 @@ TEST_F(FilterTool, PerRowSigmaSetsTheMeasurementNoise) {
 }
 
 }  // namespace
+
+// ------------------------------------------------------------------ 10. PX4 ULog
+
+namespace {
+
+// A ULog of one topic written here from the spec's layouts: a circle of
+// 20 m at 10 Hz in PX4's north-east-down x, y, z.
+std::string circle_ulog(std::size_t rows) {
+  std::string b("ULog\x01\x12\x35\x01", 8);
+  const auto le = [&](std::uint64_t v, int n) {
+    for (int i = 0; i < n; ++i)
+      b += static_cast<char>((v >> (8 * i)) & 0xff);
+  };
+  const auto message = [&](char type, const std::string& body) {
+    le(body.size(), 2);
+    b += type;
+    b += body;
+  };
+  le(0, 8);
+  message('F', "vehicle_local_position:uint64_t timestamp;float x;float y;float z;bool xy_valid;");
+  message('A', std::string("\0\0\0", 3) + "vehicle_local_position");
+  for (std::size_t i = 0; i < rows; ++i) {
+    const double a = 0.05 * static_cast<double>(i);
+    std::string row("\0\0", 2);
+    std::swap(b, row);  // le() appends to b: write the row there, then swap back
+    le(1000000 + 100000 * i, 8);
+    for (float v :
+         {static_cast<float>(20 * std::cos(a)), static_cast<float>(20 * std::sin(a)), -5.0f}) {
+      std::uint32_t u;
+      std::memcpy(&u, &v, 4);
+      le(u, 4);
+    }
+    b += '\1';
+    std::swap(b, row);
+    message('D', row);
+  }
+  return b;
+}
+
+}  // namespace
+
+TEST_F(FilterTool, ReadsAPx4UlogTurnedFromNedToEnuAndListsItsTopics) {
+  spit(work_ / "circle.ulg", circle_ulog(300));
+  const Result listed = run({"--list-topics", "circle.ulg"});
+  EXPECT_EQ(listed.code, 0) << listed;
+  const std::size_t line = listed.out.find("  vehicle_local_position[0] ");
+  ASSERT_NE(line, std::string::npos) << listed;
+  const std::string row = listed.out.substr(line, listed.out.find('\n', line) - line);
+  EXPECT_NE(row.find(" 300 "), std::string::npos) << row;  // its rows
+  EXPECT_NE(listed.out.find("fields: timestamp, x, y, z, xy_valid"), std::string::npos) << listed;
+
+  const Result r = run({"circle.ulg", "-o", "out"});
+  ASSERT_EQ(r.code, 0) << r;
+  EXPECT_NE(r.out.find("\n  read as ULog topic vehicle_local_position[0]: NED x,y,z -> ENU (pe = "
+                       "y, pn = x, pu = -z)\n"),
+            std::string::npos)
+      << r;
+  const Csv track = parse_csv(slurp(work_ / "out" / "track.csv"));
+  ASSERT_EQ(track.rows.size(), 300u);
+  // Row 100: x (north) = 20 cos 5, y (east) = 20 sin 5; the filtered track
+  // on these exact positions is within a metre, and pe is east.
+  EXPECT_NEAR(num(track.rows[100][track.col("pe")]), 20 * std::sin(5.0), 1.0);
+  EXPECT_NEAR(num(track.rows[100][track.col("pn")]), 20 * std::cos(5.0), 1.0);
+
+  const Result csv = run({"--list-topics", (kData / "circle_10hz.csv").string()});
+  EXPECT_EQ(csv.code, 1);
+  EXPECT_NE(csv.err.find("not a ULog file"), std::string::npos) << csv;
+  expect_one_error_line(run({"-o", "x"}), "LOG is required");
+}

@@ -193,15 +193,16 @@ TEST(Ulog, TheDefaultIsTheLocalPositionTurnedFromNedToEnu) {
 }
 
 TEST(Ulog, AnotherInstanceAndNamedFieldsAreReadAsGiven) {
-  const PositionLog second = parse_log(sample_file(), "t.ulg", ulog_options("vehicle_local_position", 1));
+  const PositionLog second =
+      parse_log(sample_file(), "t.ulg", ulog_options("vehicle_local_position", 1));
   ASSERT_EQ(second.rows.size(), 2u);
   EXPECT_EQ(second.rows[1].z, Vec2(21.0, 11.0));
   EXPECT_EQ(second.up[1], 6.0);
 
   // A nested array element and a negated array element, no up.
-  const PositionLog named = parse_log(sample_file(), "t.ulg",
-                                      ulog_options("vehicle_local_position", 0,
-                                                   {"samples[1].quality", "-delta_xy[1]"}));
+  const PositionLog named =
+      parse_log(sample_file(), "t.ulg",
+                ulog_options("vehicle_local_position", 0, {"samples[1].quality", "-delta_xy[1]"}));
   ASSERT_EQ(named.rows.size(), 4u);
   EXPECT_EQ(named.rows[1].z, Vec2(0.125, 0.75));
   EXPECT_TRUE(named.rows[3].has_position);  // xy_valid is about x and y, not read here
@@ -228,8 +229,8 @@ TEST(Ulog, AnUnknownTopicOrFieldNamesTheOnesThatExist) {
             "");
   EXPECT_NE(error_of(sample_file(), ulog_options("vehicle_local_position", 0, {"samples[1]", "x"})),
             "");
-  EXPECT_NE(error_of(sample_file(), ulog_options("vehicle_local_position", 0, {"delta_xy[2]", "x"})),
-            "");
+  EXPECT_NE(
+      error_of(sample_file(), ulog_options("vehicle_local_position", 0, {"delta_xy[2]", "x"})), "");
 }
 
 TEST(Ulog, TheParserSeesEveryMessage) {
