@@ -47,6 +47,8 @@ FilterConfig unusual() {
   m.truth_pn = "gt_y";
   m.ignore = {"frame", "b ar", "with,comma"};
   m.ignore_unknown = true;
+  c.format = "ulog";
+  c.ulog = {"distance_sensor", 2, {"x", "-y"}};
   return c;
 }
 
@@ -85,6 +87,10 @@ void expect_same(const FilterConfig& a, const FilterConfig& b) {
   EXPECT_EQ(m.truth_pn, n.truth_pn);
   EXPECT_EQ(m.ignore, n.ignore);
   EXPECT_EQ(m.ignore_unknown, n.ignore_unknown);
+  EXPECT_EQ(a.format, b.format);
+  EXPECT_EQ(a.ulog.topic, b.ulog.topic);
+  EXPECT_EQ(a.ulog.instance, b.ulog.instance);
+  EXPECT_EQ(a.ulog.fields, b.ulog.fields);
 }
 
 TEST(ConfigToml, EverySettingReadsBackExactly) {
@@ -111,7 +117,11 @@ TEST(ConfigToml, TheDefaultFileAsUsersSeeIt) {
   // Unset names and a false flag are left out: the defaults need no line.
   EXPECT_EQ(text.find("col-"), std::string::npos);
   EXPECT_EQ(text.find("ignore-unknown"), std::string::npos);
+  EXPECT_EQ(text.find("ulog-"), std::string::npos);
+  EXPECT_EQ(text.find("format="), std::string::npos);
   EXPECT_NE(config_toml(unusual(), "").find("\nignore-unknown=true\n"), std::string::npos);
+  EXPECT_NE(config_toml(unusual(), "").find("\nulog-topic=\"distance_sensor:2\"\n"),
+            std::string::npos);
 }
 
 TEST(ConfigToml, EveryKeyIsInTheTableOnce) {
