@@ -128,7 +128,8 @@ TEST(ConfigToml, EveryKeyIsInTheTableOnce) {
   std::set<std::string> keys;
   for (const SettingKey& k : setting_keys())
     EXPECT_TRUE(keys.insert(k.key).second) << k.key;
-  EXPECT_EQ(keys.size(), 46u);  // 2 model, 13 noise, 7 fit, 8 prediction, 3 robustness, 13 columns
+  // 2 model, 13 noise, 7 fit, 8 prediction, 3 robustness, 3 log format, 13 columns
+  EXPECT_EQ(keys.size(), 49u);
 }
 
 // The model bank's keys are in the file when the model uses them, and read
