@@ -340,6 +340,30 @@ TEST(Ulog, EveryTruncationIsReadAsFarAsItGoesOrIsOneLineError) {
   }
 }
 
+// Every byte of a small file set to 0x00, 0x7f and 0xff in turn: a log
+// read or one line of error, never a crash (sizes, ids, names, flags).
+TEST(Ulog, EveryByteChangedIsReadOrOneLineError) {
+  UlogWriter w;
+  w.flag_bits(true);
+  w.message('F', kSample);
+  w.message('F', kPosition);
+  w.add(0, 0, "vehicle_local_position");
+  w.data(0, position_row(kFirst[0]));
+  w.set_appended(w.bytes.size());
+  w.data(0, position_row(kFirst[1]));
+  const std::string full = w.bytes;
+  for (std::size_t i = 0; i < full.size(); ++i)
+    for (char c : {'\x00', '\x7f', '\xff'}) {
+      std::string changed = full;
+      changed[i] = c;
+      try {
+        parse_log(changed, "t.ulg", {{}, "ulog"});
+      } catch (const InputError& e) {
+        ASSERT_EQ(std::string(e.what()).find('\n'), std::string::npos) << i;
+      }
+    }
+}
+
 TEST(Ulog, TheMagicIsWhatRecognisesIt) {
   const UlogFormat format;
   EXPECT_TRUE(format.recognises(sample_file()));
