@@ -47,6 +47,8 @@ FilterConfig unusual() {
   m.truth_pn = "gt_y";
   m.ignore = {"frame", "b ar", "with,comma"};
   m.ignore_unknown = true;
+  c.format = "ulog";
+  c.ulog = {"distance_sensor", 2, {"x", "-y"}};
   return c;
 }
 
@@ -85,6 +87,10 @@ void expect_same(const FilterConfig& a, const FilterConfig& b) {
   EXPECT_EQ(m.truth_pn, n.truth_pn);
   EXPECT_EQ(m.ignore, n.ignore);
   EXPECT_EQ(m.ignore_unknown, n.ignore_unknown);
+  EXPECT_EQ(a.format, b.format);
+  EXPECT_EQ(a.ulog.topic, b.ulog.topic);
+  EXPECT_EQ(a.ulog.instance, b.ulog.instance);
+  EXPECT_EQ(a.ulog.fields, b.ulog.fields);
 }
 
 TEST(ConfigToml, EverySettingReadsBackExactly) {
@@ -111,14 +117,19 @@ TEST(ConfigToml, TheDefaultFileAsUsersSeeIt) {
   // Unset names and a false flag are left out: the defaults need no line.
   EXPECT_EQ(text.find("col-"), std::string::npos);
   EXPECT_EQ(text.find("ignore-unknown"), std::string::npos);
+  EXPECT_EQ(text.find("ulog-"), std::string::npos);
+  EXPECT_EQ(text.find("format="), std::string::npos);
   EXPECT_NE(config_toml(unusual(), "").find("\nignore-unknown=true\n"), std::string::npos);
+  EXPECT_NE(config_toml(unusual(), "").find("\nulog-topic=\"distance_sensor:2\"\n"),
+            std::string::npos);
 }
 
 TEST(ConfigToml, EveryKeyIsInTheTableOnce) {
   std::set<std::string> keys;
   for (const SettingKey& k : setting_keys())
     EXPECT_TRUE(keys.insert(k.key).second) << k.key;
-  EXPECT_EQ(keys.size(), 46u);  // 2 model, 13 noise, 7 fit, 8 prediction, 3 robustness, 13 columns
+  // 2 model, 13 noise, 7 fit, 8 prediction, 3 robustness, 3 log format, 13 columns
+  EXPECT_EQ(keys.size(), 49u);
 }
 
 // The model bank's keys are in the file when the model uses them, and read
