@@ -105,6 +105,9 @@ FilterConfig FilterOptions::config() const {
                         "'");
     }
   }
+  // A NIS threshold and no word of a probability (a config from before
+  // gate-probability): the threshold alone, so 0 is no NIS gate, as it was.
+  if (given("--gate") && !given("--gate-probability")) s.gate.probability = 0;
   if (paper_) {
     const FilterSettings p = paper_settings();
     if (!given("--baseline")) s.baseline = p.baseline;

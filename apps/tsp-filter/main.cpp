@@ -29,7 +29,7 @@ const char* kDescription =
     "config.toml (every setting, so `tsp-filter LOG -o OUT2 --config OUTDIR/config.toml`\n"
     "repeats the run); with --smooth also smoothed.csv, the RTS-smoothed track.\n"
     "\n"
-    "Example: tsp-filter data/eight_gerono_20hz.csv -o out/eight --gate 13.8\n";
+    "Example: tsp-filter data/eight_gerono_20hz.csv -o out/eight --gate-probability 0.9999\n";
 
 }  // namespace
 
@@ -131,6 +131,9 @@ int main(int argc, char** argv) {
       std::printf("  track: %zu updated, %zu predicted, %zu gated, %zu lost, %zu resets\n",
                   st.updated, st.predicted, st.gated, st.lost,
                   st.resets_first + st.resets_gap + st.resets_gated + st.resets_numerical);
+      if (st.gated + st.rejected_fence > 0)
+        std::printf("  gates rejected: %zu by the NIS, %zu by max-speed, %zu by the geofence\n",
+                    st.rejected_nis, st.rejected_speed, st.rejected_fence);
       if (config.settings.model == tsp::FilterModel::Imm)
         std::printf("  model: imm; the CV mode the more probable after %zu steps, CT after %zu\n",
                     st.cv, st.ct);

@@ -38,7 +38,6 @@ class CircleModel {
   CircleModel(const ResolvedSettings& rs, const NoiseModel<T>& noise)
       : Q_(noise.Q),
         P0_(noise.P0),
-        gate_(rs.settings.gate),
         fit_on_measurements_(rs.settings.fit_source == FitSource::Measurements),
         speed_from_column_(rs.speed_from_column),
         fit_(rs.fit) {}
@@ -53,9 +52,9 @@ class CircleModel {
   }
 
   /// Propagates over dt with the fitted input; with m's position, the EKF's
-  /// update unless the gate rejects it (ekf_step).
-  StepOutcome<T> step(const Measurement& m, const Mat2T<T>& R, double dt, TrackPoint<T>& p,
-                      TrackStats& stats) {
+  /// update unless its NIS exceeds `gate` (0: no gate; ekf_step).
+  StepOutcome<T> step(const Measurement& m, const Mat2T<T>& R, double dt, double gate,
+                      TrackPoint<T>& p, TrackStats& stats) {
     // Propagate over the actual time since the previous row (item 6).
     const MotionInput<T> u = step_input(p.model, speed_from_column_, speed_, p.belief.x);
     switch (u.kind) {
@@ -73,7 +72,7 @@ class CircleModel {
     // it, the next input need not wait for the EKF: computed first, its chain
     // (atan2, sincos) runs beside the EKF's instead of after it. A restart
     // resets the fit anyway.
-    fit_first_ = m.has_position && fit_on_measurements_ && !(gate_ > 0);
+    fit_first_ = m.has_position && fit_on_measurements_ && !(gate > 0);
     if (fit_first_) {
       fit_.push(m.t, Vec2T<T>(m.z.cast<T>()));
       fit_.input(p.model);
@@ -81,7 +80,7 @@ class CircleModel {
     if (std::isfinite(m.speed)) speed_ = m.speed;
     const Vec2T<T> z = m.z.cast<T>();
     if (record_) record(p.belief, u, T(dt));
-    return ekf_step(p.belief, u, T(dt), Q_, m.has_position ? &z : nullptr, R, gate_);
+    return ekf_step(p.belief, u, T(dt), Q_, m.has_position ? &z : nullptr, R, gate);
   }
 
   /// For the smoother (smoother.hpp): each step's prior and its flow's
@@ -110,7 +109,6 @@ class CircleModel {
   }
 
   Mat2T<T> Q_, P0_;
-  double gate_;
   bool fit_on_measurements_, speed_from_column_;
   bool fit_first_ = false;
   bool record_ = false;

@@ -9,7 +9,7 @@
 // Each bank model starts a track at its fix (at rest, flying straight; the
 // CTRV sets speed and heading from its second fix), propagates in closed
 // form over each row's dt, and takes a fix through the same screen (NIS
-// gate) as the paper's EKF; the Tracker's policy (gaps, gating, restarts)
+// gate, at the Tracker's threshold) as the paper's EKF; the Tracker's policy (gaps, gating, restarts)
 // is the same for all. Generic over the scalar: tsp-tune runs them on Jets.
 //
 //   with_tracker(resolve(settings, log), NoiseModel<double>::from(settings),
@@ -86,7 +86,7 @@ class SingleModel {
   static constexpr FilterModel kModel = Motion::kModel;
 
   SingleModel(const ResolvedSettings& rs, const NoiseModel<T>& noise)
-      : noise_(noise), gate_(rs.settings.gate), min_turn_rate_(rs.settings.min_turn_rate) {}
+      : noise_(noise), min_turn_rate_(rs.settings.min_turn_rate) {}
 
   void start(const Measurement& m, const Mat2T<T>& R, TrackPoint<T>& p) {
     P_first_ = noise_.P0.isZero() ? R : noise_.P0;
@@ -96,8 +96,8 @@ class SingleModel {
     report(p);
   }
 
-  StepOutcome<T> step(const Measurement& m, const Mat2T<T>& R, double dt, TrackPoint<T>& p,
-                      TrackStats& stats) {
+  StepOutcome<T> step(const Measurement& m, const Mat2T<T>& R, double dt, double gate,
+                      TrackPoint<T>& p, TrackStats& stats) {
     if (record_) recorded_.F = Motion::transition(b_, T(dt));
     Motion::predict(b_, T(dt), noise_);
     if (record_) {
@@ -108,7 +108,7 @@ class SingleModel {
     StepOutcome<T> o;
     if (m.has_position) {
       const Vec2T<T> z = m.z.cast<T>();
-      o = screen(b_, z, R, gate_);
+      o = screen(b_, z, R, gate);
       last_ = o.innovation;
       if (o.result == StepResult::Updated) {
         if (awaiting_second_fix_)
@@ -141,7 +141,7 @@ class SingleModel {
   }
 
   NoiseModel<T> noise_;
-  double gate_, min_turn_rate_;
+  double min_turn_rate_;
   typename Motion::State b_;
   Mat2T<T> P_first_ = Mat2T<T>::Zero();  // the first fix's position covariance
   double t_first_ = 0;

@@ -85,7 +85,7 @@ void FilterSettings::validate() const {
     throw ConfigError("min-turn-rate must be a finite number >= 0 rad/s");
   if (!(max_gap > 0) || !std::isfinite(max_gap))
     throw ConfigError("max-gap must be a finite number of seconds > 0");
-  if (!(gate >= 0) || !std::isfinite(gate)) throw ConfigError("gate must be >= 0 (0: no gate)");
+  gate.validate();
   if (!(max_gated > 0) || !std::isfinite(max_gated))
     throw ConfigError("max-gated must be a finite number of seconds > 0");
   if (horizons.empty()) throw ConfigError("horizons: give at least one prediction horizon");

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "core/measurement.hpp"
+#include "filter/gate.hpp"
 #include "models/circle_fit.hpp"
 
 namespace tsp {
@@ -83,7 +84,7 @@ struct FilterSettings {
 
   // Robustness.
   double max_gap = 3.0;    ///< [s] without a fix: the track is lost; a fix then restarts it
-  double gate = 0.0;       ///< NIS above this is rejected (0: no gate); chi2(2) 99.9% = 13.8
+  GateSettings gate;       ///< the NIS, speed and fence gates (gate.hpp); the NIS gate on
   double max_gated = 1.0;  ///< [s] of consecutive rejections before a restart
 
   // Prediction (eq. 19-21).

@@ -63,6 +63,10 @@ struct TrackPoint {
   Vec2T<T> innovation = Vec2T<T>::Constant(T(std::numeric_limits<double>::quiet_NaN()));
   Mat2T<T> S = Mat2T<T>::Zero();  ///< innovation covariance
   T nis = T(std::numeric_limits<double>::quiet_NaN());
+  /// The NIS gate's test ratio, nis / the threshold it was judged by (> 1:
+  /// rejected); NaN without a NIS gate or a NIS.
+  T gate_ratio = T(std::numeric_limits<double>::quiet_NaN());
+  GateKind gate = GateKind::None;  ///< the gate that rejected this row's fix
   /// circle: the input fitted after this row; the model bank: the motion of
   /// its state in the same terms (speed, heading, turn rate, the centre and
   /// radius of the arc when it turns).
@@ -76,6 +80,8 @@ struct TrackPoint {
 struct TrackStats {
   std::size_t rows = 0, updated = 0, predicted = 0, gated = 0, lost = 0;
   std::size_t resets_first = 0, resets_gap = 0, resets_gated = 0, resets_numerical = 0;
+  /// Fixes each gate rejected (the rows whose `gate` names it).
+  std::size_t rejected_nis = 0, rejected_speed = 0, rejected_fence = 0;
   std::size_t circle = 0, straight = 0, still = 0;  ///< circle: model used per propagation
   /// The model bank's propagations: by the cv and ctrv models, and for imm
   /// by its more probable mode after the step (cv or ct).

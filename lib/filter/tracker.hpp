@@ -1,10 +1,11 @@
 #pragma once
 // The filter run over a log: a state model's filter, and the policy every
 // model shares: gaps (a row without a fix is predicted; after max-gap the
-// track is lost and the next fix restarts it), gating (rejected fixes;
-// after max-gated of them in a row, a restart) and numerical trouble (a
-// restart), with the status, reset cause and counts of each row
-// (METHOD.md items 7, 8).
+// track is lost and the next fix restarts it), gating (fixes the fence,
+// speed or NIS gate rejects, gate.hpp; after max-gated of speed or NIS
+// rejections in a row, a restart) and numerical trouble (a restart), with
+// the status, reset cause, gate and counts of each row (METHOD.md items 7,
+// 8).
 //
 //   Tracker<double> tracker(resolve(settings, log), NoiseModel<double>::from(settings));
 //   for (const Measurement& m : log.rows) {
@@ -18,17 +19,22 @@
 //   M(const ResolvedSettings&, const NoiseModel<T>&);
 //   void start(const Measurement& m, const Mat2T<T>& R, TrackPoint<T>& p);
 //       the state from the fix m of covariance R; writes p.belief, p.model
-//   StepOutcome<T> step(const Measurement& m, const Mat2T<T>& R, double dt,
+//   StepOutcome<T> step(const Measurement& m, const Mat2T<T>& R, double dt, double gate,
 //                       TrackPoint<T>& p, TrackStats& stats);
-//       propagates over dt; with m's position screens it (the settings' gate,
-//       ekf.hpp's screen) and applies it when Updated; writes p (the
-//       propagated prior when Predicted, Gated or Failed)
+//       propagates over dt; with m's position screens it against the NIS
+//       threshold `gate` (0: none; ekf.hpp's screen) and applies it when
+//       Updated; writes p (the propagated prior when Predicted, Gated or Failed)
 //   void accepted(const Measurement& m, TrackPoint<T>& p);   // after Updated
+//
+// The fence and speed gates judge the fix before the model sees it: a fix
+// they reject reaches the model as a row without one (no NIS), and a fix
+// outside the fence never starts a track.
 
 #include <cmath>
 #include <limits>
 
 #include "filter/circle_model.hpp"
+#include "filter/gate.hpp"
 #include "filter/track_point.hpp"
 
 namespace tsp {
@@ -47,10 +53,15 @@ class Tracker {
 
  private:
   void restart(const Measurement& m, const Mat2T<T>& R, ResetCause cause);
+  // A fix the speed or NIS gate rejected: Gated, or after max-gated of them
+  // in a row a restart from it.
+  void rejected(const Measurement& m, const Mat2T<T>& R, GateKind by);
 
   double max_gap_, max_gated_;
   Mat2T<T> R_;  // for rows without their own noise
   Model model_;
+  Gate gate_;
+  Measurement blind_;  // a row whose fix a gate took away before the model
   TrackPoint<T> point_;
   bool tracking_ = false;    // there is an estimate
   bool started_ = false;     // there has been one
@@ -69,7 +80,8 @@ Tracker<T, Model>::Tracker(const ResolvedSettings& rs, const NoiseModel<T>& nois
     : max_gap_(rs.settings.max_gap),
       max_gated_(rs.settings.max_gated),
       R_(noise.R),
-      model_(rs, noise) {
+      model_(rs, noise),
+      gate_(rs.settings.gate) {
   point_.filter = Model::kModel;
 }
 
@@ -79,6 +91,8 @@ void Tracker<T, Model>::restart(const Measurement& m, const Mat2T<T>& R, ResetCa
   model_.start(m, R, point_);
   point_.status = TrackStatus::Reset;
   point_.reset = cause;
+  point_.gate = GateKind::None;  // the fix is taken
+  gate_.accepted(m.t, value_of(point_.belief.x), value_of(point_.belief.P));
   t_fix_ = m.t;
   gated_since_ = -1;
   switch (cause) {
@@ -100,17 +114,42 @@ void Tracker<T, Model>::restart(const Measurement& m, const Mat2T<T>& R, ResetCa
 }
 
 template <typename T, typename Model>
+void Tracker<T, Model>::rejected(const Measurement& m, const Mat2T<T>& R, GateKind by) {
+  if (gated_since_ < 0) gated_since_ = m.t;
+  if (m.t - gated_since_ >= max_gated_) {
+    restart(m, R, ResetCause::Gated);
+    return;
+  }
+  point_.status = TrackStatus::Gated;
+  point_.gate = by;
+  ++stats_.gated;
+  ++(by == GateKind::Speed ? stats_.rejected_speed : stats_.rejected_nis);
+}
+
+template <typename T, typename Model>
 const TrackPoint<T>& Tracker<T, Model>::step(const Measurement& m) {
   ++stats_.rows;
   const Mat2T<T> R = m.has_noise ? Mat2T<T>(m.R.cast<T>()) : R_;
   point_.innovation.setConstant(T(std::numeric_limits<double>::quiet_NaN()));
   point_.nis = T(std::numeric_limits<double>::quiet_NaN());
+  point_.gate_ratio = T(std::numeric_limits<double>::quiet_NaN());
+  point_.gate = GateKind::None;
   point_.reset = ResetCause::None;
   const double t_prev = t_row_;
   point_.t = t_row_ = m.t;
 
+  // A fix outside the fence is no fix: it neither corrects nor starts a track.
+  const Measurement* row = &m;
+  if (m.has_position && gate_.outside_fence(m.z)) {
+    blind_ = m;
+    blind_.has_position = false;
+    row = &blind_;
+    point_.gate = GateKind::Fence;
+    ++stats_.rejected_fence;
+  }
+
   if (!tracking_ || m.t - t_fix_ > max_gap_) {
-    if (!m.has_position) {  // nothing to estimate from
+    if (!row->has_position) {  // nothing to estimate from
       tracking_ = false;
       point_.status = TrackStatus::Lost;
       point_.belief.x.setConstant(T(std::numeric_limits<double>::quiet_NaN()));
@@ -121,10 +160,24 @@ const TrackPoint<T>& Tracker<T, Model>::step(const Measurement& m) {
     return point_;
   }
 
-  const StepOutcome<T> o = model_.step(m, R, m.t - t_prev, point_, stats_);
+  const bool too_fast = row->has_position && gate_.too_fast(m.z, value_of(R), m.t);
+  if (too_fast) {
+    blind_ = m;
+    blind_.has_position = false;
+    row = &blind_;
+  }
+  const double threshold = gate_.threshold();
+  const StepOutcome<T> o = model_.step(*row, R, m.t - t_prev, threshold, point_, stats_);
   if (o.result == StepResult::Predicted) {
-    point_.status = TrackStatus::Predicted;
-    ++stats_.predicted;
+    if (too_fast) {
+      rejected(m, R, GateKind::Speed);
+    } else if (point_.gate == GateKind::Fence) {
+      point_.status = TrackStatus::Gated;  // not toward max-gated: it never restarts there
+      ++stats_.gated;
+    } else {
+      point_.status = TrackStatus::Predicted;
+      ++stats_.predicted;
+    }
     return point_;
   }
   if (o.result == StepResult::Failed) {
@@ -134,14 +187,10 @@ const TrackPoint<T>& Tracker<T, Model>::step(const Measurement& m) {
   point_.innovation = o.innovation.v;
   point_.S = o.innovation.S;
   point_.nis = o.innovation.nis;
+  if (threshold > 0) point_.gate_ratio = o.innovation.nis / T(threshold);
+  gate_.observe(value_of(o.innovation.nis), o.result == StepResult::Gated);
   if (o.result == StepResult::Gated) {
-    if (gated_since_ < 0) gated_since_ = m.t;
-    if (m.t - gated_since_ >= max_gated_) {
-      restart(m, R, ResetCause::Gated);
-      return point_;
-    }
-    point_.status = TrackStatus::Gated;
-    ++stats_.gated;
+    rejected(m, R, GateKind::Nis);
     return point_;
   }
   gated_since_ = -1;
@@ -149,6 +198,7 @@ const TrackPoint<T>& Tracker<T, Model>::step(const Measurement& m) {
   ++stats_.updated;
   t_fix_ = m.t;
   model_.accepted(m, point_);
+  gate_.accepted(m.t, value_of(point_.belief.x), value_of(point_.belief.P));
   return point_;
 }
 

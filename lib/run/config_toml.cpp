@@ -350,13 +350,65 @@ void robustness_keys(std::vector<SettingKey>& k) {
                {},
                [](const FilterConfig& c) -> Values { return {exact(c.settings.max_gap)}; },
                [](FilterConfig& c, const Values& v) { c.settings.max_gap = real(v, "max-gap"); }});
-  k.push_back({"gate",
+  k.push_back({"gate-probability",
                kRobust,
-               "reject a measurement whose NIS exceeds this (0: no gate; 13.8 = chi2(2) 99.9%)",
+               "a fix that fits S passes the NIS gate with this probability: NIS <= -2 ln(1-p), "
+               "widened by the NIS's scale (0: no NIS gate)",
                Kind::Real,
                {},
-               [](const FilterConfig& c) -> Values { return {exact(c.settings.gate)}; },
-               [](FilterConfig& c, const Values& v) { c.settings.gate = real(v, "gate"); }});
+               [](const FilterConfig& c) -> Values { return {exact(c.settings.gate.probability)}; },
+               [](FilterConfig& c, const Values& v) {
+                 c.settings.gate.probability = real(v, "gate-probability");
+               }});
+  k.push_back({"gate",
+               kRobust,
+               "a fixed NIS threshold instead, not widened (0: none; > 0 wins over "
+               "gate-probability; given alone, it alone decides, as before gate-probability)",
+               Kind::Real,
+               {},
+               [](const FilterConfig& c) -> Values { return {exact(c.settings.gate.nis)}; },
+               [](FilterConfig& c, const Values& v) { c.settings.gate.nis = real(v, "gate"); }});
+  k.push_back(
+      {"gate-window",
+       kRobust,
+       "the NIS gate widens by the median of the last this many NIS over chi2(2)'s median, "
+       "when above 1 (0: never widens)",
+       Kind::Integer,
+       {},
+       [](const FilterConfig& c) -> Values { return {std::to_string(c.settings.gate.window)}; },
+       [](FilterConfig& c, const Values& v) {
+         c.settings.gate.window = integer(v, "gate-window");
+       }});
+  k.push_back({"max-speed",
+               kRobust,
+               "speed gate: reject a fix farther from the last accepted state than this speed "
+               "[m/s] allows, plus the noise (0: no speed gate)",
+               Kind::Real,
+               {},
+               [](const FilterConfig& c) -> Values { return {exact(c.settings.gate.max_speed)}; },
+               [](FilterConfig& c, const Values& v) {
+                 c.settings.gate.max_speed = real(v, "max-speed");
+               }});
+  k.push_back({"geofence",
+               kRobust,
+               "reject fixes outside e_min,n_min,e_max,n_max [m], comma separated (none: no fence)",
+               Kind::List,
+               {},
+               [](const FilterConfig& c) -> Values {
+                 const Geofence& f = c.settings.gate.fence;
+                 if (!f.on) return {};
+                 return {exact(f.min.x()), exact(f.min.y()), exact(f.max.x()), exact(f.max.y())};
+               },
+               [](FilterConfig& c, const Values& v) {
+                 Geofence& f = c.settings.gate.fence;
+                 f.on = !v.empty();
+                 if (!f.on) return;
+                 if (v.size() != 4)
+                   throw ConfigError("geofence: expected four numbers e_min,n_min,e_max,n_max, got " +
+                                     std::to_string(v.size()));
+                 f.min = {real({v[0]}, "geofence"), real({v[1]}, "geofence")};
+                 f.max = {real({v[2]}, "geofence"), real({v[3]}, "geofence")};
+               }});
   k.push_back(
       {"max-gated",
        kRobust,

@@ -8,8 +8,8 @@
 namespace tsp {
 
 const char* const kTrackColumns =
-    "t,pe,pn,p_ee,p_en,p_nn,status,reset,innov_e,innov_n,nis,model,speed,heading_e,heading_n,"
-    "turn_rate,centre_e,centre_n,radius";
+    "t,pe,pn,p_ee,p_en,p_nn,status,reset,innov_e,innov_n,nis,gate_ratio,gate,model,speed,heading_e,"
+    "heading_n,turn_rate,centre_e,centre_n,radius";
 
 const char* const kModeColumns = "mode_cv,mode_ct";
 
@@ -36,6 +36,8 @@ void write_track_row(CsvWriter& w, const TrackPoint<double>& p) {
   w.fixed(p.innovation.x(), 6);
   w.fixed(p.innovation.y(), 6);
   w.fixed(p.nis, 6);
+  w.fixed(p.gate_ratio, 6);
+  w.text(to_string(p.gate));
   const MotionInput<double>& u = p.model;
   const bool moving = !lost && u.kind != MotionKind::Still;
   const bool circle = !lost && u.kind == MotionKind::Circle;
@@ -62,6 +64,7 @@ std::vector<TrackRow> parse_track_csv(std::string_view text, const std::string& 
   const std::size_t status = csv.column("status"), reset = csv.column("reset", false);
   const std::size_t ie = csv.column("innov_e", false), in = csv.column("innov_n", false);
   const std::size_t nis = csv.column("nis", false);
+  const std::size_t gate_ratio = csv.column("gate_ratio", false), gate = csv.column("gate", false);
   const std::size_t mode_cv = csv.column("mode_cv", false), mode_ct = csv.column("mode_ct", false);
   std::vector<TrackRow> rows;
   while (csv.next()) {
@@ -82,6 +85,12 @@ std::vector<TrackRow> parse_track_csv(std::string_view text, const std::string& 
     r.P << csv.number(pee), csv.number(pen), csv.number(pen), csv.number(pnn);
     r.innovation = {csv.number(ie), csv.number(in)};
     r.nis = csv.number(nis);
+    r.gate_ratio = csv.number(gate_ratio);
+    const auto g = parse_gate_kind(csv.text(gate));
+    if (!g)
+      csv.fail(gate, std::string("expected a gate (") + gate_kind_names() + " or empty), found '" +
+                         std::string(csv.text(gate)) + "'");
+    r.gate = *g;
     r.modes = {csv.number(mode_cv), csv.number(mode_ct)};
     rows.push_back(r);
   }

@@ -1,7 +1,8 @@
 #pragma once
 // track.csv of a tsp-filter run folder, written and read in one place: one
 // row per log row, `t,pe,pn,p_ee,p_en,p_nn,status,reset,innov_e,innov_n,
-// nis,model,speed,heading_e,heading_n,turn_rate,centre_e,centre_n,radius`
+// nis,gate_ratio,gate,model,speed,heading_e,heading_n,turn_rate,centre_e,
+// centre_n,radius`
 // (README, "tsp-filter"); the model bank's runs (cv, ctrv, imm) add
 // `mode_cv,mode_ct` at the end, the IMM's mode probabilities (empty for cv
 // and ctrv), so that the paper's files stay as they were.
@@ -46,13 +47,16 @@ struct TrackRow {
   ResetCause reset = ResetCause::None;
   Vec2 innovation = Vec2::Zero();  ///< [m]
   double nis = 0;
+  double gate_ratio = 0;  ///< nis / the NIS gate's threshold; NaN where empty or absent
+  GateKind gate = GateKind::None;  ///< which gate rejected the fix
   Vec2 modes = Vec2::Zero();  ///< imm: [mode_cv, mode_ct]; NaN where empty or absent
   bool has_estimate() const { return status != TrackStatus::Lost && x.allFinite(); }
 };
 
 /// Parses the text of track.csv (`name` for messages). Needs the columns
-/// t,pe,pn,p_ee,p_en,p_nn,status (reset, innov_e, innov_n, nis, mode_cv, mode_ct optional),
-/// times strictly increasing, known status and reset names, numbers in the
+/// t,pe,pn,p_ee,p_en,p_nn,status (reset, innov_e, innov_n, nis, gate_ratio, gate, mode_cv,
+/// mode_ct optional: files from before the gate columns read as they did), times strictly
+/// increasing, known status, reset and gate names, numbers in the
 /// one grammar of CsvReader. Throws InputError "name:line:col: ...".
 std::vector<TrackRow> parse_track_csv(std::string_view text, const std::string& name);
 

@@ -211,7 +211,7 @@ TuningProblem::TuningProblem(const std::vector<const PositionLog*>& logs,
                              const NoiseParameters& parameters, double horizon)
     : logs_(logs), settings_(settings), parameters_(parameters) {
   settings_.fit_source = FitSource::Measurements;  // the smooth objective (METHOD.md item 4)
-  settings_.gate = 0;
+  settings_.gate = GateSettings::off();
   if (settings_.noise_from_log) {
     // R from the logs' own positions (the default): the mean of their
     // estimates is where R starts (or stays, when it is not tuned), and the
@@ -526,7 +526,7 @@ void set_up_search(Search& search, std::string& scheme) {
   const std::vector<PositionLog>& logs = search.logs;
   const TuneOptions& options = search.options;
   search.base.fit_source = FitSource::Measurements;
-  search.base.gate = 0;
+  search.base.gate = GateSettings::off();
   bool r_used = false;  // some row without its own noise: R matters
   for (const PositionLog& log : logs)
     for (const Measurement& m : log.rows)

@@ -47,7 +47,6 @@ class ImmModel {
   ImmModel(const ResolvedSettings& rs, const NoiseModel<T>& noise)
       : noise_(noise),
         log_persistence_(std::log(2 * rs.settings.imm_stay - 1)),
-        gate_(rs.settings.gate),
         min_turn_rate_(rs.settings.min_turn_rate) {}
 
   /// Both modes at the fix (at rest, flying straight), equally probable.
@@ -59,14 +58,14 @@ class ImmModel {
     report(p);
   }
 
-  StepOutcome<T> step(const Measurement& m, const Mat2T<T>& R, double dt, TrackPoint<T>& p,
-                      TrackStats& stats) {
+  StepOutcome<T> step(const Measurement& m, const Mat2T<T>& R, double dt, double gate,
+                      TrackPoint<T>& p, TrackStats& stats) {
     mix(dt);
     pin_straight(mode_[kCv]);
     cv_predict(mode_[kCv], T(dt), noise_.q_accel);
     ct_predict(mode_[kCt], T(dt), noise_.q_accel, noise_.q_turn);
     StepOutcome<T> o;
-    if (m.has_position) o = correct(Vec2T<T>(m.z.cast<T>()), R);
+    if (m.has_position) o = correct(Vec2T<T>(m.z.cast<T>()), R, gate);
     report(p);
     ++(mu_[kCt] > mu_[kCv] ? stats.ct : stats.cv);
     return o;
@@ -99,11 +98,11 @@ class ImmModel {
   }
 
   // Step 3; on Gated and Failed the modes keep their predictions.
-  StepOutcome<T> correct(const Vec2T<T>& z, const Mat2T<T>& R) {
+  StepOutcome<T> correct(const Vec2T<T>& z, const Mat2T<T>& R, double gate) {
     using std::exp;
     using std::isfinite;
     using std::log;
-    StepOutcome<T> o = screen(estimate(), z, R, gate_);
+    StepOutcome<T> o = screen(estimate(), z, R, gate);
     if (o.result != StepResult::Updated) return o;
     std::array<Innovation<T>, 2> in;
     std::array<T, 2> l;  // log c_j L_j
@@ -139,7 +138,7 @@ class ImmModel {
 
   NoiseModel<T> noise_;
   double log_persistence_;  // log(2p - 1): the chain's decay rate per second
-  double gate_, min_turn_rate_;
+  double min_turn_rate_;
   std::array<GaussianBelief<T, 5>, 2> mode_;
   std::array<T, 2> mu_{T(0.5), T(0.5)};
   T nll_ = T(0);
