@@ -7,6 +7,7 @@
 #include "core/error.hpp"
 #include "io/config_reader.hpp"
 #include "io/csv_reader.hpp"
+#include "io/number_list.hpp"
 
 namespace tsp {
 
@@ -391,23 +392,22 @@ void robustness_keys(std::vector<SettingKey>& k) {
                }});
   k.push_back({"geofence",
                kRobust,
-               "reject fixes outside e_min,n_min,e_max,n_max [m], comma separated (none: no fence)",
-               Kind::List,
+               "reject fixes outside the rectangle e_min,n_min,e_max,n_max [m] (none: no fence)",
+               Kind::Text,
                {},
                [](const FilterConfig& c) -> Values {
                  const Geofence& f = c.settings.gate.fence;
-                 if (!f.on) return {};
-                 return {exact(f.min.x()), exact(f.min.y()), exact(f.max.x()), exact(f.max.y())};
+                 if (!f.on) return {"none"};
+                 return {exact(f.min.x()) + "," + exact(f.min.y()) + "," + exact(f.max.x()) + "," +
+                         exact(f.max.y())};
                },
                [](FilterConfig& c, const Values& v) {
+                 const std::string& text = one(v, "geofence");
                  Geofence& f = c.settings.gate.fence;
-                 f.on = !v.empty();
-                 if (!f.on) return;
-                 if (v.size() != 4)
-                   throw ConfigError("geofence: expected four numbers e_min,n_min,e_max,n_max, got " +
-                                     std::to_string(v.size()));
-                 f.min = {real({v[0]}, "geofence"), real({v[1]}, "geofence")};
-                 f.max = {real({v[2]}, "geofence"), real({v[3]}, "geofence")};
+                 f = Geofence{};
+                 if (text == "none") return;
+                 const std::vector<double> r = number_list("geofence", text, 4);
+                 f = {Vec2(r[0], r[1]), Vec2(r[2], r[3]), true};
                }});
   k.push_back(
       {"max-gated",

@@ -96,6 +96,7 @@ TYPED_TEST(BankTracker, StatusesAreThePapersFiltersWithoutAGate) {
   sc.burst_length = 4.0;  // > max-gap: lost, then restarted
   const PositionLog log = simulated_log(sc);
   FilterSettings s;
+  s.gate = GateSettings::off();
   auto tracker = TestFixture::make(log, s);
   Tracker<double> paper(resolve(s, log), NoiseModel<double>::from(s));
   for (std::size_t i = 0; i < log.rows.size(); ++i) {

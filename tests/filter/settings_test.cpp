@@ -83,7 +83,7 @@ TEST(Validate, NamesTheSettingOutOfRange) {
   s.horizons = {1.0, -2.0};
   EXPECT_THAT(message(s), HasSubstr("horizons"));
   s = {};
-  s.gate = std::nan("");
+  s.gate.nis = std::nan("");
   EXPECT_THAT(message(s), HasSubstr("gate"));
   s = {};
   s.q_accel = -1;

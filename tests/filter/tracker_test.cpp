@@ -105,7 +105,9 @@ TEST(Tracker, FittingBeforeTheUpdateChangesNothing) {
   sc.burst_length = 4.0;  // > max-gap: lost, then restarted
   const PositionLog log = simulated_log(sc);
   FilterSettings first, after;
-  after.gate = 1e300;
+  first.gate = GateSettings::off();
+  after.gate = GateSettings::off();
+  after.gate.nis = 1e300;
   Tracker<double> a(resolve(first, log), NoiseModel<double>::from(first));
   Tracker<double> b(resolve(after, log), NoiseModel<double>::from(after));
   for (std::size_t i = 0; i < log.rows.size(); ++i) {
@@ -205,7 +207,7 @@ TYPED_TEST(Policy, GateRejectsAnOutlierAndRestartsAfterTooManyInARow) {
   for (std::size_t i = 300; i < log.rows.size(); ++i)
     log.rows[i].z += Vec2(0, 40);
   FilterSettings s;
-  s.gate = 13.8;
+  s.gate.nis = 13.8;
   s.max_gated = 1.0;
   auto tracker = make_tracker<TypeParam>(log, s);
   Vec2 before = Vec2::Zero();
@@ -228,7 +230,9 @@ TYPED_TEST(Policy, GateRejectsAnOutlierAndRestartsAfterTooManyInARow) {
   EXPECT_EQ(tracker.stats().gated, 1u + 20u);
 
   // Without a gate the same outlier is taken.
-  auto open = make_tracker<TypeParam>(log, FilterSettings{});
+  FilterSettings no_gate;
+  no_gate.gate = GateSettings::off();
+  auto open = make_tracker<TypeParam>(log, no_gate);
   for (std::size_t i = 0; i <= 200; ++i)
     open.step(log.rows[i]);
   EXPECT_EQ(open.last().status, TrackStatus::Updated);

@@ -26,7 +26,11 @@ FilterConfig unusual() {
   s.fit_source = FitSource::Filtered;
   s.speed_source = SpeedSource::Column;
   s.max_gap = 1.5;
-  s.gate = 13.8;
+  s.gate.nis = 13.8;
+  s.gate.probability = 0.9995;
+  s.gate.window = 31;
+  s.gate.max_speed = 12.5;
+  s.gate.fence = {Vec2(-120.5, -80), Vec2(130, 90.25), true};
   s.max_gated = 0.75;
   s.observation_window = {3, true};
   s.predictor_baseline = {7, false};
@@ -65,7 +69,13 @@ void expect_same(const FilterConfig& a, const FilterConfig& b) {
   EXPECT_EQ(s.fit_source, t.fit_source);
   EXPECT_EQ(s.speed_source, t.speed_source);
   EXPECT_EQ(s.max_gap, t.max_gap);
-  EXPECT_EQ(s.gate, t.gate);
+  EXPECT_EQ(s.gate.nis, t.gate.nis);
+  EXPECT_EQ(s.gate.probability, t.gate.probability);
+  EXPECT_EQ(s.gate.window, t.gate.window);
+  EXPECT_EQ(s.gate.max_speed, t.gate.max_speed);
+  EXPECT_EQ(s.gate.fence.on, t.gate.fence.on);
+  EXPECT_EQ(s.gate.fence.min, t.gate.fence.min);
+  EXPECT_EQ(s.gate.fence.max, t.gate.fence.max);
   EXPECT_EQ(s.max_gated, t.max_gated);
   EXPECT_EQ(s.horizons, t.horizons);
   EXPECT_EQ(s.predict_every, t.predict_every);
@@ -118,7 +128,7 @@ TEST(ConfigToml, EveryKeyIsInTheTableOnce) {
   std::set<std::string> keys;
   for (const SettingKey& k : setting_keys())
     EXPECT_TRUE(keys.insert(k.key).second) << k.key;
-  EXPECT_EQ(keys.size(), 45u);  // 2 model, 12 noise, 7 fit, 8 prediction, 3 robustness, 13 columns
+  EXPECT_EQ(keys.size(), 49u);  // 2 model, 12 noise, 7 fit, 8 prediction, 7 robustness, 13 columns
 }
 
 // The model bank's keys are in the file when the model uses them, and read
@@ -171,6 +181,9 @@ TEST(ConfigToml, ABadEntryNamesTheFileLineAndKey) {
             "c.toml:1: ignore-unknown: expected true or false, got 'maybe'");
   EXPECT_EQ(error("model=\"kalman\"\n"),
             "c.toml:1: model: expected circle, cv, ctrv or imm, got 'kalman'");
+  EXPECT_EQ(error("geofence=\"1,2,3\"\n"),
+            "c.toml:1: geofence: expected 4 comma-separated numbers, got '1,2,3'");
+  EXPECT_EQ(error("geofence=\"0,0,x,1\"\n"), "c.toml:1: geofence: 'x' is not a number");
 }
 
 }  // namespace

@@ -33,12 +33,16 @@ TEST(RunFolder, TrackRowsReadBackAsWritten) {
   RunCsvWriter files([&](std::string_view t) { text += t; }, [](std::string_view) {});
   files.track(point(0.0, TrackStatus::Reset, ResetCause::FirstFix));
   files.track(point(0.05, TrackStatus::Updated));
+  TrackPoint<double> gated = point(0.075, TrackStatus::Gated);
+  gated.gate_ratio = 2.5;
+  gated.gate = GateKind::Nis;
+  files.track(gated);
   TrackPoint<double> lost = point(0.1, TrackStatus::Lost);
   lost.belief.x.setConstant(std::nan(""));
   files.track(lost);
   files.finish();
   const std::vector<TrackRow> rows = parse_track_csv(text, "track.csv");
-  ASSERT_EQ(rows.size(), 3u);
+  ASSERT_EQ(rows.size(), 4u);
   EXPECT_EQ(rows[0].status, TrackStatus::Reset);
   EXPECT_EQ(rows[0].reset, ResetCause::FirstFix);
   EXPECT_EQ(rows[1].t, 0.05);
@@ -48,9 +52,29 @@ TEST(RunFolder, TrackRowsReadBackAsWritten) {
   EXPECT_EQ(rows[1].P(1, 0), 0.001);
   EXPECT_EQ(rows[1].innovation, Vec2(0.5, -0.25));
   EXPECT_EQ(rows[1].nis, 1.5);
+  EXPECT_TRUE(std::isnan(rows[1].gate_ratio));
+  EXPECT_EQ(rows[1].gate, GateKind::None);
+  EXPECT_EQ(rows[2].status, TrackStatus::Gated);
+  EXPECT_EQ(rows[2].gate_ratio, 2.5);
+  EXPECT_EQ(rows[2].gate, GateKind::Nis);
+  EXPECT_NE(text.find(",2.500000,nis,"), std::string::npos) << text;
   EXPECT_TRUE(rows[1].has_estimate());
-  EXPECT_FALSE(rows[2].has_estimate());
-  EXPECT_TRUE(std::isnan(rows[2].P(0, 0)));
+  EXPECT_FALSE(rows[3].has_estimate());
+  EXPECT_TRUE(std::isnan(rows[3].P(0, 0)));
+}
+
+// A track.csv from before the gate columns reads as it did: no ratio, no gate.
+TEST(RunFolder, TrackFilesFromBeforeTheGateColumnsRead) {
+  const std::string old =
+      "t,pe,pn,p_ee,p_en,p_nn,status,reset,innov_e,innov_n,nis,model,speed,heading_e,heading_n,"
+      "turn_rate,centre_e,centre_n,radius\n"
+      "0.5,1,2,0.1,0,0.1,gated,,3,4,250,circle,4.5,1,0,0.2,1,22,20\n";
+  const std::vector<TrackRow> rows = parse_track_csv(old, "track.csv");
+  ASSERT_EQ(rows.size(), 1u);
+  EXPECT_EQ(rows[0].status, TrackStatus::Gated);
+  EXPECT_EQ(rows[0].nis, 250);
+  EXPECT_TRUE(std::isnan(rows[0].gate_ratio));
+  EXPECT_EQ(rows[0].gate, GateKind::None);
 }
 
 // The model bank's track.csv: the model's name in `model` and the IMM's
@@ -74,10 +98,10 @@ TEST(RunFolder, ModelBankRowsReadBackWithTheirModes) {
   ASSERT_EQ(rows.size(), 2u);
   EXPECT_EQ(rows[0].modes, Vec2(0.25, 0.75));
   EXPECT_TRUE(std::isnan(rows[1].modes.x()));
-  // The paper's file, without the columns: the first 19 fields of the row.
+  // The paper's file, without the columns: the first 21 fields of the row.
   const std::size_t row = text.find('\n') + 1;
   std::size_t end = row;
-  for (int field = 0; field < 19; ++field)
+  for (int field = 0; field < 21; ++field)
     end = text.find(',', end) + 1;
   const std::string paper =
       std::string(kTrackColumns) + "\n" + text.substr(row, end - 1 - row) + "\n";
@@ -128,9 +152,9 @@ TEST(RunFolder, FilesThatAreNotARunsSayWhy) {
   EXPECT_EQ(error([] { parse_track_csv("t,pe,pn\n0,1,2\n", "track.csv"); }),
             "track.csv:1: no column 'p_ee' (not a tsp-filter output?)");
   const std::string header = std::string(kTrackColumns) + "\n";
-  const std::string row = "0,1,2,0.1,0,0.1,%s,,,,,,,,,,,,\n";
-  const auto with = [&](const std::string& status, const std::string& reset = "") {
-    std::string r = "0,1,2,0.1,0,0.1," + status + "," + reset + ",,,,,,,,,,,\n";
+  const auto with = [&](const std::string& status, const std::string& reset = "",
+                        const std::string& gate = "") {
+    std::string r = "0,1,2,0.1,0,0.1," + status + "," + reset + ",,,,," + gate + ",,,,,,,,\n";
     return header + r;
   };
   EXPECT_EQ(error([&] { parse_track_csv(with("flying"), "track.csv"); }),
@@ -139,6 +163,8 @@ TEST(RunFolder, FilesThatAreNotARunsSayWhy) {
   EXPECT_EQ(error([&] { parse_track_csv(with("reset", "boredom"), "track.csv"); }),
             "track.csv:2:8: expected a reset cause (first-fix, gap, gated, numerical or empty), "
             "found 'boredom'");
+  EXPECT_EQ(error([&] { parse_track_csv(with("gated", "", "luck"), "track.csv"); }),
+            "track.csv:2:13: expected a gate (nis, speed, fence or empty), found 'luck'");
   EXPECT_EQ(error([&] { parse_track_csv(header, "track.csv"); }),
             "track.csv: a header without rows");
   EXPECT_EQ(error([&] {

@@ -61,6 +61,7 @@ RunScores<T> from_tracker(const PositionLog& data, const ResolvedSettings& rs,
 TEST(Replay, MatchesTheTrackerOnAnEventfulLog) {
   const PositionLog log = eventful_log();
   FilterSettings s;
+  s.gate = GateSettings::off();  // as tsp-tune runs
   s.Q = Mat2{{0.4, 0.05}, {0.05, 0.7}};
   s.R = Mat2{{0.3, -0.02}, {-0.02, 0.2}};
   s.P0 = Mat2{{2.0, 0.0}, {0.0, 3.0}};
@@ -89,6 +90,7 @@ TEST(Replay, DerivativesMatchTheTrackerOnJets) {
   using Jet = ceres::Jet<double, 2>;
   const PositionLog log = eventful_log();
   FilterSettings s;
+  s.gate = GateSettings::off();
   const ResolvedSettings rs = resolve(s, log);
   const MotionTrace trace = record_motion(log, rs);
   NoiseModel<Jet> noise = NoiseModel<Jet>::from(s);
@@ -107,10 +109,20 @@ TEST(Replay, DerivativesMatchTheTrackerOnJets) {
 TEST(Replay, RefusesSettingsThatMakeTheRunDependOnTheNoise) {
   const PositionLog log = simulated_log(sim::Scenario{});
   FilterSettings s;
+  s.gate = GateSettings::off();
+  EXPECT_NO_THROW(record_motion(log, resolve(s, log)));
   s.fit_source = FitSource::Filtered;
   EXPECT_THROW(record_motion(log, resolve(s, log)), std::invalid_argument);
-  s = FilterSettings{};
-  s.gate = 13.8;
+  s = FilterSettings{};  // the default NIS gate
+  EXPECT_THROW(record_motion(log, resolve(s, log)), std::invalid_argument);
+  s.gate = GateSettings::off();
+  s.gate.nis = 13.8;
+  EXPECT_THROW(record_motion(log, resolve(s, log)), std::invalid_argument);
+  s.gate = GateSettings::off();
+  s.gate.max_speed = 30;
+  EXPECT_THROW(record_motion(log, resolve(s, log)), std::invalid_argument);
+  s.gate = GateSettings::off();
+  s.gate.fence = {Vec2(-1e3, -1e3), Vec2(1e3, 1e3), true};
   EXPECT_THROW(record_motion(log, resolve(s, log)), std::invalid_argument);
 }
 

@@ -394,14 +394,20 @@ TEST(Tune, ImprovesTheHeldOutPredictionError) {
 
 TEST(Tune, KeepsTheGateItWasGiven) {
   FilterSettings start = given_r();
-  start.gate = 13.8;
+  start.gate.nis = 13.8;
+  start.gate.probability = 0.99;
+  start.gate.max_speed = 9;
+  start.gate.fence = {Vec2(-100, -100), Vec2(100, 100), true};
   start.fit_source = FitSource::Filtered;
   TuneOptions options;
   options.refine = false;
   options.baselines = {0.5};
   options.windows = {2};
   const TuneResult r = tune({simulated_log(eight(30))}, start, options);
-  EXPECT_EQ(r.settings.gate, 13.8);
+  EXPECT_EQ(r.settings.gate.nis, 13.8);
+  EXPECT_EQ(r.settings.gate.probability, 0.99);
+  EXPECT_EQ(r.settings.gate.max_speed, 9);
+  EXPECT_TRUE(r.settings.gate.fence.on);
   EXPECT_EQ(r.settings.fit_source, FitSource::Measurements);
 }
 
