@@ -47,19 +47,49 @@ RunningMedian::RunningMedian(std::size_t capacity) {
   sorted_.reserve(capacity);
 }
 
+namespace {
+// Elements of a[0, n) below v. A count, not a binary search: the compiler
+// makes it compares and adds without branches (a search's branches went
+// wrong half the time on NIS values and cost more than the run's EKF step).
+std::size_t below(const double* a, std::size_t n, double v) {
+  std::size_t k = 0;
+  for (std::size_t i = 0; i < n; ++i)
+    k += a[i] < v ? 1 : 0;
+  return k;
+}
+}  // namespace
+
 void RunningMedian::push(double v) {
   const std::size_t capacity = ring_.capacity();
   if (capacity == 0) return;
-  if (ring_.size() < capacity) {
+  double* a = sorted_.data();
+  const std::size_t n = sorted_.size();
+  if (n < capacity) {
     ring_.push_back(v);
+    sorted_.push_back(v);
+    a = sorted_.data();
+    const std::size_t k = below(a, n, v);
+    std::copy_backward(a + k, a + n, a + n + 1);
+    a[k] = v;
   } else {
-    // Any one copy of the oldest value leaves; equal copies are the same number.
+    // The oldest value leaves (the first of its equal copies: the same
+    // number), and v takes its place; only the values between them move.
     const double gone = ring_[next_];
-    sorted_.erase(std::lower_bound(sorted_.begin(), sorted_.end(), gone));
     ring_[next_] = v;
+    std::size_t i = 0, k = 0;  // below(a, n, gone), below(a, n, v) in one pass
+    for (std::size_t j = 0; j < n; ++j) {
+      i += a[j] < gone ? 1 : 0;
+      k += a[j] < v ? 1 : 0;
+    }
+    if (k > i) {
+      std::copy(a + i + 1, a + k, a + i);
+      a[k - 1] = v;
+    } else {
+      std::copy_backward(a + k, a + i, a + i + 1);
+      a[k] = v;
+    }
   }
   next_ = next_ + 1 == capacity ? 0 : next_ + 1;
-  sorted_.insert(std::upper_bound(sorted_.begin(), sorted_.end(), v), v);
 }
 
 double RunningMedian::median() const {
