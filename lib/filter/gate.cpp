@@ -39,7 +39,8 @@ void GateSettings::validate() const {
     throw ConfigError("max-speed must be a finite number of m/s >= 0 (0: no speed gate)");
   if (fence.on && !(fence.min.allFinite() && fence.max.allFinite() &&
                     fence.min.x() < fence.max.x() && fence.min.y() < fence.max.y()))
-    throw ConfigError("geofence: expected e_min,n_min,e_max,n_max with e_min < e_max and n_min < n_max");
+    throw ConfigError(
+        "geofence: expected e_min,n_min,e_max,n_max with e_min < e_max and n_min < n_max");
 }
 
 RunningMedian::RunningMedian(std::size_t capacity) {

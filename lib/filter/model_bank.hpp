@@ -9,8 +9,8 @@
 // Each bank model starts a track at its fix (at rest, flying straight; the
 // CTRV sets speed and heading from its second fix), propagates in closed
 // form over each row's dt, and takes a fix through the same screen (NIS
-// gate, at the Tracker's threshold) as the paper's EKF; the Tracker's policy (gaps, gating, restarts)
-// is the same for all. Generic over the scalar: tsp-tune runs them on Jets.
+// gate, at the Tracker's threshold) as the paper's EKF; the Tracker's policy (gaps, gating,
+// restarts) is the same for all. Generic over the scalar: tsp-tune runs them on Jets.
 //
 //   with_tracker(resolve(settings, log), NoiseModel<double>::from(settings),
 //                [&](auto& tracker) {

@@ -380,16 +380,15 @@ void robustness_keys(std::vector<SettingKey>& k) {
        [](FilterConfig& c, const Values& v) {
          c.settings.gate.window = integer(v, "gate-window");
        }});
-  k.push_back({"max-speed",
-               kRobust,
-               "speed gate: reject a fix farther from the last accepted state than this speed "
-               "[m/s] allows, plus the noise (0: no speed gate)",
-               Kind::Real,
-               {},
-               [](const FilterConfig& c) -> Values { return {exact(c.settings.gate.max_speed)}; },
-               [](FilterConfig& c, const Values& v) {
-                 c.settings.gate.max_speed = real(v, "max-speed");
-               }});
+  k.push_back(
+      {"max-speed",
+       kRobust,
+       "speed gate: reject a fix farther from the last accepted state than this speed "
+       "[m/s] allows, plus the noise (0: no speed gate)",
+       Kind::Real,
+       {},
+       [](const FilterConfig& c) -> Values { return {exact(c.settings.gate.max_speed)}; },
+       [](FilterConfig& c, const Values& v) { c.settings.gate.max_speed = real(v, "max-speed"); }});
   k.push_back({"geofence",
                kRobust,
                "reject fixes outside the rectangle e_min,n_min,e_max,n_max [m] (none: no fence)",

@@ -143,17 +143,16 @@ std::string summary_json(const std::string& log_path, const PositionLog& log, co
   {
     // The gates as the run applied them, and the fixes each rejected.
     const GateSettings& g = rs.settings.gate;
-    json gates = {{"nis_threshold", g.threshold()},
-                  {"probability", g.nis > 0 ? 0.0 : g.probability},
-                  {"widened_by_median_of", g.widens() ? g.window : 0},
-                  {"max_speed", g.max_speed},
-                  {"rejected",
-                   {{"nis", st.rejected_nis},
-                    {"speed", st.rejected_speed},
-                    {"fence", st.rejected_fence}}}};
-    gates["geofence"] = g.fence.on ? json{g.fence.min.x(), g.fence.min.y(), g.fence.max.x(),
-                                          g.fence.max.y()}
-                                   : json(nullptr);
+    json gates = {
+        {"nis_threshold", g.threshold()},
+        {"probability", g.nis > 0 ? 0.0 : g.probability},
+        {"widened_by_median_of", g.widens() ? g.window : 0},
+        {"max_speed", g.max_speed},
+        {"rejected",
+         {{"nis", st.rejected_nis}, {"speed", st.rejected_speed}, {"fence", st.rejected_fence}}}};
+    gates["geofence"] =
+        g.fence.on ? json{g.fence.min.x(), g.fence.min.y(), g.fence.max.x(), g.fence.max.y()}
+                   : json(nullptr);
     j["gates"] = gates;
   }
   switch (rs.settings.model) {

@@ -47,9 +47,9 @@ struct TrackRow {
   ResetCause reset = ResetCause::None;
   Vec2 innovation = Vec2::Zero();  ///< [m]
   double nis = 0;
-  double gate_ratio = 0;  ///< nis / the NIS gate's threshold; NaN where empty or absent
+  double gate_ratio = 0;           ///< nis / the NIS gate's threshold; NaN where empty or absent
   GateKind gate = GateKind::None;  ///< which gate rejected the fix
-  Vec2 modes = Vec2::Zero();  ///< imm: [mode_cv, mode_ct]; NaN where empty or absent
+  Vec2 modes = Vec2::Zero();       ///< imm: [mode_cv, mode_ct]; NaN where empty or absent
   bool has_estimate() const { return status != TrackStatus::Lost && x.allFinite(); }
 };
 

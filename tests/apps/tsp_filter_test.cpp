@@ -956,4 +956,74 @@ TEST_F(FilterTool, PerRowSigmaSetsTheMeasurementNoise) {
   EXPECT_NE(tight.column("pe"), loose.column("pe"));
 }
 
+// The README's figure: one percent outliers of 20 m on the simulated eight.
+// With the default gate the filtered RMSE is within 10% of the run without
+// outliers, every outlier row (where the two logs differ) is `gated` by
+// `nis` with a test ratio above 1, and summary.json counts them; without the
+// gate the same outliers double the error or worse.
+TEST_F(FilterTool, DefaultGateKeepsTheEightsErrorWithOnePercentOutliers) {
+  const std::vector<std::string> eight = {"--shape", "gerono", "--size", "20",         "--speed",
+                                          "4.5",     "--rate", "20",     "--duration", "60",
+                                          "--sigma", "0.5",    "--seed", "1"};
+  std::vector<std::string> with_outliers = eight;
+  with_outliers.insert(with_outliers.end(), {"--outliers", "0.01", "--outlier-sigma", "20"});
+  simulate("clean.csv", eight);
+  simulate("outliers.csv", with_outliers);
+  const auto rmse = [&](const fs::path& dir) {
+    return json::parse(slurp(dir / "summary.json"))["truth"]["filtered_rmse"].get<double>();
+  };
+  const fs::path clean = run_ok({"clean.csv"}, "clean");
+  const fs::path gated = run_ok({"outliers.csv"}, "gated");
+  const fs::path open = run_ok({"outliers.csv", "--gate-probability", "0"}, "open");
+  EXPECT_NEAR(rmse(gated) / rmse(clean), 1.0, 0.10) << rmse(gated) << " vs " << rmse(clean);
+  EXPECT_GT(rmse(open), 2 * rmse(clean));
+
+  const Csv a = parse_csv(slurp(work_ / "clean.csv")), b = parse_csv(slurp(work_ / "outliers.csv"));
+  const Csv track = parse_csv(slurp(gated / "track.csv"));
+  ASSERT_EQ(a.rows.size(), track.rows.size());
+  std::size_t outliers = 0, gated_rows = 0;
+  for (std::size_t i = 0; i < a.rows.size(); ++i) {
+    const bool outlier = a.cell(i, "pe") != b.cell(i, "pe");
+    const std::string status = track.cell(i, "status");
+    gated_rows += status == "gated";
+    if (track.cell(i, "gate") == "nis") {
+      EXPECT_GT(track.num(i, "gate_ratio"), 1.0) << i;
+    } else if (status == "updated") {
+      EXPECT_LE(track.num(i, "gate_ratio"), 1.0) << i;
+    }
+    if (!outlier) continue;
+    ++outliers;
+    EXPECT_EQ(status, "gated") << "row " << i;
+    EXPECT_EQ(track.cell(i, "gate"), "nis") << "row " << i;
+  }
+  EXPECT_GT(outliers, 5u);
+  const json gates = json::parse(slurp(gated / "summary.json"))["gates"];
+  EXPECT_EQ(gates["rejected"]["nis"].get<std::size_t>(), gated_rows);
+  EXPECT_NEAR(gates["nis_threshold"].get<double>(), -2 * std::log(1 - 0.999), 1e-9);
+}
+
+// An old config's `gate` alone decides, as before gate-probability: 0 is no
+// gate at all; a threshold is used as given. Bad gate values are one line.
+TEST_F(FilterTool, AGateGivenAloneDecidesAsBefore) {
+  simulate("eight.csv", {"--duration", "30", "--outliers", "0.02", "--outlier-sigma", "20"});
+  const fs::path off = run_ok({"eight.csv", "--gate-probability", "0"}, "off");
+  spit(work_ / "old.toml", "gate=0\n");
+  const fs::path old = run_ok({"eight.csv", "--config", "old.toml"}, "old");
+  EXPECT_EQ(slurp(old / "track.csv"), slurp(off / "track.csv"));
+  const fs::path fixed = run_ok({"eight.csv", "--gate", "9.21"}, "fixed");
+  const json g = json::parse(slurp(fixed / "summary.json"))["gates"];
+  EXPECT_EQ(g["nis_threshold"].get<double>(), 9.21);
+  EXPECT_EQ(g["widened_by_median_of"].get<int>(), 0);
+  const std::string config = slurp(fixed / "config.toml");
+  EXPECT_TRUE(contains(config, "\ngate=9.21\n")) << config;
+  EXPECT_TRUE(contains(config, "\ngeofence=\"none\"\n")) << config;
+  const Result r = run({"eight.csv", "-o", "bad", "--geofence", "1,2,3"});
+  EXPECT_EQ(r.code, 2) << r;
+  expect_one_error_line(r, "geofence: expected 4 comma-separated numbers, got '1,2,3'");
+  const Result p = run({"eight.csv", "-o", "bad", "--gate-probability", "1"});
+  EXPECT_EQ(p.code, 2) << p;
+  expect_one_error_line(p, "gate-probability must be in [0, 1)");
+  EXPECT_FALSE(fs::exists(work_ / "bad"));
+}
+
 }  // namespace

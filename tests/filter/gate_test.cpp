@@ -85,9 +85,8 @@ TEST(RunningMedian, IsTheMedianOfTheLastValues) {
       const double v = i % 7 == 3 ? 1.0 : std::round(chi2(rng) * 4) / 4;
       all.push_back(v);
       m.push(v);
-      std::vector<double> last(all.end() - static_cast<std::ptrdiff_t>(
-                                               std::min(capacity, all.size())),
-                               all.end());
+      std::vector<double> last(
+          all.end() - static_cast<std::ptrdiff_t>(std::min(capacity, all.size())), all.end());
       std::sort(last.begin(), last.end());
       const std::size_t n = last.size();
       const double want = n % 2 ? last[n / 2] : 0.5 * (last[n / 2 - 1] + last[n / 2]);
@@ -132,7 +131,7 @@ TEST(Gate, SpeedGateAllowsTheTopSpeedAndTheNoise) {
   Gate g(s);
   const Mat2 R = Mat2::Identity() * 0.25;
   EXPECT_FALSE(g.too_fast(Vec2(1000, 0), R, 1.0)) << "no accepted state yet";
-  g.accepted(0.0, Vec2::Zero(), Mat2::Identity() * 0.75);  // R + P = I: lambda_max 1
+  g.accepted(0.0, Vec2::Zero(), Mat2::Identity() * 0.75);            // R + P = I: lambda_max 1
   const double allowance = std::sqrt(chi_square_2_quantile(0.999));  // no NIS gate: 99.9%
   EXPECT_FALSE(g.too_fast(Vec2(0, 5 + allowance - 1e-9), R, 0.5));
   EXPECT_TRUE(g.too_fast(Vec2(0, 5 + allowance + 1e-9), R, 0.5));
@@ -284,10 +283,9 @@ TYPED_TEST(Gating, FenceRejectsFixesOutsideAndStartsNoTrackThere) {
   EXPECT_EQ(tracker.stats().resets_gated, 0u) << "a fenced row never restarts a track";
   EXPECT_EQ(tracker.stats().resets_first, 1u);
   EXPECT_EQ(tracker.stats().rejected_fence,
-            static_cast<std::size_t>(std::count_if(log.rows.begin(), log.rows.end(),
-                                                   [](const Measurement& m) {
-                                                     return std::abs(m.z.x()) > 20;
-                                                   })));
+            static_cast<std::size_t>(
+                std::count_if(log.rows.begin(), log.rows.end(),
+                              [](const Measurement& m) { return std::abs(m.z.x()) > 20; })));
 }
 
 // With a fixed threshold the ratio is nis / threshold, and > 1 exactly on gated rows.
