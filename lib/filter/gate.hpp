@@ -70,9 +70,9 @@ struct Geofence {
 
 struct GateSettings {
   /// A fix whose innovation fits S passes the NIS gate with this
-  /// probability; 0: no NIS gate. 0.999: on the bundled logs and the real
-  /// flights the smallest rejection of good fixes that still takes every
-  /// outlier of 5 m and more (README, "Gating").
+  /// probability; 0: no NIS gate. 0.999 (README, "Gating"): 0.99 made
+  /// circle_10hz 0.92 of raw and the racing laps 0.85 (0.87 and 0.82 with
+  /// 0.999, as without a gate); 0.9999 was the same within 0.01.
   double probability = 0.999;
   /// A fixed NIS threshold (the `gate` of configs before gate-probability):
   /// > 0 wins over `probability` and is not widened; 0: none.
@@ -100,8 +100,10 @@ struct GateSettings {
 double chi_square_2_quantile(double p);
 
 /// The median of the last `capacity` values pushed (all of them before
-/// that many came), exactly: a sorted copy of the window, kept sorted by
-/// one insertion and one removal per value; no allocation after the first.
+/// that many came), exactly, of the values in single precision (a scale
+/// needs no more, and floats count four to an instruction): a sorted copy
+/// of the window, kept sorted by one insertion and one removal per value;
+/// no allocation after the first.
 class RunningMedian {
  public:
   explicit RunningMedian(std::size_t capacity);
@@ -112,7 +114,7 @@ class RunningMedian {
   double median() const;
 
  private:
-  std::vector<double> ring_, sorted_;
+  std::vector<float> ring_, sorted_;
   std::size_t next_ = 0;  // ring_ slot the next value goes to
 };
 
