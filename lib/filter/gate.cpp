@@ -49,39 +49,37 @@ RunningMedian::RunningMedian(std::size_t capacity) {
 }
 
 namespace {
-// Elements of a[0, n) below v. A count, not a binary search: the compiler
-// makes it compares and adds without branches (a search's branches went
-// wrong half the time on NIS values and cost more than the run's EKF step).
-std::size_t below(const double* a, std::size_t n, double v) {
-  std::size_t k = 0;
-  for (std::size_t i = 0; i < n; ++i)
-    k += a[i] < v ? 1 : 0;
+// Elements of a[0, n) below v. A count, not a binary search, of floats:
+// the compiler makes it four compares and adds an instruction, without
+// branches (a search's branches went wrong half the time on NIS values, and
+// on doubles the count stayed one element at a time).
+int below(const float* a, int n, float v) {
+  int k = 0;
+  for (int i = 0; i < n; ++i)
+    k += a[i] < v;
   return k;
 }
 }  // namespace
 
-void RunningMedian::push(double v) {
+void RunningMedian::push(double value) {
   const std::size_t capacity = ring_.capacity();
   if (capacity == 0) return;
-  double* a = sorted_.data();
-  const std::size_t n = sorted_.size();
-  if (n < capacity) {
+  const float v = static_cast<float>(value);
+  const int n = static_cast<int>(sorted_.size());
+  if (sorted_.size() < capacity) {
     ring_.push_back(v);
     sorted_.push_back(v);
-    a = sorted_.data();
-    const std::size_t k = below(a, n, v);
+    float* a = sorted_.data();
+    const int k = below(a, n, v);
     std::copy_backward(a + k, a + n, a + n + 1);
     a[k] = v;
   } else {
     // The oldest value leaves (the first of its equal copies: the same
     // number), and v takes its place; only the values between them move.
-    const double gone = ring_[next_];
+    float* a = sorted_.data();
+    const float gone = ring_[next_];
     ring_[next_] = v;
-    std::size_t i = 0, k = 0;  // below(a, n, gone), below(a, n, v) in one pass
-    for (std::size_t j = 0; j < n; ++j) {
-      i += a[j] < gone ? 1 : 0;
-      k += a[j] < v ? 1 : 0;
-    }
+    const int i = below(a, n, gone), k = below(a, n, v);
     if (k > i) {
       std::copy(a + i + 1, a + k, a + i);
       a[k - 1] = v;
@@ -96,7 +94,7 @@ void RunningMedian::push(double v) {
 double RunningMedian::median() const {
   const std::size_t n = sorted_.size();
   if (n == 0) return std::numeric_limits<double>::quiet_NaN();
-  return n % 2 ? sorted_[n / 2] : 0.5 * (sorted_[n / 2 - 1] + sorted_[n / 2]);
+  return n % 2 ? double(sorted_[n / 2]) : 0.5 * (double(sorted_[n / 2 - 1]) + sorted_[n / 2]);
 }
 
 Gate::Gate(const GateSettings& s)

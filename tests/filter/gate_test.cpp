@@ -79,17 +79,19 @@ TEST(RunningMedian, IsTheMedianOfTheLastValues) {
   for (std::size_t capacity : {1, 2, 5, 50}) {
     RunningMedian m(capacity);
     EXPECT_TRUE(std::isnan(m.median()));
-    std::vector<double> all;
+    std::vector<float> all;
     for (int i = 0; i < 400; ++i) {
-      // Repeats too: the removal of one copy of a value among equal ones.
-      const double v = i % 7 == 3 ? 1.0 : std::round(chi2(rng) * 4) / 4;
-      all.push_back(v);
+      // Repeats too: the removal of one copy of a value among equal ones;
+      // and values of more digits than a float keeps (compared as floats).
+      const double v = i % 7 == 3 ? 1.0 : i % 2 ? std::round(chi2(rng) * 4) / 4 : chi2(rng);
+      all.push_back(static_cast<float>(v));
       m.push(v);
       std::vector<double> last(
           all.end() - static_cast<std::ptrdiff_t>(std::min(capacity, all.size())), all.end());
       std::sort(last.begin(), last.end());
       const std::size_t n = last.size();
-      const double want = n % 2 ? last[n / 2] : 0.5 * (last[n / 2 - 1] + last[n / 2]);
+      const double want =
+          n % 2 ? double(last[n / 2]) : 0.5 * (double(last[n / 2 - 1]) + last[n / 2]);
       ASSERT_EQ(m.median(), want) << "capacity " << capacity << " at " << i;
       ASSERT_EQ(m.size(), n);
     }
