@@ -34,7 +34,7 @@ const char* kDescription =
     "A PX4 ULog is read too: vehicle_local_position[0] by default, turned from NED to ENU;\n"
     "--list-topics FILE lists a ULog's topics and fields for --ulog-topic and --ulog-fields.\n"
     "\n"
-    "Example: tsp-filter data/eight_gerono_20hz.csv -o out/eight --gate 13.8\n";
+    "Example: tsp-filter data/eight_gerono_20hz.csv -o out/eight --gate-probability 0.9999\n";
 
 // --list-topics: each topic instance of a ULog with its rows, time span and fields.
 int list_topics(const std::string& path) {
@@ -189,6 +189,9 @@ int main(int argc, char** argv) {
       std::printf("  track: %zu updated, %zu predicted, %zu gated, %zu lost, %zu resets\n",
                   st.updated, st.predicted, st.gated, st.lost,
                   st.resets_first + st.resets_gap + st.resets_gated + st.resets_numerical);
+      if (st.gated + st.rejected_fence > 0)
+        std::printf("  gates rejected: %zu by the NIS, %zu by max-speed, %zu by the geofence\n",
+                    st.rejected_nis, st.rejected_speed, st.rejected_fence);
       if (config.settings.model == tsp::FilterModel::Imm)
         std::printf("  model: imm; the CV mode the more probable after %zu steps, CT after %zu\n",
                     st.cv, st.ct);

@@ -32,7 +32,7 @@ class NisMedian {
  public:
   NisMedian(const PositionLog& log, const ResolvedSettings& rs)
       : log_(log), rs_(rs), blocks_(match_blocks(log.rows.size())) {
-    rs_.settings.gate = 0;  // every innovation counts: the median copes with outliers
+    rs_.settings.gate = GateSettings::off();  // every innovation counts: the median copes with outliers
   }
 
   double operator()(double q) {
