@@ -70,10 +70,12 @@ struct Geofence {
 
 struct GateSettings {
   /// A fix whose innovation fits S passes the NIS gate with this
-  /// probability; 0: no NIS gate. 0.999 (README, "Gating"): 0.99 made
-  /// circle_10hz 0.92 of raw and the racing laps 0.85 (0.87 and 0.82 with
-  /// 0.999, as without a gate); 0.9999 was the same within 0.01.
-  double probability = 0.999;
+  /// probability; 0: no NIS gate. 0.9999 (README, "Gating"): with Q
+  /// matched to the log, 0.999 rejected 4 good fixes of EuRoC's slow flight
+  /// in its turns (0.677 of raw against 0.660 ungated; 0.9999: 0.664) and
+  /// was the same elsewhere; 0.99 made circle_10hz 0.92 and the racing laps
+  /// 0.85 with a fixed Q. 20 m outliers have NIS in the thousands.
+  double probability = 0.9999;
   /// A fixed NIS threshold (the `gate` of configs before gate-probability):
   /// > 0 wins over `probability` and is not widened; 0: none.
   double nis = 0;

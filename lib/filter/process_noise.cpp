@@ -32,7 +32,6 @@ class NisMedian {
  public:
   NisMedian(const PositionLog& log, const ResolvedSettings& rs)
       : log_(log), rs_(rs), blocks_(match_blocks(log.rows.size())) {
-    rs_.settings.gate = GateSettings::off();  // every innovation counts: the median copes with outliers
   }
 
   double operator()(double q) {
@@ -44,7 +43,9 @@ class NisMedian {
       with_tracker(rs_, noise, [&](auto& tracker) {
         for (std::size_t i = b.begin; i < b.end; ++i) {
           const TrackPoint<double>& p = tracker.step(log_.rows[i]);
-          if (p.status == TrackStatus::Updated && std::isfinite(p.nis)) nis_.push_back(p.nis);
+          if ((p.status == TrackStatus::Updated || p.status == TrackStatus::Gated) &&
+              std::isfinite(p.nis))
+            nis_.push_back(p.nis);
         }
       });
     }

@@ -51,8 +51,13 @@ inline constexpr double kNisMedian2 = 1.3862943611198906;
 /// pass then costs the same on any log.
 inline constexpr std::size_t kMatchRows = 40000, kMatchBlocks = 8;
 
-/// The q at which the filter `rs` describes (its model, fit and R; its gate
-/// is ignored, and its Q or q-accel replaced) has median NIS 2 ln 2 on `log`.
+/// The q at which the filter `rs` describes (its model, fit, R and gates;
+/// its Q or q-accel replaced) has median NIS 2 ln 2 on `log`, over the
+/// updated and the gated rows. The gates stay on: an outlier let into the
+/// circle's motion fit spoils the next second of inputs, and the match then
+/// paid for it with q (1% of 20 m outliers on the eight: q 2.45 instead of
+/// 0.24); the NIS gate widens by the NIS's own scale (gate.hpp), so a q far
+/// too small in the search does not make it reject the fixes.
 ProcessNoiseMatch match_process_noise(const PositionLog& log, const ResolvedSettings& rs);
 
 /// `s` with the matched value in place: Q = q I for the circle model,

@@ -1065,7 +1065,7 @@ TEST_F(FilterTool, DefaultGateKeepsTheEightsErrorWithOnePercentOutliers) {
   EXPECT_GT(outliers, 5u);
   const json gates = json::parse(slurp(gated / "summary.json"))["gates"];
   EXPECT_EQ(gates["rejected"]["nis"].get<std::size_t>(), gated_rows);
-  EXPECT_NEAR(gates["nis_threshold"].get<double>(), -2 * std::log(1 - 0.999), 1e-9);
+  EXPECT_NEAR(gates["nis_threshold"].get<double>(), -2 * std::log(1 - 0.9999), 1e-9);
 }
 
 // An old config's `gate` alone decides, as before gate-probability: 0 is no

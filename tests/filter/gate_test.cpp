@@ -37,7 +37,7 @@ TEST(ChiSquare2Quantile, IsWhereTheCdfReachesP) {
 
 TEST(GateSettings, AGivenThresholdWinsAndIsNotWidened) {
   GateSettings g;
-  EXPECT_NEAR(g.threshold(), -2 * std::log(1 - 0.999), 1e-12);
+  EXPECT_NEAR(g.threshold(), -2 * std::log(1 - 0.9999), 1e-12);
   EXPECT_TRUE(g.widens());
   g.nis = 9.21;
   EXPECT_EQ(g.threshold(), 9.21);
@@ -102,7 +102,7 @@ TEST(Gate, WidensByTheMedianScaleAndByARunOfRejections) {
   GateSettings s;
   s.window = 5;
   Gate g(s);
-  const double q = chi_square_2_quantile(0.999), med = 2 * std::log(2.0);
+  const double q = chi_square_2_quantile(0.9999), med = 2 * std::log(2.0);
   EXPECT_EQ(g.threshold(), q);
   for (double nis : {0.1, 0.2, 0.3})  // below chi-square(2)'s median: never narrower
     g.observe(nis, false);
@@ -167,9 +167,9 @@ class Gating : public ::testing::Test {};
 using Models = ::testing::Types<testing::Circle, testing::Cv, testing::Ctrv, testing::Imm>;
 TYPED_TEST_SUITE(Gating, Models);
 
-// The default gate (0.999, widened) takes every injected outlier out and
-// rejects no more good fixes than 0.1% (plus three standard deviations of
-// that binomial count), with each model: the same screen for all.
+// The default gate (0.9999, widened) takes every injected outlier out and
+// rejects no more good fixes than its 1 - p (plus three standard deviations
+// of that binomial count), with each model: the same screen for all.
 TYPED_TEST(Gating, RejectsEveryInjectedOutlierAndFewGoodFixes) {
   const Injected x = eight_with_outliers(600, 3);
   FilterSettings s;
@@ -194,7 +194,7 @@ TYPED_TEST(Gating, RejectsEveryInjectedOutlierAndFewGoodFixes) {
     }
   }
   ASSERT_GT(x.rows.size(), 100u);
-  const double expected = 0.001 * static_cast<double>(good);
+  const double expected = (1 - s.gate.probability) * static_cast<double>(good);
   EXPECT_LE(static_cast<double>(good_rejected), expected + 3 * std::sqrt(expected))
       << good_rejected << " of " << good << " good fixes rejected";
   EXPECT_EQ(tracker.stats().rejected_nis, x.rows.size() + good_rejected);

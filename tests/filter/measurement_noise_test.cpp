@@ -78,16 +78,20 @@ TEST(EstimateNoise, NoiselessMotionIsNoNoiseAndTooFewRowsSaySo) {
   EXPECT_EQ(few.differences, 26u);
 }
 
-// 1% outliers of 20 m spoil 5% of the differences: the median hardly moves.
-TEST(EstimateNoise, AFewOutliersHardlyMoveIt) {
+// 1% outliers of 20 m spoil 5% of the differences: the median moves 5-10%,
+// the reweighted estimate does not (the spoiled ones are far beyond 3 sigma).
+TEST(EstimateNoise, AFewOutliersDoNotMoveIt) {
   sim::Scenario sc = testing::noisy_eight();
   sc.duration = 400;
+  const NoiseEstimate clean = estimate_noise(testing::simulated_log(sc));
   sc.outliers = 0.01;
   sc.outlier_sigma = 20;
   const NoiseEstimate n = estimate_noise(testing::simulated_log(sc));
   ASSERT_TRUE(n.ok);
-  EXPECT_NEAR(n.sigma.x() / sc.sigma, 1.0, 0.1);
-  EXPECT_NEAR(n.sigma.y() / sc.sigma, 1.0, 0.1);
+  EXPECT_NEAR(n.sigma.x() / sc.sigma, 1.0, 0.05);
+  EXPECT_NEAR(n.sigma.y() / sc.sigma, 1.0, 0.05);
+  EXPECT_NEAR(n.sigma.x() / clean.sigma.x(), 1.0, 0.03);
+  EXPECT_NEAR(n.sigma.y() / clean.sigma.y(), 1.0, 0.03);
 }
 
 }  // namespace

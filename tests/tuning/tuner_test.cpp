@@ -315,7 +315,8 @@ TEST(TuningProblem, StartsFromTheNoiseTheLogsPositionsShow) {
                               NoiseParameters::for_matrices(true, true, false));
   const FilterSettings start = problem.settings_for(problem.initial());
   EXPECT_FALSE(start.noise_from_log);
-  EXPECT_EQ(start.R, estimate_noise(log).R);
+  // To rounding: the start goes through the solver's parameters and back.
+  EXPECT_TRUE(start.R.isApprox(estimate_noise(log).R, 1e-12)) << start.R;
   // The eight's 0.5 m, to what 600 rows can tell (EstimateNoise's tests
   // hold 10% on 4000).
   EXPECT_NEAR(std::sqrt(start.R(0, 0)), 0.5, 0.075);
