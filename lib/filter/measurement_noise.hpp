@@ -6,7 +6,8 @@
 // Whole log: fourth divided differences of five consecutive positions on
 // their own times (so that an irregular logger's steps do not leave its
 // motion in them), each scaled to unit variance under white noise; then a
-// robust covariance of those (medians of absolute values, 1.4826 each).
+// robust covariance of those (medians of absolute values, 1.4826 each,
+// then once reweighted: the RMS of those within 3 sigma, cut-corrected).
 //
 //   const NoiseEstimate n = estimate_noise(log);
 //   if (n.ok) settings.R = n.R;             // else: too few runs of five fixes
