@@ -107,7 +107,7 @@ int main(int argc, char** argv) {
         });
     files.finish();
     const auto smoothed =
-        smooth ? tsp::smooth_track(log, config.settings) : std::vector<tsp::SmoothedPoint>{};
+        smooth ? tsp::smooth_track(log, run.resolved) : std::vector<tsp::SmoothedPoint>{};
     if (smooth) out.stage(tsp::kSmoothedFile, tsp::smoothed_csv(smoothed));
     if (show_progress) std::fprintf(stderr, "\r              \r");
 
@@ -162,11 +162,9 @@ int main(int argc, char** argv) {
       switch (rs.process_noise_source) {
         case tsp::ProcessNoiseSource::Matched: {
           const tsp::ProcessNoiseMatch& m = rs.process_noise;
-          const char* what = config.settings.model == tsp::FilterModel::Circle
-                                 ? "process noise matched to the innovations: q %.4g m^2/s"
-                                 : "process noise matched to the innovations: q-accel %.4g m^2/s^3";
-          std::printf("  ");
-          std::printf(what, m.q);
+          const bool circle = config.settings.model == tsp::FilterModel::Circle;
+          std::printf("  process noise matched to the innovations: %s %.4g %s",
+                      circle ? "q" : "q-accel", m.q, circle ? "m^2/s" : "m^2/s^3");
           std::printf(" (median NIS %.3f over %zu updates, %d passes; --q to set it)\n",
                       m.median_nis, m.innovations, m.passes);
           if (m.at_bound != 0)

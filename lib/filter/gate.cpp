@@ -8,10 +8,6 @@
 
 namespace tsp {
 
-namespace {
-const double kChiSquare2Median = 2 * std::log(2.0);  // chi-square(2) is exponential of mean 2
-}  // namespace
-
 double chi_square_2_quantile(double p) {
   return -2 * std::log1p(-p);  // P(X <= x) = 1 - exp(-x/2)
 }

@@ -100,6 +100,9 @@ struct GateSettings {
 
 /// The chi-square(2) quantile at probability p in [0, 1): -2 ln(1 - p).
 double chi_square_2_quantile(double p);
+/// The chi-square(2) median, 2 ln 2: what the gate's widening and the
+/// process-noise match (process_noise.hpp) take the NIS's median to be.
+inline constexpr double kChiSquare2Median = 1.3862943611198906;
 
 /// The median of the last `capacity` values pushed (all of them before
 /// that many came), exactly, of the values in single precision (a scale

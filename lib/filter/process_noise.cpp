@@ -31,8 +31,7 @@ std::vector<Block> match_blocks(std::size_t rows) {
 class NisMedian {
  public:
   NisMedian(const PositionLog& log, const ResolvedSettings& rs)
-      : log_(log), rs_(rs), blocks_(match_blocks(log.rows.size())) {
-  }
+      : log_(log), rs_(rs), blocks_(match_blocks(log.rows.size())) {}
 
   double operator()(double q) {
     ++passes;
@@ -81,7 +80,7 @@ ProcessNoiseMatch match_process_noise(const PositionLog& log, const ResolvedSett
   // f(u) = ln median NIS(e^u) - ln(2 ln 2): decreasing in u = ln q.
   const auto f = [&](double u, double& nis) {
     nis = median(std::exp(u));
-    return nis > 0 ? std::log(nis / kNisMedian2) : -HUGE_VAL;
+    return nis > 0 ? std::log(nis / kChiSquare2Median) : -HUGE_VAL;
   };
   const double lo = std::log(kMinMatchedQ), hi = std::log(kMaxMatchedQ);
   const double decade = std::log(10.0);

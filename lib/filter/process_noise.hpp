@@ -21,6 +21,8 @@
 
 #include <cstddef>
 
+#include "filter/gate.hpp"
+
 namespace tsp {
 
 struct FilterSettings;
@@ -44,8 +46,6 @@ struct ProcessNoiseMatch {
 inline constexpr std::size_t kMinMatchInnovations = 32;
 /// The search range of q, in the unit of what it scales.
 inline constexpr double kMinMatchedQ = 1e-4, kMaxMatchedQ = 1e4;
-/// The chi-square(2) median: 2 ln 2.
-inline constexpr double kNisMedian2 = 1.3862943611198906;
 /// Logs longer than this are matched on kMatchBlocks evenly spaced blocks of
 /// their rows (kMatchRows in all): the median is settled long before, and a
 /// pass then costs the same on any log.

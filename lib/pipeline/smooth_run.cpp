@@ -74,7 +74,11 @@ void check_smoothable(FilterModel model) {
 
 std::vector<SmoothedPoint> smooth_track(const PositionLog& log, const FilterSettings& settings) {
   check_smoothable(settings.model);
-  const ResolvedSettings rs = resolve(settings, log);
+  return smooth_track(log, resolve(settings, log));
+}
+
+std::vector<SmoothedPoint> smooth_track(const PositionLog& log, const ResolvedSettings& rs) {
+  check_smoothable(rs.settings.model);
   const NoiseModel<double> noise = NoiseModel<double>::from(rs.settings);
   switch (rs.settings.model) {
     case FilterModel::Cv: {

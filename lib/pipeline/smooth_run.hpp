@@ -18,6 +18,7 @@
 #include "core/measurement.hpp"
 #include "core/types.hpp"
 #include "filter/settings.hpp"
+#include "filter/track_point.hpp"
 
 namespace tsp {
 
@@ -32,6 +33,9 @@ struct SmoothedPoint {
 /// Throws ConfigError when the settings' model has no smoother (imm), or
 /// for settings that do not fit the log (as run_filter).
 std::vector<SmoothedPoint> smooth_track(const PositionLog& log, const FilterSettings& settings);
+/// The same with settings already resolved against `log` (a run's own,
+/// FilterRun::resolved: R and Q estimated once, not again).
+std::vector<SmoothedPoint> smooth_track(const PositionLog& log, const ResolvedSettings& rs);
 
 /// The 2-D RMSE [m] of the rows with an estimate against the log's truth
 /// columns, where both are; NaN without any.

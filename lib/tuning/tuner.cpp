@@ -38,8 +38,7 @@ FilterSettings with_process_noise_given(const std::vector<const PositionLog*>& l
   double sum = 0;
   int n = 0;
   for (const PositionLog* log : logs) {
-    FilterSettings with_r = s;
-    const ProcessNoiseMatch m = match_process_noise(*log, resolve(with_r, *log));
+    const ProcessNoiseMatch m = match_process_noise(*log, resolve(s, *log));  // R as it will be
     if (m.ok) sum += m.q, ++n;
   }
   if (n > 0) apply_process_noise(s, sum / n);

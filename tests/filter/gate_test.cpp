@@ -32,6 +32,7 @@ TEST(ChiSquare2Quantile, IsWhereTheCdfReachesP) {
   }
   EXPECT_NEAR(chi_square_2_quantile(0.999), 13.8155, 1e-4);  // the table's 13.82
   EXPECT_NEAR(chi_square_2_quantile(0.5), 2 * std::log(2.0), 1e-15);
+  EXPECT_NEAR(kChiSquare2Median, chi_square_2_quantile(0.5), 1e-15);
   EXPECT_EQ(chi_square_2_quantile(0.0), 0.0);
 }
 

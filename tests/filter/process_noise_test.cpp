@@ -60,7 +60,7 @@ TEST(MatchProcessNoise, RecoversTheWhiteAccelerationOfAConstantVelocityTarget) {
     ASSERT_TRUE(m.ok) << q;
     EXPECT_EQ(m.at_bound, 0);
     EXPECT_NEAR(m.q / q, 1.0, 0.15) << q;  // one seed: a 20000-row median
-    EXPECT_NEAR(m.median_nis, kNisMedian2, 0.02 * kNisMedian2);
+    EXPECT_NEAR(m.median_nis, kChiSquare2Median, 0.02 * kChiSquare2Median);
     EXPECT_LE(m.passes, 12);
   }
 }
@@ -102,7 +102,7 @@ TEST(MatchProcessNoise, ATargetAtRestNeedsNextToNoProcessNoise) {
   if (m.at_bound == -1)
     EXPECT_NEAR(m.q, kMinMatchedQ, 1e-12);
   else
-    EXPECT_NEAR(m.median_nis, kNisMedian2, 0.02);
+    EXPECT_NEAR(m.median_nis, kChiSquare2Median, 0.02);
 }
 
 // A long log is matched on blocks of it: the same q as the whole, to the
