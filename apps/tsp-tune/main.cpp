@@ -123,7 +123,13 @@ int main(int argc, char** argv) {
                     r.start_truth_rmse, r.chosen_truth_rmse);
       std::printf("  %zu candidates tuned", r.table.size() - 1);
       if (r.skipped) std::printf(", %zu skipped (fit-window too long for the data)", r.skipped);
-      std::printf(" in %.2f s; tuned with fit-source measurements and no gate\n", seconds);
+      std::printf(" in %.2f s; tuned with fit-source measurements%s\n", seconds,
+                  r.settings.model == tsp::FilterModel::Circle
+                      ? " and the gate's decisions at the start"
+                      : " and no gate");
+      if (r.r_from_estimate)
+        std::printf("  R: the logs' noise estimate %s, kept (--tune-r tunes it too)\n",
+                    matrix_text(r.settings.R).c_str());
       std::printf("  wrote %s%s%s\n", cmd.config_path.c_str(), cmd.table_path.empty() ? "" : ", ",
                   cmd.table_path.c_str());
     }

@@ -11,8 +11,10 @@ const char* kDescription =
     "position logs, written as a config that `tsp-filter --config` reads.\n"
     "\n"
     "For each fit-window and baseline of a coarse grid (then midpoints around the best),\n"
-    "Ceres minimises the objective over Q and R (automatic differentiation through the\n"
-    "whole EKF run), and scores the result on data it was not tuned on: leave one log\n"
+    "Ceres minimises the objective over Q = q I (--q-per-axis: per axis) and R where it\n"
+    "is given (an R estimated from the log stays; --tune-r tunes it too), by automatic\n"
+    "differentiation through the whole EKF run, and scores the result on data it was\n"
+    "not tuned on: leave one log\n"
     "out with several logs, k-fold over time blocks with one. The best held-out row is\n"
     "chosen, unless the starting config (scored on the same pieces) does as well: then\n"
     "the starting settings are written, and it says so. Each candidate is solved from\n"
@@ -31,8 +33,9 @@ const char* kDescription =
     "               the truth [m]; Q is tuned, R stays as given; for paper by automatic\n"
     "               differentiation, for the others through the whole run (central\n"
     "               differences); it also tries --observation-windows at the best fit\n"
-    "While tuning, the fit uses measurements and the gate is off, so that the objective is\n"
-    "smooth in Q and R (METHOD.md item 4); the config keeps fit-source measurements.\n"
+    "While tuning, the fit uses measurements and the gate decides as at the start, so that\n"
+    "the objective is smooth in Q and R (METHOD.md item 4); the config keeps fit-source\n"
+    "measurements.\n"
     "With --model cv, ctrv or imm (the model bank) it tunes that model's q-accel (and\n"
     "q-turn for ctrv and imm) and R instead, one candidate: the model has no fit, so no\n"
     "window or baseline to search.\n"
@@ -96,6 +99,17 @@ void add_tune_options(CLI::App& app, TuneCommand& o) {
       ->configurable(false);
   app.add_flag("--full-covariance", o.tuning.full_covariance,
                "tune full 2x2 Q and R (Cholesky factors), not diagonal ones")
+      ->group(kTuning)
+      ->configurable(false);
+  app.add_flag("--q-per-axis", o.tuning.q_per_axis,
+               "tune Q per axis, diag(q-ee, q-nn), instead of one q (Q = q I, as the defaults' "
+               "match)")
+      ->group(kTuning)
+      ->configurable(false);
+  app.add_flag("--tune-r", o.tuning.tune_r,
+               "tune R too where it comes from the log's noise estimate (the default keeps the "
+               "estimate: the likelihood's R is biased low on real motion); an R given is "
+               "always tuned")
       ->group(kTuning)
       ->configurable(false);
   app.add_option("--starts", o.tuning.starts,

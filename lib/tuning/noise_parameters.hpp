@@ -4,9 +4,15 @@
 //
 // Each of Q and R is M = L L^T with the lower Cholesky factor
 //   L = [exp(a) 0; c exp(b)],  so  M = [e^2a, c e^a; c e^a, c^2 + e^2b].
-// Diagonal M (the default) has c = 0: a and b are the logs of the standard
-// deviations, M = diag(e^2a, e^2b). Slots a solver does not move keep the
-// value of the starting settings.
+// Diagonal M has c = 0: a and b are the logs of the standard deviations,
+// M = diag(e^2a, e^2b). Slots a solver does not move keep the value of the
+// starting settings.
+//
+// An isotropic Q (the tuner's default) is q I, as the defaults' match gives:
+// one slot, q_ee, also stands for q_nn (c = 0). A per-axis Q fitted to a
+// log whose first half flies mostly east learns "no process noise north"
+// (measured on data/straight_turn_straight: q_ee 0.83, q_nn 0.024, q_nn
+// flat), which a turn north then pays for.
 //
 // The model bank (cv, ctrv, imm) has scalar PSDs instead of Q: q-accel and
 // q-turn, each q = exp(2 a) (a the log of its square root, as for the
@@ -59,6 +65,8 @@ inline bool is_process_noise(int slot) {
 /// Which slots are tuned; the others stay at the starting values.
 struct NoiseParameters {
   std::array<bool, kSlots> free{true, true, false, true, true, false, false, false, false, false};
+  /// Q = q I: q_nn (and q_en) follow q_ee's slot instead of their own.
+  bool isotropic_q = false;
 
   /// Diagonal Q and R (the default), or full 2x2 ones.
   static NoiseParameters for_matrices(bool tune_q, bool tune_r, bool full) {
@@ -74,6 +82,15 @@ struct NoiseParameters {
     NoiseParameters p = for_matrices(false, tune_r, full);
     p.free[kQaccel] = tune_q;
     p.free[kQturn] = tune_q && (model == FilterModel::Ctrv || model == FilterModel::Imm);
+    return p;
+  }
+  /// The same with Q = q I: one slot, q_ee, for both axes (circle only; the
+  /// model bank's q-accel is a scalar already).
+  NoiseParameters with_isotropic_q() const {
+    NoiseParameters p = *this;
+    if (!p.free[kQee]) return p;
+    p.isotropic_q = true;
+    p.free[kQnn] = p.free[kQen] = false;
     return p;
   }
   /// The same with P0's diagonal free too (tsp-tune --tune-p0).
@@ -148,6 +165,7 @@ NoiseModel<T> noise_model(const NoiseParameters& p, const std::array<double, kSl
   std::array<T, kSlots> v;
   for (int i = 0, k = 0; i < kSlots; ++i)
     v[i] = p.free[i] ? theta[k++] : T(fixed[i]);
+  if (p.isotropic_q) v[kQnn] = v[kQee], v[kQen] = T(0);
   NoiseModel<T> n;
   n.Q = from_cholesky(v[kQee], v[kQnn], v[kQen]);
   n.R = from_cholesky(v[kRee], v[kRnn], v[kRen]);

@@ -13,8 +13,6 @@ namespace tsp::tuning {
 MotionTrace record_motion(const PositionLog& log, const ResolvedSettings& rs) {
   if (rs.settings.fit_source != FitSource::Measurements)
     throw std::invalid_argument("record_motion: the fit must use measurements (fit-source)");
-  if (rs.settings.gate.any())
-    throw std::invalid_argument("record_motion: a gate makes the run depend on the noise");
   MotionTrace trace;
   trace.speed_from_column = rs.speed_from_column;
   trace.status.reserve(log.rows.size());

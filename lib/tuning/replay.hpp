@@ -2,10 +2,11 @@
 // A tracker run replayed for a new Q and R, fast enough to differentiate
 // many times over (METHOD.md item 4).
 //
-// With the fit on measurements and no gate, what the Tracker decides at
-// each row (reset, predict, update) and the motion input it fits depend on
-// the log and the fit settings only, never on Q or R. So one Tracker<double>
-// run records them (a MotionTrace), and replay() runs only the EKF (eq.
+// With the fit on measurements, what the Tracker decides at each row
+// (reset, predict, update, gate) and the motion input it fits depend on the
+// log, the fit settings and, through the gate only, the noise it was run at.
+// So one Tracker<double> run at the starting noise records them (a
+// MotionTrace), decisions and all, and replay() runs only the EKF (eq.
 // 11-18) for any noise model, on double or ceres::Jet, without fitting the
 // rotation again: the same numbers as Tracker<T> (tests/tuning), at 2/3 of
 // its cost on Jet<double, 4> and under half on double (measured: 362 vs 544
@@ -18,8 +19,15 @@
 // The model bank (cv, ctrv, imm) has no fit: replay_model() runs its
 // Tracker itself, on Jets.
 //
-// Common mistake: a trace recorded with fit-source "filtered" or a gate
-// would not be valid for another Q and R; record_motion() refuses both.
+// The gate's decisions are the start's, held fixed: the objective stays
+// smooth in Q and R, and scores what tsp-filter runs (gate on by default).
+// Without them the tune scored a filter that took the log's outliers: on
+// data/eight_bernoulli that one ran 0.29 m against the gated 0.17 m, and the
+// spans that suited it cost the gated run 7% held out.
+//
+// Common mistake: a trace recorded with fit-source "filtered" would not be
+// valid for another Q and R (the fit would move with them);
+// record_motion() refuses it.
 
 #include <cmath>
 #include <cstddef>
@@ -47,9 +55,10 @@ struct MotionTrace {
   std::vector<char> outlier;
 };
 
-/// Runs Tracker<double> over `log` and records its decisions. Throws
-/// std::invalid_argument when the settings make them depend on the noise
-/// (fit-source filtered, or a gate).
+/// Runs Tracker<double> over `log` and records its decisions, the gate's
+/// among them (Gated rows replay as predictions). Throws
+/// std::invalid_argument for fit-source filtered (the fit would depend on
+/// the noise).
 MotionTrace record_motion(const PositionLog& log, const ResolvedSettings& rs);
 
 /// What the predictor is scored against: the truth `horizon` seconds after
@@ -136,8 +145,8 @@ RunScores<T> replay(const PositionLog& data, const MotionTrace& trace, const Noi
     if (status == TrackStatus::Reset) {
       b = start_belief(Vec2T<T>(m.z.cast<T>()), R, noise.P0);
     } else {
-      // The Tracker's own step (ekf_step), with its decisions replayed: no
-      // gate, a measurement exactly where the trace updated.
+      // The Tracker's own step (ekf_step), with its decisions replayed: a
+      // measurement exactly where the trace updated, none where it gated.
       const MotionInput<T> u =
           step_input(cast_input<T>(trace.model[i - 1]), trace.speed_from_column, speed, b.x);
       const Vec2T<T> z = m.z.cast<T>();

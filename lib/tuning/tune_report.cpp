@@ -132,8 +132,8 @@ std::string config_header(const std::vector<PositionLog>& logs, const TuneOption
       paper
           ? "\nchosen: fit-window " + chosen.window.str() + ", baseline " + chosen.baseline.str() +
                 ", the best held-out of " + std::to_string(r.table.size() - 1) +
-                " candidates\ntuned with the fit on measurements and no gate (a smooth "
-                "objective, METHOD.md item 4)"
+                " candidates\ntuned with the fit on measurements and the gate's decisions at the "
+                "start (a smooth objective, METHOD.md item 4)"
           : std::string("\nmodel ") + to_string(r.settings.model) +
                 ": its noise tuned, one candidate (no fit, no spans to choose)\ntuned with no "
                 "gate (the run's decisions then depend on the log alone)";
@@ -145,6 +145,8 @@ std::string config_header(const std::vector<PositionLog>& logs, const TuneOption
                    : "starting config " + fmt("%.6g", first.held_out) + ", tuned " +
                          fmt("%.6g", chosen.held_out) + "; train " + fmt("%.6g", chosen.train);
   std::string notes;
+  if (r.r_from_estimate)
+    notes.append("\nR: the logs' noise estimate, kept (tsp-tune --tune-r tunes it too)");
   for (const std::string& b : r.bounds)
     notes.append("\nlower bound: ").append(b);
   for (const std::string& w : r.warnings)

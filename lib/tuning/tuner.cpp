@@ -268,7 +268,8 @@ TuningProblem::TuningProblem(const std::vector<const PositionLog*>& logs,
                              const NoiseParameters& parameters, double horizon, bool robust)
     : logs_(logs), settings_(with_process_noise_given(logs, settings)), parameters_(parameters) {
   settings_.fit_source = FitSource::Measurements;  // the smooth objective (METHOD.md item 4)
-  settings_.gate = GateSettings::off();
+  // The bank's Tracker on Jets would gate at each trial noise (tuner.hpp).
+  if (settings_.model != FilterModel::Circle) settings_.gate = GateSettings::off();
   if (settings_.noise_from_log) {
     // R from the logs' own positions (the default): the mean of their
     // estimates is where R starts (or stays, when it is not tuned), and the
@@ -386,7 +387,8 @@ void TuningProblem::set_lower_bounds() {
   const std::string why =
       "accumulates 1% of R over the " + SampleSpan{W, true}.str() + " fit window";
   if (data_.model == FilterModel::Circle) {
-    lower_[kQee] = log_sd(0.01 * r_ee / W);
+    // q I: the bound of the mean of the axes' R.
+    lower_[kQee] = log_sd(0.01 * (parameters_.isotropic_q ? 0.5 * (r_ee + r_nn) : r_ee) / W);
     lower_[kQnn] = log_sd(0.01 * r_nn / W);
     lower_why_[kQee] = lower_why_[kQnn] = why;
   } else {
@@ -566,6 +568,8 @@ struct Search {
   std::vector<const PositionLog*> pieces;
   std::vector<std::size_t> fold;  // per segment
   std::size_t folds = 0;
+  bool r_from_estimate = false;  // R is the logs' noise estimate, not tuned
+  bool noiseless = false;        // some log's noise estimate is at its floor
 
   FilterSettings with_spans(double window, double baseline) const {
     FilterSettings s = base;
@@ -836,14 +840,35 @@ void set_up_search(Search& search, std::string& scheme) {
   const std::vector<PositionLog>& logs = search.logs;
   const TuneOptions& options = search.options;
   search.base.fit_source = FitSource::Measurements;
-  search.base.gate = GateSettings::off();
   bool r_used = false;  // some row without its own noise: R matters
   for (const PositionLog& log : logs)
     for (const Measurement& m : log.rows)
       r_used = r_used || (m.has_position && !m.has_noise);
-  search.parameters = NoiseParameters::for_model(
-      search.base.model, true, options.objective == Objective::Likelihood && r_used,
-      options.full_covariance);
+  // R estimated from the logs (the default) stays: the estimate is what
+  // the positions identify, and the likelihood's own R is biased low on
+  // real motion (issue 10; README, "tsp-tune").
+  const bool tune_r = options.objective == Objective::Likelihood && r_used &&
+                      (options.tune_r || !search.base.noise_from_log);
+  if (search.base.noise_from_log) {
+    // The estimate of the whole logs, not of each held-out piece: the R
+    // every candidate starts from (and keeps, unless tune_r).
+    Mat2 sum = Mat2::Zero();
+    int n = 0;
+    for (const PositionLog& log : logs) {
+      const NoiseEstimate e = log.has_noise ? NoiseEstimate{} : estimate_noise(log);
+      if (e.ok) sum += e.R, ++n;
+      search.noiseless = search.noiseless || (e.ok && e.sigma.minCoeff() <= 1.001 * kMinSigma);
+    }
+    if (n > 0) {
+      search.base.R = sum / n;
+      search.base.noise_from_log = false;
+      search.r_from_estimate = r_used && !tune_r;
+    }
+  }
+  search.parameters =
+      NoiseParameters::for_model(search.base.model, true, tune_r, options.full_covariance);
+  if (!options.q_per_axis && !options.full_covariance)
+    search.parameters = search.parameters.with_isotropic_q();
   if (options.tune_p0) search.parameters = search.parameters.with_p0();
   if (logs.size() >= 2) {
     for (const PositionLog& log : logs)
@@ -1009,9 +1034,14 @@ TuneResult tune(const std::vector<PositionLog>& logs, const FilterSettings& star
     result.settings.fit_source = FitSource::Measurements;  // as it was scored
   } else {
     result.settings = best_tuned.settings;
-    result.settings.gate = start.gate;  // tuned without it; kept as the user set it
+    result.settings.gate = start.gate;  // the bank tuned without it; kept as the user set it
   }
 
+  result.r_from_estimate = search.r_from_estimate;
+  if (search.r_from_estimate && search.noiseless)
+    result.warnings.push_back(
+        "the positions look noiseless: a log's noise estimate is at its floor (0.1 mm), so R "
+        "is that floor and the filter follows the positions; give R (--sigma) if they are not");
   truth_rmse(logs, search.base, result.table[result.chosen].settings, result);
   return result;
 }

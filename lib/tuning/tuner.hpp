@@ -23,9 +23,18 @@
 //   derivatives by central differences (the lap predictor's matching and
 //   auto's weights are not written for Jets).
 //
-// While tuning, the rotation fit uses measurements and the gate is off
-// (METHOD.md item 4): the decisions of the run then do not depend on Q and
-// R, and the objective is smooth in them. The chosen settings say so.
+// While tuning, the rotation fit uses measurements (METHOD.md item 4) and
+// the gate's decisions are the starting noise's (replay.hpp): the decisions
+// of the run then do not move with Q and R, and the objective is smooth in
+// them. The chosen settings say so. The model bank tunes with no gate (its
+// Tracker on Jets would decide at each trial noise).
+//
+// Q is q I by default, as the defaults' match gives (noise_parameters.hpp);
+// R estimated from the logs (measurement-noise auto, the default) stays
+// that estimate unless TuneOptions::tune_r: on the real laps the likelihood
+// takes R to half the true noise, and held out on the second half of each
+// log in data/ and the real flights, keeping the estimate gave 0.95-1.01 of
+// the defaults' filtered RMSE against 0.96-1.19 when R was tuned.
 //
 // The model bank (settings.model cv, ctrv, imm) tunes q-accel (and q-turn
 // for ctrv and imm) in Q's place, and R, through its own filter on Jets
@@ -193,6 +202,11 @@ struct TuneOptions {
   bool refine = true;                             ///< then midpoints around the best of the grid
   int folds = 2;                 ///< time blocks for the held-out score of one log (>= 2)
   bool full_covariance = false;  ///< full 2x2 Q and R (Cholesky), not diagonal
+  /// Q per axis (diag(q_ee, q_nn)) instead of q I (circle; ignored with full_covariance).
+  bool q_per_axis = false;
+  /// Tune R too where it is estimated from the logs (measurement-noise auto);
+  /// otherwise that estimate stays. An R given is always tuned.
+  bool tune_r = false;
   int max_iterations = 200;      ///< per Ceres solve
   int threads = 2;               ///< folds (and the logs of one solve) run in parallel
   /// Starting points per candidate: the warm start (the best so far), then
@@ -221,6 +235,9 @@ struct TuneResult {
   /// written (chosen is 0).
   bool kept_start = false;
   std::size_t best = 0;  ///< the best held-out tuned row (chosen, unless kept_start)
+  /// R is the logs' noise estimate, not tuned (measurement-noise auto
+  /// without TuneOptions::tune_r).
+  bool r_from_estimate = false;
   /// The chosen candidate's lower bounds, one line per kind, in words.
   std::vector<std::string> bounds;
   /// A parameter the logs cannot identify, named: on its lower bound, or

@@ -170,8 +170,15 @@ TEST_F(TspTune, ModelCvRecoversTheNoiseOfAConstantVelocityLog) {
 // stderr even with -q, and both are in the config's header; --tune-p0 writes P0.
 TEST_F(TspTune, SaysWhatBoundsItKeptAndWhatTheLogsCannotIdentify) {
   simulate("eight.csv", "--duration 60 --seed 4");
-  Result r =
-      run(kTune + " eight.csv -o tuned.toml --tune-p0 --windows 2 --baselines 0.5 --no-refine");
+  // By default R is the log's estimate, kept, and said so: no bound on it.
+  Result r = run(kTune + " eight.csv -o tuned.toml --windows 2 --baselines 0.5 --no-refine");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("  R: the logs' noise estimate ["), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("lower bound: r_ee"), std::string::npos) << r.out;
+  EXPECT_NE(slurp(dir_ / "tuned.toml").find("# R: the logs' noise estimate, kept"),
+            std::string::npos);
+  r = run(kTune +
+          " eight.csv -o tuned.toml --tune-p0 --tune-r --windows 2 --baselines 0.5 --no-refine");
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.out.find("  lower bound: r_ee >= "), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("  lower bound: q_ee >= "), std::string::npos) << r.out;
@@ -183,7 +190,8 @@ TEST_F(TspTune, SaysWhatBoundsItKeptAndWhatTheLogsCannotIdentify) {
   EXPECT_NE(config.find("# lower bound: r_ee >= "), std::string::npos) << config;
   const auto kv = toml_values(config);
   EXPECT_GT(std::stod(kv.at("p0-ee")), 0.0);
-  r = run(kTune + " eight.csv -o tuned.toml --tune-p0 --windows 2 --baselines 0.5 --no-refine -q");
+  r = run(kTune +
+          " eight.csv -o tuned.toml --tune-p0 --tune-r --windows 2 --baselines 0.5 --no-refine -q");
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_TRUE(r.out.empty()) << r.out;
   EXPECT_NE(r.err.find("warning: p0_ee"), std::string::npos) << r.err;
@@ -207,7 +215,7 @@ TEST_F(TspTune, ErrorsSayWhatAndWriteNothing) {
   const std::vector<Case> cases = {
       {"short.csv -o t.toml --table t.csv", 1, "too short for fit-window"},
       {"no_truth.csv -o t.toml --objective truth-rmse", 2, "needs truth columns"},
-      {"no_truth.csv -o t.toml --table t.csv", 1,
+      {"no_truth.csv -o t.toml --table t.csv --tune-r", 1,
        "solver failed: every candidate failed; the first: the likelihood has no maximum"},
       {"eight.csv -o t.toml --folds 1", 2, "--folds must be >= 2"},
       {"eight.csv -o t.toml --objective best", 2, "--objective"},
@@ -227,6 +235,12 @@ TEST_F(TspTune, ErrorsSayWhatAndWriteNothing) {
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << c.args << "\n" << r.err;
     EXPECT_EQ(files(), before) << c.args;
   }
+  // Without --tune-r the noiseless log's R is the estimate's floor: the tune
+  // completes and says the positions look noiseless.
+  const Result r = run(kTune + " no_truth.csv -o t.toml -q");
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("tsp-tune: warning: the positions look noiseless"), std::string::npos)
+      << r.err;
 }
 
 }  // namespace

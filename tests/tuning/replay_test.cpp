@@ -106,24 +106,46 @@ TEST(Replay, DerivativesMatchTheTrackerOnJets) {
   }
 }
 
-TEST(Replay, RefusesSettingsThatMakeTheRunDependOnTheNoise) {
+TEST(Replay, RefusesAFitOnFilteredStates) {
   const PositionLog log = simulated_log(sim::Scenario{});
   FilterSettings s;
-  s.gate = GateSettings::off();
-  EXPECT_NO_THROW(record_motion(log, resolve(s, log)));
+  EXPECT_NO_THROW(record_motion(log, resolve(s, log)));  // the default gate: decisions recorded
   s.fit_source = FitSource::Filtered;
   EXPECT_THROW(record_motion(log, resolve(s, log)), std::invalid_argument);
-  s = FilterSettings{};  // the default NIS gate
-  EXPECT_THROW(record_motion(log, resolve(s, log)), std::invalid_argument);
+}
+
+// With the gate on (tsp-filter's default), the replay at the recording
+// noise is the gated Tracker's run: outliers gated in the trace are not
+// updates there either, and the fit never took them.
+TEST(Replay, MatchesTheGatedTrackerAtTheRecordingNoise) {
+  PositionLog log = eventful_log();
+  for (std::size_t i = 50; i < log.rows.size(); i += 97)
+    if (log.rows[i].has_position) log.rows[i].z += Vec2(12.0, -9.0);  // well past the gate
+  FilterSettings s;  // the default gate, 0.9999
+  s.Q = Mat2::Identity() * 0.5;
+  s.R = Mat2::Identity() * 0.25;
+  const ResolvedSettings rs = resolve(s, log);
+  ASSERT_TRUE(rs.settings.gate.any());
+  const MotionTrace trace = record_motion(log, rs);
+  std::size_t gated = 0;
+  for (TrackStatus st : trace.status)
+    gated += st == TrackStatus::Gated;
+  ASSERT_GT(gated, 5u) << "the outliers should be gated";
+
+  const RunScores<double> ref = from_tracker(log, rs, NoiseModel<double>::from(s));
+  const RunScores<double> got = replay(log, trace, NoiseModel<double>::from(s), true);
+  EXPECT_TRUE(got.ok);
+  EXPECT_EQ(got.updated, ref.updated);
+  EXPECT_EQ(got.compared, ref.compared);
+  EXPECT_NEAR(got.nll, ref.nll, 1e-9 * std::abs(ref.nll));
+  EXPECT_NEAR(got.squared_error, ref.squared_error, 1e-9 * ref.squared_error);
+
+  // Without the gate the same log's trace updates on the outliers: another run.
   s.gate = GateSettings::off();
-  s.gate.nis = 13.8;
-  EXPECT_THROW(record_motion(log, resolve(s, log)), std::invalid_argument);
-  s.gate = GateSettings::off();
-  s.gate.max_speed = 30;
-  EXPECT_THROW(record_motion(log, resolve(s, log)), std::invalid_argument);
-  s.gate = GateSettings::off();
-  s.gate.fence = {Vec2(-1e3, -1e3), Vec2(1e3, 1e3), true};
-  EXPECT_THROW(record_motion(log, resolve(s, log)), std::invalid_argument);
+  const MotionTrace open = record_motion(log, resolve(s, log));
+  const RunScores<double> ungated = replay(log, open, NoiseModel<double>::from(s), true);
+  EXPECT_EQ(ungated.updated, got.updated + gated);
+  EXPECT_GT(ungated.squared_error, 1.5 * got.squared_error);
 }
 
 }  // namespace

@@ -476,7 +476,9 @@ TEST(Tune, HoldsRAtItsBoundAndGoesOnOnTheRealRacingLaps) {
     log.truth.push_back(m.z);
     m.z += Vec2(n(rng), n(rng));
   }
-  const TuneResult r = tune({log}, FilterSettings{}, TuneOptions{});
+  TuneOptions options;
+  options.tune_r = true;  // by default the noise estimate stays (KeepsTheNoiseEstimate...)
+  const TuneResult r = tune({log}, FilterSettings{}, options);
   std::size_t failed = 0, bounded = 0;
   for (const Candidate& c : r.table) {
     failed += !c.failed.empty();
@@ -489,6 +491,67 @@ TEST(Tune, HoldsRAtItsBoundAndGoesOnOnTheRealRacingLaps) {
   const std::string csv = table_csv(r);
   EXPECT_NE(csv.find(",at_bound,chosen,failed\n"), std::string::npos);
   EXPECT_NE(csv.find(",r_ee"), std::string::npos) << csv;
+}
+
+// The default keeps R where the log's noise estimate puts it (the
+// likelihood's own R is biased low on real laps) and says so; --tune-r
+// tunes it from there.
+TEST(Tune, KeepsTheNoiseEstimateAsRUnlessAskedToTuneIt) {
+  const PositionLog log = simulated_log(eight(40));
+  TuneOptions options;
+  options.refine = false;
+  options.windows = {2};
+  options.baselines = {0.5};
+  const TuneResult kept = tune({log}, FilterSettings{}, options);
+  EXPECT_TRUE(kept.r_from_estimate);
+  ASSERT_FALSE(kept.kept_start);
+  EXPECT_TRUE(kept.settings.R.isApprox(estimate_noise(log).R, 1e-12)) << kept.settings.R;
+  EXPECT_NE(config_header({log}, options, kept, "t.toml").find("R: the logs' noise estimate"),
+            std::string::npos);
+
+  options.tune_r = true;
+  const TuneResult tuned = tune({log}, FilterSettings{}, options);
+  EXPECT_FALSE(tuned.r_from_estimate);
+  EXPECT_GT((tuned.settings.R - estimate_noise(log).R).norm(), 1e-4) << "R should move";
+
+  // An R given is the user's start, tuned as before.
+  options.tune_r = false;
+  EXPECT_FALSE(tune({log}, given_r(), options).r_from_estimate);
+}
+
+// Q = q I by default: one slot for both axes, at the q a 1-D grid of the
+// per-axis problem along Q = q I finds (an independent path: two free
+// slots set equal by the test, not tied by the parameters).
+TEST(Tune, TunesOneQForBothAxesAtTheIsotropicOptimum) {
+  const PositionLog log = simulated_log(eight(40));
+  TuneOptions options;
+  options.refine = false;
+  options.windows = {2};
+  options.baselines = {0.5};
+  const TuneResult r = tune({log}, given_r(), options);
+  ASSERT_EQ(r.table.size(), 2u);
+  const Mat2 Q = r.table[1].settings.Q;
+  EXPECT_EQ(Q(0, 0), Q(1, 1));
+  EXPECT_EQ(Q(0, 1), 0.0);
+
+  FilterSettings s = given_r();
+  s.fit_window = {2, true};
+  s.baseline = {0.5, true};
+  const std::vector<PositionLog> blocks = time_blocks(log, options.folds);  // as the tune's pieces
+  const TuningProblem per_axis({&blocks[0], &blocks[1]}, s, Objective::Likelihood,
+                               NoiseParameters::for_matrices(true, false, false), 1.0,
+                               /*robust=*/true);  // as the tune builds it
+  double best_q = 0, best = HUGE_VAL;
+  for (double lq = std::log(0.01); lq < std::log(20.0); lq += 0.01) {
+    const double f = per_axis.evaluate({0.5 * lq, 0.5 * lq});
+    if (f < best) best = f, best_q = std::exp(lq);
+  }
+  EXPECT_NEAR(std::log(Q(0, 0)), std::log(best_q), 0.02) << Q(0, 0) << " vs grid " << best_q;
+
+  // Per axis on request: two values.
+  options.q_per_axis = true;
+  const TuneResult two = tune({log}, given_r(), options);
+  EXPECT_NE(two.table[1].settings.Q(0, 0), two.table[1].settings.Q(1, 1));
 }
 
 TEST(Tune, SaysSoWhenTheLikelihoodHasNoMaximum) {
@@ -563,6 +626,7 @@ TEST(TuningProblem, HoldsRAtTheNoiseEstimatesLowerLimitWhereTheLikelihoodRunsItT
   options.refine = false;
   options.windows = {2};
   options.baselines = {0.5};
+  options.tune_r = true;  // by default the estimate itself stays
   const TuneResult r = tune({log}, FilterSettings{}, options);
   ASSERT_EQ(r.table.size(), 2u);
   EXPECT_EQ(r.table[1].at_bound, s.at_bound);
