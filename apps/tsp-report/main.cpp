@@ -60,7 +60,8 @@ int main(int argc, char** argv) {
     tsp::OutputSet out(cmd.out_dir, inputs);
 
     std::optional<tsp::eval::TimedPath> truth_file;
-    if (!cmd.truth_path.empty()) truth_file = tsp::eval::read_truth_file(cmd.truth_path);
+    if (!cmd.truth_path.empty())
+      truth_file = tsp::eval::read_truth_file(cmd.truth_path, cmd.truth_reading);
     if (!cmd.interceptor_log.empty())
       cmd.settings.interceptor->log = tsp::eval::read_interceptor_log(cmd.interceptor_log);
 

@@ -40,7 +40,25 @@ void add_report_options(CLI::App& app, ReportCommand& o) {
       ->group("Output");
   app.add_flag("-q,--quiet", o.quiet, "print nothing but errors")->group("Output");
   app.add_option("--truth", o.truth_path,
-                 "truth file (CSV of the log contract, or TUM); default: the log's truth columns")
+                 "truth file (any log format: CSV of the log contract, TUM, EuRoC ground truth, "
+                 "ULog); default: the log's truth columns")
+      ->group("Time association");
+  // The truth file's reading, as tsp-filter's --format, --delimiter, --time-scale for a log.
+  app.add_option("--truth-format", o.truth_reading.format,
+                 "the truth file's format: auto (recognised), ulog, euroc, tum or csv")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"auto", "ulog", "euroc", "tum", "csv"}))
+      ->group("Time association");
+  app.add_option("--truth-delimiter", o.truth_reading.delimiter,
+                 "a CSV truth file's field separator: auto, comma, tab, semicolon or space")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"auto", "comma", "tab", "semicolon", "space"}))
+      ->group("Time association");
+  app.add_option("--truth-time-scale", o.truth_reading.time.scale,
+                 "the unit of the truth file's times: s, ms, us, ns; auto: seconds, refused with "
+                 "a hint when doubtful (EuRoC is ns by its format)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"auto", "s", "ms", "us", "ns"}))
       ->group("Time association");
   app.add_option("--time-offset", o.settings.association.time_offset,
                  "added to truth times before matching [s]")

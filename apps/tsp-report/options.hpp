@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "evaluation/report.hpp"
+#include "io/log_formats.hpp"
 
 namespace tsp::cli {
 
@@ -20,6 +21,7 @@ struct ReportCommand {
   std::vector<std::string> run_dirs;  ///< RUN_DIR...
   std::string out_dir;                ///< -o
   std::string truth_path;             ///< --truth; empty: the logs' truth columns
+  LogReadOptions truth_reading;       ///< --truth-format, --truth-delimiter, --truth-time-scale
   bool quiet = false, no_plots = false;
   eval::ReportSettings settings;
   double from_t = 0;             ///< --from-t, when given

@@ -53,10 +53,10 @@ void check_stated_units(std::string_view text, const std::string& name) {
 
 }  // namespace
 
-TimedPath read_truth_file(const std::string& path) {
+TimedPath read_truth_file(const std::string& path, const LogReadOptions& reading) {
   const std::string text = read_file(path);
   check_stated_units(text, path);
-  const PositionLog log = parse_log(text, path);
+  const PositionLog log = parse_log(text, path, reading);
   TimedPath truth;
   for (std::size_t i = 0; i < log.rows.size(); ++i) {
     const Vec2 p = log.has_truth() ? log.truth[i] : log.rows[i].z;

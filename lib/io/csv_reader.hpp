@@ -45,6 +45,22 @@ enum class NumberParse : unsigned char {
 /// Values below the smallest double read as the nearest one (or zero).
 inline NumberParse parse_number(std::string_view cell, double& value);
 
+/// The delimiter of delimited text, from its header (the first line that is
+/// not blank or a '#' comment) and the next rows: ',', '\t' or ';' when the
+/// header has it and each of up to five rows after it as often (the most
+/// frequent such wins, comma first on a tie); failing that, the one the
+/// header has most (the reader then names the row that disagrees); without
+/// any, ' ' (runs of spaces and tabs) when the header has two or more such
+/// fields; otherwise ','. Quotes are not parsed: a delimiter inside quotes
+/// splits the cell.
+char detect_delimiter(std::string_view text);
+
+/// ',' '\t' ';' ' ' for "comma", "tab", "semicolon", "space"; 0 for "auto".
+/// Throws ConfigError naming the key `delimiter` for anything else.
+char delimiter_char(std::string_view name);
+/// The name delimiter_char reads back ("auto" for 0).
+const char* delimiter_name(char delimiter);
+
 class CsvReader {
  public:
   /// `text` must outlive the reader; `name` is the file for messages.

@@ -1,5 +1,6 @@
 #include "io/log_formats.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -14,6 +15,52 @@ namespace tsp {
 
 namespace {
 constexpr std::size_t kTumFields = 8;
+
+const char* unit_word(std::int64_t per_second) {
+  return per_second == 1000      ? "milliseconds"
+         : per_second == 1000000 ? "microseconds"
+                                 : "nanoseconds";
+}
+
+// Scaled times that meet (1 ns apart at an epoch of 1.4e9 s: one double)
+// would break the strict increase every tool relies on.
+void check_increasing(const PositionLog& log, std::size_t col) {
+  for (std::size_t i = 1; i < log.rows.size(); ++i)
+    if (!(log.rows[i].t > log.rows[i - 1].t))
+      throw InputError(log.path, log.line[i], col,
+                       "time does not increase once in seconds (a step below the 2.4e-7 s a "
+                       "double resolves at an epoch of 1.4e9 s)");
+}
+
+// The times of `log`, as written in column `col` of `text`, in seconds:
+// the unit from options (or refused when doubtful), each cell read again
+// for its exact digits when the unit is not seconds.
+void scale_times(PositionLog& log, std::string_view text, char delimiter, bool header,
+                 std::size_t col, const std::string& scale) {
+  if (log.rows.empty()) return;
+  std::vector<double> raw(log.rows.size());
+  for (std::size_t i = 0; i < raw.size(); ++i)
+    raw[i] = log.rows[i].t;
+  const std::int64_t per_second = time_units(raw, scale, {log.path, log.line.front(), col});
+  if (per_second == 1) return;
+  CsvReader csv(text, log.path, delimiter);
+  if (header) csv.next();
+  for (std::size_t i = 0; i < raw.size() && csv.next(); ++i)
+    log.rows[i].t = to_seconds(written_time(csv.cell(col - 1), raw[i]), per_second);
+  check_increasing(log, col);
+  log.notes.push_back(std::string("times read as ") + unit_word(per_second) + " (--time-scale " +
+                      scale + ")");
+}
+
+// A format whose unit is fixed takes auto or that unit; anything else contradicts it.
+void check_fixed_scale(const std::string& scale, const char* unit, const char* format) {
+  if (scale == "auto" || scale == unit) return;
+  units_per_second(scale);  // an unknown name is told as such
+  throw ConfigError(std::string("time-scale: ") + format + " times are " +
+                    (std::string_view(unit) == "ns" ? "nanoseconds" : "microseconds") +
+                    " by the format; got '" + scale + "' (leave it auto, or say " + unit + ")");
+}
+
 }  // namespace
 
 bool TumFormat::recognises(std::string_view text) const {
@@ -27,7 +74,7 @@ bool TumFormat::recognises(std::string_view text) const {
 }
 
 PositionLog TumFormat::parse(std::string_view text, const std::string& name,
-                             const LogReadOptions&) const {
+                             const LogReadOptions& options) const {
   static const char* const kNames[kTumFields] = {"t", "x", "y", "z", "qx", "qy", "qz", "qw"};
   CsvReader csv(text, name, ' ');
   PositionLog log;
@@ -46,6 +93,117 @@ PositionLog TumFormat::parse(std::string_view text, const std::string& name,
     log.up.push_back(v[3]);
   }
   if (log.rows.empty()) throw InputError(name, 0, 0, "no poses (TUM: t x y z qx qy qz qw)");
+  scale_times(log, text, ' ', false, 1, options.time.scale);
+  return log;
+}
+
+namespace {
+
+// The first line that is not blank, without its line end, and its number.
+std::string_view first_line(std::string_view text, std::size_t& line_no, std::size_t& end) {
+  std::size_t pos = text.starts_with("\xEF\xBB\xBF") ? 3 : 0;
+  line_no = 0;
+  while (pos < text.size()) {
+    end = std::min(text.find('\n', pos), text.size());
+    ++line_no;
+    std::string_view line = text.substr(pos, end - pos);
+    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+    while (!line.empty() && (line.front() == ' ' || line.front() == '\t'))
+      line.remove_prefix(1);
+    if (!line.empty()) return line;
+    pos = end + 1;
+  }
+  end = text.size();
+  return {};
+}
+
+// "p_RS_R_x [m]" -> "p_RS_R_x": EuRoC's names carry their unit after a blank.
+std::string_view euroc_name(std::string_view cell) {
+  return cell.substr(0, std::min(cell.find_first_of(" \t["), cell.size()));
+}
+
+}  // namespace
+
+bool EurocFormat::recognises(std::string_view text) const {
+  std::size_t line_no = 0, end = 0;
+  const std::string_view header = first_line(text, line_no, end);
+  return header.starts_with("#timestamp") && header.find(',') != std::string_view::npos;
+}
+
+PositionLog EurocFormat::parse(std::string_view text, const std::string& name,
+                               const LogReadOptions& options) const {
+  check_fixed_scale(options.time.scale, "ns", "EuRoC");
+  static constexpr const char* kWanted[] = {"#timestamp", "p_RS_R_x", "p_RS_R_y", "p_RS_R_z"};
+  std::size_t header_line = 0, header_end = 0;
+  const std::string_view header = first_line(text, header_line, header_end);
+  // Without its '#', which would make the reader skip it as a comment.
+  CsvReader names(header.substr(1), name, ',');
+  names.next();
+  const std::size_t fields = names.size();
+  std::size_t col[4] = {0, 0, 0, 0};  // 0-based column of each wanted name
+  std::string missing;
+  for (std::size_t k = 0; k < 4; ++k) {
+    bool found = false;
+    for (std::size_t c = 0; c < fields && !found; ++c)
+      if (euroc_name(names.cell(c)) == kWanted[k] + (k == 0 ? 1 : 0)) col[k] = c, found = true;
+    if (!found) missing += std::string(missing.empty() ? "" : ", ") + kWanted[k];
+  }
+  if (!missing.empty())
+    throw InputError(name, header_line, 0,
+                     "EuRoC header lacks " + missing +
+                         "; expected #timestamp [ns], p_RS_R_x [m], p_RS_R_y [m], p_RS_R_z [m], "
+                         "...");
+  const std::string_view body =
+      header_end >= text.size() ? std::string_view() : text.substr(header_end + 1);
+  CsvReader csv(body, name, ',', header_line);
+  PositionLog log;
+  log.path = name;
+  log.rows.reserve(csv.lines_left());
+  std::int64_t last_ns = 0;
+  while (csv.next()) {
+    if (csv.size() != fields)
+      csv.fail(0, "expected " + std::to_string(fields) + " fields (as the header), found " +
+                      std::to_string(csv.size()));
+    const std::string_view cell = csv.cell(col[0]);
+    std::int64_t ns = 0;
+    const auto [p, ec] = std::from_chars(cell.data(), cell.data() + cell.size(), ns);
+    if (cell.empty() || ec != std::errc() || p != cell.data() + cell.size() || ns < 0)
+      csv.fail(col[0] + 1, "expected a whole number of nanoseconds for #timestamp, got '" +
+                               std::string(cell.substr(0, 40)) + "'");
+    if (!log.rows.empty() && ns <= last_ns)
+      csv.fail(col[0] + 1, ns == last_ns ? "time repeats the previous row's; timestamps must "
+                                           "strictly increase"
+                                         : "time goes backwards; timestamps must strictly "
+                                           "increase");
+    last_ns = ns;
+    Measurement m;
+    m.t = to_seconds({ns, 0.0}, 1000000000);
+    m.z = Vec2(csv.number(col[1], "p_RS_R_x"), csv.number(col[2], "p_RS_R_y"));
+    log.rows.push_back(m);
+    log.line.push_back(csv.line());
+    log.up.push_back(csv.number(col[3], "p_RS_R_z"));
+  }
+  if (log.rows.empty())
+    throw InputError(name, 0, 0,
+                     "no rows after the EuRoC header (line " + std::to_string(header_line) + ")");
+  check_increasing(log, col[0] + 1);
+  log.notes.push_back(
+      "read as EuRoC ground truth: t = #timestamp [ns] / 1e9, pe = p_RS_R_x, pn = p_RS_R_y, pu = "
+      "p_RS_R_z (the frame R's axes; the attitude is not used)");
+  return log;
+}
+
+PositionLog CsvFormat::parse(std::string_view text, const std::string& name,
+                             const LogReadOptions& options) const {
+  const char given = delimiter_char(options.delimiter);
+  const char delimiter = given ? given : detect_delimiter(text);
+  std::size_t time_column = 0;
+  PositionLog log = parse_position_log(text, name, options.columns, delimiter, &time_column);
+  if (!given && delimiter != ',')
+    log.notes.push_back(std::string("fields separated by ") +
+                        (delimiter == ' ' ? "spaces" : delimiter_name(delimiter)) +
+                        " (detected; --delimiter says otherwise)");
+  scale_times(log, text, delimiter, true, time_column, options.time.scale);
   return log;
 }
 
@@ -120,6 +278,7 @@ std::string seconds(double t) {
 
 PositionLog UlogFormat::parse(std::string_view text, const std::string& name,
                               const LogReadOptions& options) const {
+  check_fixed_scale(options.time.scale, "us", "ULog");
   const ulog::Log ul = ulog::parse(text, name);
   const UlogSelection& want = options.ulog;
   const std::string topic = want.topic + "[" + std::to_string(want.instance) + "]";
@@ -235,10 +394,11 @@ PositionLog UlogFormat::parse(std::string_view text, const std::string& name,
 
 const std::vector<const LogFormat*>& log_formats() {
   static const UlogFormat ulog;
+  static const EurocFormat euroc;
   static const TumFormat tum;
   static const CsvFormat csv;
   // ULog first: its magic is certain, and its bytes are no text to try.
-  static const std::vector<const LogFormat*> formats{&ulog, &tum, &csv};
+  static const std::vector<const LogFormat*> formats{&ulog, &euroc, &tum, &csv};
   return formats;
 }
 
@@ -246,8 +406,11 @@ PositionLog parse_log(std::string_view text, const std::string& name,
                       const LogReadOptions& options) {
   std::string names;
   for (const LogFormat* f : log_formats()) {
-    if (options.format == "auto" ? f->recognises(text) : options.format == f->name())
-      return f->parse(text, name, options);
+    if (options.format == "auto" ? f->recognises(text) : options.format == f->name()) {
+      PositionLog log = f->parse(text, name, options);
+      keep_window(log, options.time);
+      return log;
+    }
     names += std::string(names.empty() ? "" : ", ") + f->name();
   }
   throw ConfigError("format: expected auto, " + names + ", got '" + options.format + "'");

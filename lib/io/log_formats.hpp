@@ -2,13 +2,16 @@
 // Every format a log or a truth file may come in, behind one interface: each
 // reader makes the same PositionLog from the file's bytes, so every tool
 // that takes a log (tsp-filter, tsp-tune) or a truth file (tsp-report) takes
-// every format. Today: the CSV of the data contract, TUM trajectories and
-// PX4 ULog (lib/io/ulog.hpp).
+// every format. Today: the CSV of the data contract (comma, tab, semicolon
+// or whitespace delimited), TUM trajectories, EuRoC ground truth and PX4
+// ULog (lib/io/ulog.hpp). Each takes the same time options (log_times.hpp:
+// the unit, refused when doubtful, and a window).
 //
 //   const PositionLog log = read_log("flight.txt");            // format recognised
 //   const PositionLog csv = read_log("log.csv", {.columns = map, .format = "csv"});
 //   const PositionLog gps = read_log("f.ulg", {.ulog = {.topic = "vehicle_gps_position",
 //                                                       .fields = {"lon", "lat"}}});
+//   const PositionLog ns = read_log("t.tsv", {.delimiter = "tab", .time = {.scale = "ns"}});
 //
 // Adding a format: a LogFormat that recognises its files and parses them,
 // listed in log_formats() before "csv", which takes whatever is left.
@@ -18,6 +21,7 @@
 #include <vector>
 
 #include "core/measurement.hpp"
+#include "io/log_times.hpp"
 #include "io/position_log_reader.hpp"
 
 namespace tsp {
@@ -45,6 +49,10 @@ struct LogReadOptions {
   ColumnMap columns{};          ///< for the CSV contract's header names
   std::string format = "auto";  ///< a LogFormat's name, or "auto": the first that recognises it
   UlogSelection ulog{};         ///< for a ULog's topic and fields
+  /// The CSV's delimiter: auto (detect_delimiter), comma, tab, semicolon or
+  /// space (runs of blanks). TUM and EuRoC fix their own.
+  std::string delimiter = "auto";
+  TimeReading time{};  ///< the times' unit and the window kept, for every format
 };
 
 class LogFormat {
@@ -62,8 +70,10 @@ class LogFormat {
 /// The formats, in the order "auto" tries them; "csv" last.
 const std::vector<const LogFormat*>& log_formats();
 
-/// Parses `text` (the file `name`) in the format the options name or recognise.
-/// Throws ConfigError for an unknown format name, InputError for bad content.
+/// Parses `text` (the file `name`) in the format the options name or
+/// recognise, and keeps the rows in options.time's window. Throws
+/// ConfigError for an unknown format name or a contradicting time scale,
+/// InputError for bad content (a doubtful time unit, an empty window).
 PositionLog parse_log(std::string_view text, const std::string& name,
                       const LogReadOptions& options = {});
 
@@ -73,7 +83,9 @@ PositionLog read_log(const std::string& path, const LogReadOptions& options = {}
 /// A TUM trajectory, `t x y z qx qy qz qw` per line, separated by spaces,
 /// '#' comments; recognised when its first data line is eight numbers and
 /// has no comma. As a log: t, x as pe, y as pn and z as pu, every row a
-/// measurement without its own noise; the attitude is not used.
+/// measurement without its own noise; the attitude is not used. Times are
+/// seconds by TUM's definition, but --time-scale reads other units (and
+/// auto refuses doubtful ones, as for the CSV).
 class TumFormat : public LogFormat {
  public:
   const char* name() const override { return "tum"; }
@@ -87,7 +99,8 @@ class TumFormat : public LogFormat {
 /// t = timestamp / 1e6 s, by default pe = y, pn = x, pu = -z (PX4's local
 /// frame is north-east-down). A row with xy_valid false (when x and y are
 /// read), or a position that is not finite, is a gap row; z_valid false
-/// (when z is read) leaves pu NaN. A row repeated
+/// (when z is read) leaves pu NaN. Times are microseconds by the format: a
+/// --time-scale other than auto or us is refused. A row repeated
 /// byte for byte at the same timestamp is dropped (counted in the notes);
 /// any other time that does not increase is an error, as in the CSV. The
 /// notes say what was read, the turn, dropouts and gap rows.
@@ -99,15 +112,29 @@ class UlogFormat : public LogFormat {
                     const LogReadOptions& options) const override;
 };
 
-/// The data contract's CSV (README, "Data contract"): parse_position_log.
+/// EuRoC ground truth (state_groundtruth_estimate0/data.csv): a header
+/// `#timestamp [ns], p_RS_R_x [m], p_RS_R_y [m], p_RS_R_z [m], q_RS_w [],
+/// ...`, comma separated, recognised by its `#timestamp` header. As a log:
+/// t = timestamp / 1e9 s, read as an integer (exact to the nanosecond before
+/// the one rounding to seconds), x as pe, y as pn, z as pu; the attitude,
+/// velocities and biases are not used. Its times are nanoseconds: a
+/// --time-scale other than auto or ns is refused.
+class EurocFormat : public LogFormat {
+ public:
+  const char* name() const override { return "euroc"; }
+  bool recognises(std::string_view text) const override;
+  PositionLog parse(std::string_view text, const std::string& name,
+                    const LogReadOptions& options) const override;
+};
+
+/// The data contract's CSV (README, "Data contract"): parse_position_log,
+/// with options.delimiter, then the time unit (log_times.hpp).
 class CsvFormat : public LogFormat {
  public:
   const char* name() const override { return "csv"; }
   bool recognises(std::string_view) const override { return true; }
   PositionLog parse(std::string_view text, const std::string& name,
-                    const LogReadOptions& options) const override {
-    return parse_position_log(text, name, options.columns);
-  }
+                    const LogReadOptions& options) const override;
 };
 
 }  // namespace tsp

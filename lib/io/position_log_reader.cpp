@@ -126,17 +126,19 @@ struct PreviousRow {
 
 class Parser {
  public:
-  Parser(std::string_view text, const std::string& name, const ColumnMap& map)
-      : csv_(text, name), name_(name), map_(map) {}
+  Parser(std::string_view text, const std::string& name, const ColumnMap& map, char delimiter)
+      : csv_(text, name, delimiter), delimiter_(delimiter), name_(name), map_(map) {}
   /// The rows of a piece of the file `lines_before` lines in, with the
   /// header `head` read.
   Parser(const Parser& head, std::string_view piece, std::size_t lines_before)
-      : csv_(piece, head.name_, ',', lines_before),
+      : csv_(piece, head.name_, head.delimiter_, lines_before),
+        delimiter_(head.delimiter_),
         name_(head.name_),
         map_(head.map_),
         header_(head.header_) {}
 
   PositionLog parse();
+  std::size_t time_column() const { return header_.col[kT]; }
 
  private:
   const std::string& mapped(Field f) const {
@@ -199,6 +201,7 @@ class Parser {
   }
 
   CsvReader csv_;
+  char delimiter_;
   const std::string& name_;
   const ColumnMap& map_;
   Header header_;
@@ -242,7 +245,10 @@ int Parser::role_of(std::string_view col_name, std::size_t col) {
 void Parser::read_header() {
   const std::vector<std::string_view> names = csv_.read_header("a header row with t,pe,pn");
   for (std::size_t col = 1; col <= names.size(); ++col) {
-    const std::string_view col_name = names[col - 1];
+    std::string_view col_name = names[col - 1];
+    // "t": quotes are how spreadsheets write names; the name is inside.
+    if (col_name.size() >= 2 && col_name.front() == '"' && col_name.back() == '"')
+      col_name = trim(col_name.substr(1, col_name.size() - 2));
     const int f = role_of(col_name, col);
     header_.role.push_back(f);
     if (f != kSkip) {
@@ -455,9 +461,12 @@ void Parser::parse_rows(PositionLog& log, PreviousRow& prev) {
 
 }  // namespace
 
-PositionLog parse_position_log(std::string_view text, const std::string& name,
-                               const ColumnMap& map) {
-  return Parser(text, name, map).parse();
+PositionLog parse_position_log(std::string_view text, const std::string& name, const ColumnMap& map,
+                               char delimiter, std::size_t* time_column) {
+  Parser parser(text, name, map, delimiter ? delimiter : detect_delimiter(text));
+  PositionLog log = parser.parse();
+  if (time_column) *time_column = parser.time_column();
+  return log;
 }
 
 PositionLog read_position_log(const std::string& path, const ColumnMap& map) {

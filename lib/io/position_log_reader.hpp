@@ -1,8 +1,9 @@
 #pragma once
 // Reads a position log of the data contract (README, "Data contract"):
-// CSV, a header row, comma separated, '#' comment lines; seconds, metres,
-// local east-north-up.
+// CSV, a header row, comma separated (or tab, semicolon, whitespace), '#'
+// comment lines; seconds, metres, local east-north-up.
 
+#include <cstddef>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -30,8 +31,13 @@ struct ColumnMap {
 /// sigma or a covariance that is not positive definite, an empty file, a
 /// header with no rows, timestamps that go backwards or repeat.
 /// A row whose pe and pn are both empty is a gap row (has_position = false).
+/// Fields are separated by `delimiter` (',', '\t', ';', or ' ' for runs of
+/// spaces and tabs; 0: detect_delimiter); a header name in double quotes
+/// ("t") is read without them. Times are as written (log_times.hpp scales
+/// them); `time_column`, when given, is set to the time's 1-based column.
 PositionLog parse_position_log(std::string_view text, const std::string& name,
-                               const ColumnMap& map = {});
+                               const ColumnMap& map = {}, char delimiter = ',',
+                               std::size_t* time_column = nullptr);
 
 /// Reads and parses the file at `path` (InputError if missing/unreadable).
 PositionLog read_position_log(const std::string& path, const ColumnMap& map = {});

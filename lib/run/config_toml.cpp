@@ -432,16 +432,66 @@ void robustness_keys(std::vector<SettingKey>& k) {
        [](FilterConfig& c, const Values& v) { c.settings.max_gated = real(v, "max-gated"); }});
 }
 
+// The delimiter, the times' unit and the window: every format reads them
+// (lib/io/log_times.hpp).
+void time_keys(std::vector<SettingKey>& k) {
+  k.push_back({"delimiter",
+               kFormat,
+               "the CSV's field separator: auto (from the header and first rows), comma, tab, "
+               "semicolon or space (runs of blanks); TUM and EuRoC fix their own",
+               Kind::Choice,
+               {"auto", "comma", "tab", "semicolon", "space"},
+               [](const FilterConfig& c) -> Values { return {c.delimiter}; },
+               [](FilterConfig& c, const Values& v) {
+                 const std::string& d = one(v, "delimiter");
+                 delimiter_char(d);  // the one list of names, and its message
+                 c.delimiter = d;
+               },
+               [](const FilterConfig& c) { return c.delimiter != "auto"; }});
+  k.push_back({"time-scale",
+               kFormat,
+               "the unit the log's times are written in: s, ms, us, ns; auto: seconds, refused "
+               "with a hint when magnitude or spacing says otherwise (EuRoC is ns and ULog us by "
+               "their formats: another unit is refused)",
+               Kind::Choice,
+               {"auto", "s", "ms", "us", "ns"},
+               [](const FilterConfig& c) -> Values { return {c.time.scale}; },
+               [](FilterConfig& c, const Values& v) {
+                 const std::string& s = one(v, "time-scale");
+                 units_per_second(s);
+                 c.time.scale = s;
+               },
+               [](const FilterConfig& c) { return c.time.scale != "auto"; }});
+  k.push_back({"t-start",
+               kFormat,
+               "keep the log's rows from this time on [s, the log's clock after the time scale]",
+               Kind::Real,
+               {},
+               [](const FilterConfig& c) -> Values {
+                 return std::isfinite(c.time.start) ? Values{exact(c.time.start)} : Values{};
+               },
+               [](FilterConfig& c, const Values& v) { c.time.start = real(v, "t-start"); }});
+  k.push_back({"t-end",
+               kFormat,
+               "keep the log's rows up to this time [s], t-start <= t <= t-end",
+               Kind::Real,
+               {},
+               [](const FilterConfig& c) -> Values {
+                 return std::isfinite(c.time.end) ? Values{exact(c.time.end)} : Values{};
+               },
+               [](FilterConfig& c, const Values& v) { c.time.end = real(v, "t-end"); }});
+}
+
 void format_keys(std::vector<SettingKey>& k) {
   static const UlogSelection kDefault;
   k.push_back({"format",
                kFormat,
-               "the log's format: auto (recognised), ulog (PX4), tum or csv",
+               "the log's format: auto (recognised), ulog (PX4), euroc (ground truth), tum or csv",
                Kind::Choice,
-               {"auto", "ulog", "tum", "csv"},
+               {"auto", "ulog", "euroc", "tum", "csv"},
                [](const FilterConfig& c) -> Values { return {c.format}; },
                [](FilterConfig& c, const Values& v) {
-                 c.format = choice(v, "format", {"auto", "ulog", "tum", "csv"});
+                 c.format = choice(v, "format", {"auto", "ulog", "euroc", "tum", "csv"});
                },
                [](const FilterConfig& c) { return c.format != "auto"; }});
   k.push_back(
@@ -467,6 +517,7 @@ void format_keys(std::vector<SettingKey>& k) {
                [](FilterConfig& c, const Values& v) {
                  set_ulog_fields(c.ulog, v.empty() ? "" : v.back());
                }});
+  time_keys(k);
 }
 
 void column_keys(std::vector<SettingKey>& k) {

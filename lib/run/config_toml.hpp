@@ -32,7 +32,9 @@ struct FilterConfig {
   ColumnMap columns;
   std::string format = "auto";
   UlogSelection ulog;
-  LogReadOptions read_options() const { return {columns, format, ulog}; }
+  std::string delimiter = "auto";  ///< the CSV's (LogReadOptions::delimiter)
+  TimeReading time;                ///< the times' unit and window
+  LogReadOptions read_options() const { return {columns, format, ulog, delimiter, time}; }
 };
 
 /// One setting: its key, the group and help line it is listed under, and how
