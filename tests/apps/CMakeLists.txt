@@ -5,7 +5,7 @@
 # libopencv-dev, brings it along).
 find_package(ZLIB REQUIRED)
 tsp_add_test(report_tool_test
-  SOURCES tsp_report_test.cpp
+  SOURCES tsp_report_test.cpp tsp_textfmt_test.cpp
   LIBS ZLIB::ZLIB)
 add_dependencies(report_tool_test tsp-report tsp-filter tsp-simulate)
 
