@@ -102,8 +102,10 @@ std::int64_t time_units(const std::vector<double>& raw, const std::string& scale
   const double magnitude = std::abs(big);
   double step = NAN;
   if (raw.size() >= 2) {
-    std::vector<double> steps(raw.size() - 1);
-    for (std::size_t i = 1; i < raw.size(); ++i)
+    // The first 10000 steps are plenty for a unit, and a million-row log
+    // pays nothing more.
+    std::vector<double> steps(std::min<std::size_t>(raw.size() - 1, 10000));
+    for (std::size_t i = 1; i <= steps.size(); ++i)
       steps[i - 1] = raw[i] - raw[i - 1];
     const auto mid = steps.begin() + static_cast<std::ptrdiff_t>(steps.size() / 2);
     std::nth_element(steps.begin(), mid, steps.end());
@@ -140,6 +142,7 @@ void keep_window(PositionLog& log, const TimeReading& window) {
   if (!std::isfinite(window.start) && !std::isfinite(window.end)) return;
   if (log.rows.empty()) return;
   const double first = log.rows.front().t, last = log.rows.back().t;
+  const std::size_t before = log.rows.size();
   std::size_t kept = 0;
   for (std::size_t i = 0; i < log.rows.size(); ++i) {
     const double t = log.rows[i].t;
@@ -160,8 +163,9 @@ void keep_window(PositionLog& log, const TimeReading& window) {
   if (!log.up.empty()) log.up.resize(kept);
   if (!log.truth.empty()) log.truth.resize(kept);
   log.notes.push_back("time window [" + shortest(window.start) + ", " + shortest(window.end) +
-                      "] s: " + std::to_string(kept) + " rows kept of the log's span [" +
-                      shortest(first) + ", " + shortest(last) + "] s");
+                      "] s: " + std::to_string(kept) + " of " + std::to_string(before) +
+                      " rows kept, of the log's span [" + shortest(first) + ", " + shortest(last) +
+                      "] s");
 }
 
 }  // namespace tsp

@@ -10,7 +10,9 @@
 //
 // The rules of "auto" (README, "Time units"): times are seconds, unless
 // their magnitude or their spacing makes that doubtful, and then they are
-// refused with a hint naming the unit they look like. A magnitude of 1e11
+// refused with a hint naming the unit they look like. The magnitude is the
+// larger of the first and last time, the spacing the median of the first
+// 10000 steps, both as written. A magnitude of 1e11
 // or more is a millisecond epoch (1e11 s is the year 5138), 1e14 a
 // microsecond one, 1e17 a nanosecond one; epoch seconds (1.4e9) pass. A
 // median step above 1000 s (samples a quarter of an hour apart) says a

@@ -138,8 +138,39 @@ TEST(ConfigToml, EveryKeyIsInTheTableOnce) {
   std::set<std::string> keys;
   for (const SettingKey& k : setting_keys())
     EXPECT_TRUE(keys.insert(k.key).second) << k.key;
-  // 2 model, 13 noise, 7 fit, 8 prediction, 7 robustness, 3 log format, 13 columns
-  EXPECT_EQ(keys.size(), 53u);
+  // 2 model, 13 noise, 7 fit, 8 prediction, 7 robustness, 7 log format, 13 columns
+  EXPECT_EQ(keys.size(), 57u);
+}
+
+// The delimiter, time scale and window are written when set and read back,
+// so tsp-report reads a run's log as tsp-filter did.
+TEST(ConfigToml, TheTimeAndDelimiterKeysReadBack) {
+  const std::string plain = config_toml(FilterConfig{}, "");
+  for (const char* key : {"delimiter=", "time-scale=", "t-start=", "t-end="})
+    EXPECT_EQ(plain.find(std::string("\n") + key), std::string::npos) << key;
+  FilterConfig c;
+  c.delimiter = "semicolon";
+  c.time.scale = "ns";
+  c.time.start = 1403715530.25;
+  c.time.end = 1403715560;
+  const std::string text = config_toml(c, "");
+  for (const char* line : {"\ndelimiter=\"semicolon\"\n", "\ntime-scale=\"ns\"\n",
+                           "\nt-start=1403715530.25\n", "\nt-end=1403715560\n"})
+    EXPECT_NE(text.find(line), std::string::npos) << line << text;
+  const FilterConfig back = parse_config_toml(text, "config.toml");
+  EXPECT_EQ(back.delimiter, "semicolon");
+  EXPECT_EQ(back.time.scale, "ns");
+  EXPECT_EQ(back.time.start, 1403715530.25);
+  EXPECT_EQ(back.time.end, 1403715560.0);
+  const LogReadOptions o = back.read_options();
+  EXPECT_EQ(o.delimiter, "semicolon");
+  EXPECT_EQ(o.time.end, 1403715560.0);
+  try {
+    parse_config_toml("time-scale=\"min\"\n", "c.toml");
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(), "c.toml:1: time-scale: expected one of auto, s, ms, us, ns, got 'min'");
+  }
 }
 
 // The model bank's keys are in the file when the model uses them, and read
