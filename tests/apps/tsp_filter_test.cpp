@@ -927,7 +927,15 @@ TEST_F(FilterTool, NanosecondStepsFinishWithAWarningNotAnAllocation) {
     text += row;
   }
   spit(work_ / "ns.csv", text);
-  const Result r = run({"ns.csv", "-o", "ns"});
+  // Read as they are, times 1 ns apart are refused as seconds (a doubtful
+  // unit, README "Formats and time units")...
+  const Result refused = run({"ns.csv", "-o", "ns"});
+  EXPECT_EQ(refused.code, 1) << refused;
+  EXPECT_EQ(refused.err,
+            "tsp-filter: error: ns.csv:2:1: times step by 1e-9 (median), too fine for seconds "
+            "(over a megahertz); say --time-scale s to read them as seconds\n");
+  // ... and, said to be seconds, finish with a warning, not an allocation.
+  const Result r = run({"ns.csv", "-o", "ns", "--time-scale", "s"});
   ASSERT_EQ(r.code, 0) << r;
   EXPECT_NE(r.err.find("tsp-filter: warning: ns.csv: fit-window 2s is 2e+09 samples"),
             std::string::npos)
