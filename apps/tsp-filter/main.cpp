@@ -12,6 +12,8 @@
 #include "io/atomic_output.hpp"
 #include "io/log_formats.hpp"
 #include "io/read_file.hpp"
+#include "io/rosbag1.hpp"
+#include "io/rosbag2.hpp"
 #include "io/ulog.hpp"
 #include "pipeline/smooth_run.hpp"
 #include "run/run_folder.hpp"
@@ -33,14 +35,27 @@ const char* kDescription =
     "\n"
     "A PX4 ULog is read too: vehicle_local_position[0] by default, turned from NED to ENU;\n"
     "--list-topics FILE lists a ULog's topics and fields for --ulog-topic and --ulog-fields.\n"
+    "A ROS 1 bag (.bag) or ROS 2 bag (a folder or its .db3) is read too: the topic --topic\n"
+    "names (PoseStamped, PointStamped, TransformStamped or /tf with --child-frame, Odometry);\n"
+    "--list-topics FILE lists its topics, types and message counts.\n"
     "\n"
     "Example: tsp-filter data/eight_gerono_20hz.csv -o out/eight --gate-probability 0.9999\n";
 
-// --list-topics: each topic instance of a ULog with its rows, time span and fields.
+// --list-topics: each topic instance of a ULog with its rows, time span and
+// fields; each topic of a bag with its type, messages and child frames.
 int list_topics(const std::string& path) {
   try {
-    const tsp::MappedFile file(path);
-    std::fputs(tsp::ulog::topic_table(tsp::ulog::parse(file.text(), path)).c_str(), stdout);
+    const std::string db3 =
+        std::filesystem::is_directory(path) ? tsp::rosbag2::database_in(path) : path;
+    const tsp::MappedFile file(db3);
+    std::string table;
+    if (tsp::rosbag1::is_bag(file.text()))
+      table = tsp::bag::topic_table(tsp::rosbag1::topics(db3));
+    else if (tsp::rosbag2::is_database(file.text()))
+      table = tsp::bag::topic_table(tsp::rosbag2::topics(db3));
+    else
+      table = tsp::ulog::topic_table(tsp::ulog::parse(file.text(), path));
+    std::fputs(table.c_str(), stdout);
     return 0;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "tsp-filter: error: %s\n", e.what());
@@ -56,11 +71,11 @@ int main(int argc, char** argv) {
   std::string log_path, out_dir, topics_path;
   bool quiet = false, smooth = false;
   // LOG and --output are required but for --list-topics (checked below).
-  app.add_option("LOG", log_path, "position log (CSV: t,pe,pn[,...], TUM or PX4 ULog; see README)")
+  app.add_option("LOG", log_path, "position log (CSV: t,pe,pn[,...], TUM, PX4 ULog, ROS bag; see README)")
       ->configurable(false);
   app.add_option("-o,--output", out_dir, "output folder (created if missing)")->configurable(false);
   app.add_option("--list-topics", topics_path,
-                 "list a ULog's topics, instances, rows, time spans and fields, and exit")
+                 "list a ULog's or bag's topics (ULog: instances, rows, time spans, fields; bag: types, messages, child frames) and exit")
       ->type_name("FILE")
       ->configurable(false);
   app.add_flag("-q,--quiet", quiet, "print nothing but errors")->configurable(false);

@@ -4,10 +4,12 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 
 #include "core/error.hpp"
 #include "io/csv_reader.hpp"
 #include "io/read_file.hpp"
+#include "io/rosbag2.hpp"
 #include "io/ulog.hpp"
 
 namespace tsp {
@@ -235,27 +237,37 @@ PositionLog UlogFormat::parse(std::string_view text, const std::string& name,
 
 const std::vector<const LogFormat*>& log_formats() {
   static const UlogFormat ulog;
+  static const Rosbag1Format ros1;
+  static const Rosbag2Format ros2;
   static const TumFormat tum;
   static const CsvFormat csv;
-  // ULog first: its magic is certain, and its bytes are no text to try.
-  static const std::vector<const LogFormat*> formats{&ulog, &tum, &csv};
+  // ULog and the bags first: their magic is certain, and their bytes are no text to try.
+  static const std::vector<const LogFormat*> formats{&ulog, &ros1, &ros2, &tum, &csv};
   return formats;
 }
 
-PositionLog parse_log(std::string_view text, const std::string& name,
-                      const LogReadOptions& options) {
+namespace {
+const LogFormat& format_of(std::string_view text, const LogReadOptions& options) {
   std::string names;
   for (const LogFormat* f : log_formats()) {
-    if (options.format == "auto" ? f->recognises(text) : options.format == f->name())
-      return f->parse(text, name, options);
+    if (options.format == "auto" ? f->recognises(text) : options.format == f->name()) return *f;
     names += std::string(names.empty() ? "" : ", ") + f->name();
   }
   throw ConfigError("format: expected auto, " + names + ", got '" + options.format + "'");
 }
+}  // namespace
+
+PositionLog parse_log(std::string_view text, const std::string& name,
+                      const LogReadOptions& options) {
+  return format_of(text, options).parse(text, name, options);
+}
 
 PositionLog read_log(const std::string& path, const LogReadOptions& options) {
-  const MappedFile file(path);
-  return parse_log(file.text(), path, options);
+  // A ROS 2 bag is a folder (metadata.yaml and a .db3): its .db3 is read.
+  const std::string file =
+      std::filesystem::is_directory(path) ? rosbag2::database_in(path) : path;
+  const MappedFile bytes(file);
+  return format_of(bytes.text(), options).read(file, bytes.text(), options);
 }
 
 }  // namespace tsp

@@ -2,8 +2,8 @@
 // Every format a log or a truth file may come in, behind one interface: each
 // reader makes the same PositionLog from the file's bytes, so every tool
 // that takes a log (tsp-filter, tsp-tune) or a truth file (tsp-report) takes
-// every format. Today: the CSV of the data contract, TUM trajectories and
-// PX4 ULog (lib/io/ulog.hpp).
+// every format. Today: the CSV of the data contract, TUM trajectories,
+// PX4 ULog (lib/io/ulog.hpp) and ROS 1 and ROS 2 bags (lib/io/rosbag.hpp).
 //
 //   const PositionLog log = read_log("flight.txt");            // format recognised
 //   const PositionLog csv = read_log("log.csv", {.columns = map, .format = "csv"});
@@ -19,6 +19,7 @@
 
 #include "core/measurement.hpp"
 #include "io/position_log_reader.hpp"
+#include "io/rosbag.hpp"
 
 namespace tsp {
 
@@ -45,6 +46,7 @@ struct LogReadOptions {
   ColumnMap columns{};          ///< for the CSV contract's header names
   std::string format = "auto";  ///< a LogFormat's name, or "auto": the first that recognises it
   UlogSelection ulog{};         ///< for a ULog's topic and fields
+  BagSelection bag{};           ///< for a ROS bag's topic and child frame
 };
 
 class LogFormat {
@@ -57,6 +59,13 @@ class LogFormat {
   /// The log in `text`, the file `name`; throws InputError "name:line:col: ...".
   virtual PositionLog parse(std::string_view text, const std::string& name,
                             const LogReadOptions& options) const = 0;
+  /// The log in the file at `path`, whose bytes are `text`. The bag formats,
+  /// whose libraries open the file themselves, read `path`; the others parse
+  /// `text`.
+  virtual PositionLog read(const std::string& path, std::string_view text,
+                           const LogReadOptions& options) const {
+    return parse(text, path, options);
+  }
 };
 
 /// The formats, in the order "auto" tries them; "csv" last.
@@ -67,7 +76,8 @@ const std::vector<const LogFormat*>& log_formats();
 PositionLog parse_log(std::string_view text, const std::string& name,
                       const LogReadOptions& options = {});
 
-/// Reads and parses the file at `path` (InputError if missing or unreadable).
+/// Reads and parses the file at `path` (InputError if missing or unreadable);
+/// a folder is a ROS 2 bag, its .db3 read.
 PositionLog read_log(const std::string& path, const LogReadOptions& options = {});
 
 /// A TUM trajectory, `t x y z qx qy qz qw` per line, separated by spaces,
@@ -97,6 +107,32 @@ class UlogFormat : public LogFormat {
   bool recognises(std::string_view text) const override;
   PositionLog parse(std::string_view text, const std::string& name,
                     const LogReadOptions& options) const override;
+};
+
+/// A ROS 1 bag (lib/io/rosbag1.hpp), recognised by its "#ROSBAG V2.0"
+/// line. As a log: one topic's positions (options.bag), bag::track_log.
+class Rosbag1Format : public LogFormat {
+ public:
+  const char* name() const override { return "ros1"; }
+  bool recognises(std::string_view text) const override;
+  /// Through a temporary copy of `text`: rosbag reads files only.
+  PositionLog parse(std::string_view text, const std::string& name,
+                    const LogReadOptions& options) const override;
+  PositionLog read(const std::string& path, std::string_view text,
+                   const LogReadOptions& options) const override;
+};
+
+/// A ROS 2 bag's .db3 (lib/io/rosbag2.hpp), recognised as an SQLite
+/// database. As a log: one topic's positions (options.bag), bag::track_log.
+class Rosbag2Format : public LogFormat {
+ public:
+  const char* name() const override { return "ros2"; }
+  bool recognises(std::string_view text) const override;
+  /// Through a temporary copy of `text`: sqlite reads files.
+  PositionLog parse(std::string_view text, const std::string& name,
+                    const LogReadOptions& options) const override;
+  PositionLog read(const std::string& path, std::string_view text,
+                   const LogReadOptions& options) const override;
 };
 
 /// The data contract's CSV (README, "Data contract"): parse_position_log.

@@ -432,16 +432,25 @@ void robustness_keys(std::vector<SettingKey>& k) {
        [](FilterConfig& c, const Values& v) { c.settings.max_gated = real(v, "max-gated"); }});
 }
 
+// A topic or frame name of a bag: one word, or none (the default).
+std::string bag_name(const Values& v, const char* key) {
+  const std::string& text = v.empty() ? std::string() : v.back();
+  if (text.find_first_of(" \t,;") != std::string::npos)
+    throw ConfigError(std::string(key) + ": expected a ROS name without spaces or commas, got '" +
+                      text + "'");
+  return text;
+}
+
 void format_keys(std::vector<SettingKey>& k) {
   static const UlogSelection kDefault;
   k.push_back({"format",
                kFormat,
-               "the log's format: auto (recognised), ulog (PX4), tum or csv",
+               "the log's format: auto (recognised), ulog (PX4), ros1 or ros2 (bags), tum or csv",
                Kind::Choice,
-               {"auto", "ulog", "tum", "csv"},
+               {"auto", "ulog", "ros1", "ros2", "tum", "csv"},
                [](const FilterConfig& c) -> Values { return {c.format}; },
                [](FilterConfig& c, const Values& v) {
-                 c.format = choice(v, "format", {"auto", "ulog", "tum", "csv"});
+                 c.format = choice(v, "format", {"auto", "ulog", "ros1", "ros2", "tum", "csv"});
                },
                [](const FilterConfig& c) { return c.format != "auto"; }});
   k.push_back(
@@ -466,6 +475,27 @@ void format_keys(std::vector<SettingKey>& k) {
                },
                [](FilterConfig& c, const Values& v) {
                  set_ulog_fields(c.ulog, v.empty() ? "" : v.back());
+               }});
+  k.push_back({"topic",
+               kFormat,
+               "a ROS bag's topic, /NAME (default: the bag's one topic of a type tsp reads; "
+               "--list-topics shows them)",
+               Kind::Text,
+               {},
+               [](const FilterConfig& c) -> Values {
+                 return c.bag.topic.empty() ? Values{} : Values{c.bag.topic};
+               },
+               [](FilterConfig& c, const Values& v) { c.bag.topic = bag_name(v, "topic"); }});
+  k.push_back({"child-frame",
+               kFormat,
+               "a ROS bag's /tf child frame whose position is read (default: the first seen)",
+               Kind::Text,
+               {},
+               [](const FilterConfig& c) -> Values {
+                 return c.bag.child_frame.empty() ? Values{} : Values{c.bag.child_frame};
+               },
+               [](FilterConfig& c, const Values& v) {
+                 c.bag.child_frame = bag_name(v, "child-frame");
                }});
 }
 

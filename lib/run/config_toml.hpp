@@ -26,13 +26,15 @@
 namespace tsp {
 
 /// Everything a filter run is told: the filter's settings and how to read
-/// its log (the CSV's columns, the format, a ULog's topic and fields).
+/// its log (the CSV's columns, the format, a ULog's topic and fields, a
+/// bag's topic and child frame).
 struct FilterConfig {
   FilterSettings settings;
   ColumnMap columns;
   std::string format = "auto";
   UlogSelection ulog;
-  LogReadOptions read_options() const { return {columns, format, ulog}; }
+  BagSelection bag;
+  LogReadOptions read_options() const { return {columns, format, ulog, bag}; }
 };
 
 /// One setting: its key, the group and help line it is listed under, and how
