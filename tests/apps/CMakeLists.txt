@@ -9,10 +9,20 @@ tsp_add_test(report_tool_test
   LIBS ZLIB::ZLIB)
 add_dependencies(report_tool_test tsp-report tsp-filter tsp-simulate)
 
+# The ROS 2 bag run writes its .db3 through sqlite3.
+find_package(SQLite3 REQUIRED)
 tsp_add_test(apps_test
   SOURCES tsp_filter_test.cpp tsp_simulate_test.cpp tsp_tune_test.cpp
-  LIBS tsp::io nlohmann_json::nlohmann_json)
+          tsp_filter_rosbag2_test.cpp
+  LIBS tsp::io nlohmann_json::nlohmann_json SQLite::SQLite3)
 add_dependencies(apps_test tsp-filter tsp-simulate tsp-tune)
+
+# tsp-filter on a ROS 1 bag written with rosbag::Bag: C++17 (ROS 1's headers).
+tsp_add_test(rosbag1_tool_test
+  SOURCES tsp_filter_rosbag1_test.cpp
+  LIBS tsp::ros1)
+set_target_properties(rosbag1_tool_test PROPERTIES CXX_STANDARD 17)
+add_dependencies(rosbag1_tool_test tsp-filter)
 
 # tsp-ingest end to end: videos rendered by tsp-simulate through the tool,
 # the measurements through tsp-filter and tsp-report, the overlay of a run.

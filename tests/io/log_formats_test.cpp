@@ -37,7 +37,7 @@ TEST(LogFormats, TheContractsCsvIsTheFallbackAndFormatsCanBeNamed) {
     parse_log(kTum, "v.txt", {{}, "kml"});
     ADD_FAILURE() << "no error";
   } catch (const ConfigError& e) {
-    EXPECT_STREQ(e.what(), "format: expected auto, ulog, tum, csv, got 'kml'");
+    EXPECT_STREQ(e.what(), "format: expected auto, ulog, ros1, ros2, tum, csv, got 'kml'");
   }
 }
 
