@@ -71,11 +71,13 @@ int main(int argc, char** argv) {
   std::string log_path, out_dir, topics_path;
   bool quiet = false, smooth = false;
   // LOG and --output are required but for --list-topics (checked below).
-  app.add_option("LOG", log_path, "position log (CSV: t,pe,pn[,...], TUM, PX4 ULog, ROS bag; see README)")
+  app.add_option("LOG", log_path,
+                 "position log (CSV: t,pe,pn[,...], TUM, PX4 ULog, ROS bag; see README)")
       ->configurable(false);
   app.add_option("-o,--output", out_dir, "output folder (created if missing)")->configurable(false);
   app.add_option("--list-topics", topics_path,
-                 "list a ULog's or bag's topics (ULog: instances, rows, time spans, fields; bag: types, messages, child frames) and exit")
+                 "list a ULog's or bag's topics (ULog: instances, rows, time spans, fields; bag: "
+                 "types, messages, child frames) and exit")
       ->type_name("FILE")
       ->configurable(false);
   app.add_flag("-q,--quiet", quiet, "print nothing but errors")->configurable(false);

@@ -264,8 +264,7 @@ PositionLog parse_log(std::string_view text, const std::string& name,
 
 PositionLog read_log(const std::string& path, const LogReadOptions& options) {
   // A ROS 2 bag is a folder (metadata.yaml and a .db3): its .db3 is read.
-  const std::string file =
-      std::filesystem::is_directory(path) ? rosbag2::database_in(path) : path;
+  const std::string file = std::filesystem::is_directory(path) ? rosbag2::database_in(path) : path;
   const MappedFile bytes(file);
   return format_of(bytes.text(), options).read(file, bytes.text(), options);
 }

@@ -28,7 +28,8 @@ class TempCopy {
     const std::filesystem::path dir = std::filesystem::temp_directory_path();
     std::string path = (dir / "tsp-bag.XXXXXX").string();
     const int fd = ::mkstemp(path.data());
-    if (fd < 0) throw InputError(name, 0, 0, std::string("cannot copy to read: ") + std::strerror(errno));
+    if (fd < 0)
+      throw InputError(name, 0, 0, std::string("cannot copy to read: ") + std::strerror(errno));
     path_ = path;
     for (std::size_t at = 0; at < bytes.size();) {
       const ssize_t n = ::write(fd, bytes.data() + at, bytes.size() - at);
@@ -52,7 +53,9 @@ class TempCopy {
 
 }  // namespace
 
-bool Rosbag1Format::recognises(std::string_view text) const { return rosbag1::is_bag(text); }
+bool Rosbag1Format::recognises(std::string_view text) const {
+  return rosbag1::is_bag(text);
+}
 
 PositionLog Rosbag1Format::read(const std::string& path, std::string_view,
                                 const LogReadOptions& options) const {
@@ -65,7 +68,9 @@ PositionLog Rosbag1Format::parse(std::string_view text, const std::string& name,
   return bag::track_log(rosbag1::read(copy.path(), options.bag, name), name);
 }
 
-bool Rosbag2Format::recognises(std::string_view text) const { return rosbag2::is_database(text); }
+bool Rosbag2Format::recognises(std::string_view text) const {
+  return rosbag2::is_database(text);
+}
 
 PositionLog Rosbag2Format::read(const std::string& path, std::string_view,
                                 const LogReadOptions& options) const {
@@ -104,10 +109,12 @@ std::string seconds(double t) {
 }  // namespace
 
 const std::vector<std::string>& read_types() {
-  static const std::vector<std::string> types{
-      "geometry_msgs/PoseStamped",      "geometry_msgs/PointStamped",
-      "geometry_msgs/TransformStamped", "tf2_msgs/TFMessage",
-      "tf/tfMessage",                   "nav_msgs/Odometry"};
+  static const std::vector<std::string> types{"geometry_msgs/PoseStamped",
+                                              "geometry_msgs/PointStamped",
+                                              "geometry_msgs/TransformStamped",
+                                              "tf2_msgs/TFMessage",
+                                              "tf/tfMessage",
+                                              "nav_msgs/Odometry"};
   return types;
 }
 
@@ -130,29 +137,29 @@ const Topic& choose_topic(const std::vector<Topic>& topics, const BagSelection& 
     const auto t = std::find_if(topics.begin(), topics.end(),
                                 [&](const Topic& x) { return x.name == want.topic; });
     if (t == topics.end())
-      throw InputError(name, 0, 0,
-                       "no topic " + want.topic + " in the bag (--topic NAME); it has: " +
-                           listing(topics));
+      throw InputError(
+          name, 0, 0,
+          "no topic " + want.topic + " in the bag (--topic NAME); it has: " + listing(topics));
     if (!is_read(t->type))
       throw InputError(name, 0, 0,
-                       "topic " + t->name + " is " + t->type + ", a message type tsp does not read (" +
-                           kTypes + ")");
+                       "topic " + t->name + " is " + t->type +
+                           ", a message type tsp does not read (" + kTypes + ")");
     return *t;
   }
   std::vector<const Topic*> readable;
   for (const Topic& t : topics)
     if (is_read(t.type)) readable.push_back(&t);
   if (readable.empty())
-    throw InputError(name, 0, 0,
-                     "no topic of a message type tsp reads (" + kTypes + "); it has: " +
-                         listing(topics));
+    throw InputError(
+        name, 0, 0,
+        "no topic of a message type tsp reads (" + kTypes + "); it has: " + listing(topics));
   if (readable.size() > 1) {
     std::string names;
     for (const Topic* t : readable)
       names += (names.empty() ? "" : ", ") + t->name;
     throw InputError(name, 0, 0,
-                     "the bag has " + std::to_string(readable.size()) +
-                         " topics tsp can read (" + names + "): name one with --topic NAME");
+                     "the bag has " + std::to_string(readable.size()) + " topics tsp can read (" +
+                         names + "): name one with --topic NAME");
   }
   return *readable.front();
 }

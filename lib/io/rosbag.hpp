@@ -27,7 +27,7 @@ namespace bag {
 /// One topic of a bag, as --list-topics shows it.
 struct Topic {
   std::string name, type;
-  std::size_t count = 0;  ///< messages
+  std::size_t count = 0;                    ///< messages
   std::vector<std::string> child_frames{};  ///< of a transform topic, in order seen
 };
 

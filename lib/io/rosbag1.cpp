@@ -1,5 +1,6 @@
 #include "io/rosbag1.hpp"
 
+#include <console_bridge/console.h>
 #include <geometry_msgs/PointStamped.h>
 #include <geometry_msgs/PoseStamped.h>
 #include <geometry_msgs/TransformStamped.h>
@@ -60,6 +61,8 @@ void open(rosbag::Bag& b, const std::string& file, const std::string& path) {
   std::error_code ec;
   const std::uintmax_t size = std::filesystem::file_size(file, ec);
   if (ec) throw InputError(path, 0, 0, "cannot read the file (" + ec.message() + ")");
+  // rosbag's own warnings would be lines besides the one error message.
+  console_bridge::setLogLevel(console_bridge::CONSOLE_BRIDGE_LOG_NONE);
   const std::uint64_t index = index_pos(file);
   if (index == 0)
     throw InputError(path, 0, 0,
@@ -77,7 +80,8 @@ void open(rosbag::Bag& b, const std::string& file, const std::string& path) {
     throw InputError(path, 0, 0,
                      std::string("ROS 1 bag cut short or damaged (rosbag: ") + e.what() + ")");
   } catch (const rosbag::BagException& e) {
-    throw InputError(path, 0, 0, std::string("not a readable ROS 1 bag (rosbag: ") + e.what() + ")");
+    throw InputError(path, 0, 0,
+                     std::string("not a readable ROS 1 bag (rosbag: ") + e.what() + ")");
   }
 }
 
@@ -89,7 +93,9 @@ struct Transform {
   std::string frame;
 };
 
-double seconds(const ros::Time& t) { return t.isZero() ? 0.0 : t.toSec(); }
+double seconds(const ros::Time& t) {
+  return t.isZero() ? 0.0 : t.toSec();
+}
 
 template <typename T>
 boost::shared_ptr<T> as(const rosbag::MessageInstance& m, const std::string& path,
@@ -105,9 +111,8 @@ boost::shared_ptr<T> as(const rosbag::MessageInstance& m, const std::string& pat
   if (!msg)
     throw InputError(path, 0, 0,
                      "topic " + m.getTopic() + " is " + m.getDataType() + " with definition md5 " +
-                         m.getMD5Sum() + ", not the " +
-                         ros::message_traits::DataType<T>::value() + " tsp reads (md5 " +
-                         ros::message_traits::MD5Sum<T>::value() + ")");
+                         m.getMD5Sum() + ", not the " + ros::message_traits::DataType<T>::value() +
+                         " tsp reads (md5 " + ros::message_traits::MD5Sum<T>::value() + ")");
   return msg;
 }
 
@@ -128,7 +133,7 @@ std::vector<Transform> transforms(const rosbag::MessageInstance& m, const std::s
   return out;
 }
 
-std::vector<bag::Topic> list(const rosbag::Bag& b, const std::string& path) {
+std::vector<bag::Topic> list(const rosbag::Bag& b) {
   std::map<std::string, bag::Topic> by_name;
   rosbag::View all(b);
   for (const rosbag::ConnectionInfo* c : all.getConnections()) {
@@ -136,47 +141,45 @@ std::vector<bag::Topic> list(const rosbag::Bag& b, const std::string& path) {
     t.name = c->topic;
     t.type = c->datatype;
   }
-  for (auto& [name, t] : by_name) {
-    rosbag::View one(b, rosbag::TopicQuery(name));
-    t.count = one.size();
-    if (!bag::is_transform(t.type)) continue;
-    std::size_t index = 0;
-    for (const rosbag::MessageInstance& m : one)
-      for (const Transform& tf : transforms(m, path, ++index))
-        if (std::find(t.child_frames.begin(), t.child_frames.end(), tf.child) ==
-            t.child_frames.end())
-          t.child_frames.push_back(tf.child);
-  }
+  for (auto& [name, t] : by_name)
+    t.count = rosbag::View(b, rosbag::TopicQuery(name)).size();
   std::vector<bag::Topic> out;
   for (auto& [name, t] : by_name)
     out.push_back(std::move(t));
   return out;
 }
 
-}  // namespace
-
-bool is_bag(std::string_view bytes) { return bytes.substr(0, kMagic.size()) == kMagic; }
-
-std::vector<bag::Topic> topics(const std::string& file, const std::string& name) {
-  const std::string& path = name.empty() ? file : name;
-  rosbag::Bag b;
-  open(b, file, path);
-  return list(b, path);
+// The child frames of a transform topic, in the order seen (a pass over its messages).
+void find_child_frames(const rosbag::Bag& b, const std::string& path, bag::Topic& t) {
+  if (!bag::is_transform(t.type)) return;
+  std::size_t index = 0;
+  for (const rosbag::MessageInstance& m : rosbag::View(b, rosbag::TopicQuery(t.name)))
+    for (const Transform& tf : transforms(m, path, ++index))
+      if (std::find(t.child_frames.begin(), t.child_frames.end(), tf.child) == t.child_frames.end())
+        t.child_frames.push_back(tf.child);
 }
 
-bag::Track read(const std::string& file, const BagSelection& want, const std::string& name) {
-  const std::string& path = name.empty() ? file : name;
-  rosbag::Bag b;
-  open(b, file, path);
-  const std::vector<bag::Topic> all = list(b, path);
+// A chunk rosbag cannot read (damaged, or compressed wrongly): one InputError.
+template <typename F>
+auto reading(const std::string& path, F f) {
+  try {
+    return f();
+  } catch (const rosbag::BagException& e) {
+    throw InputError(path, 0, 0, std::string("ROS 1 bag damaged (rosbag: ") + e.what() + ")");
+  }
+}
+
+bag::Track read_track(const rosbag::Bag& b, const BagSelection& want, const std::string& path) {
+  const std::vector<bag::Topic> all = list(b);
   bag::Track track;
   track.format = "ROS 1 bag";
   track.topic = bag::choose_topic(all, want, path);
+  find_child_frames(b, path, track.topic);  // of the chosen topic only: a bag's /tf is large
   const std::string& type = track.topic.type;
   if (bag::is_transform(type)) {
     const std::vector<std::string>& children = track.topic.child_frames;
-    track.child_frame = want.child_frame.empty() && !children.empty() ? children.front()
-                                                                      : want.child_frame;
+    track.child_frame =
+        want.child_frame.empty() && !children.empty() ? children.front() : want.child_frame;
     if (std::find(children.begin(), children.end(), track.child_frame) == children.end()) {
       std::string names;
       for (const std::string& c : children)
@@ -213,6 +216,31 @@ bag::Track read(const std::string& file, const BagSelection& want, const std::st
     }
   }
   return track;
+}
+
+}  // namespace
+
+bool is_bag(std::string_view bytes) {
+  return bytes.substr(0, kMagic.size()) == kMagic;
+}
+
+std::vector<bag::Topic> topics(const std::string& file, const std::string& name) {
+  const std::string& path = name.empty() ? file : name;
+  rosbag::Bag b;
+  open(b, file, path);
+  return reading(path, [&] {
+    std::vector<bag::Topic> topics = list(b);
+    for (bag::Topic& t : topics)
+      find_child_frames(b, path, t);
+    return topics;
+  });
+}
+
+bag::Track read(const std::string& file, const BagSelection& want, const std::string& name) {
+  const std::string& path = name.empty() ? file : name;
+  rosbag::Bag b;
+  open(b, file, path);
+  return reading(path, [&] { return read_track(b, want, path); });
 }
 
 }  // namespace tsp::rosbag1

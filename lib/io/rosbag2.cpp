@@ -46,9 +46,12 @@ std::string database_in(const std::string& folder) {
 
 CdrReader::CdrReader(std::string_view bytes, std::string where)
     : bytes_(bytes), where_(std::move(where)) {
-  need(0);
-  const unsigned kind = (static_cast<unsigned char>(bytes[0]) << 8) |
-                        static_cast<unsigned char>(bytes[1]);
+  if (bytes.size() < 4)
+    throw InputError(where_, 0, 0,
+                     "CDR data of " + std::to_string(bytes.size()) +
+                         " bytes, shorter than its 4-byte encapsulation header");
+  const unsigned kind =
+      (static_cast<unsigned char>(bytes[0]) << 8) | static_cast<unsigned char>(bytes[1]);
   if (kind > 1) {
     char hex[8];
     std::snprintf(hex, sizeof hex, "0x%04x", kind);
@@ -228,7 +231,7 @@ std::string where(const std::string& path, const std::string& topic, std::size_t
   return path + ": message " + std::to_string(index) + " of " + topic;
 }
 
-std::vector<TopicRow> list(const Database& db, const std::string& path) {
+std::vector<TopicRow> list(const Database& db) {
   std::vector<TopicRow> rows;
   {
     Database::Query q(db, "SELECT id, name, type, serialization_format FROM topics ORDER BY name");
@@ -241,19 +244,21 @@ std::vector<TopicRow> list(const Database& db, const std::string& path) {
       for (TopicRow& r : rows)
         if (r.id == q.integer(0)) r.topic.count = static_cast<std::size_t>(q.integer(1));
   }
-  for (TopicRow& r : rows) {
-    if (!bag::is_transform(r.topic.type) || r.serialization != "cdr") continue;
-    Database::Query q(db, "SELECT data FROM messages WHERE topic_id = ? ORDER BY timestamp, id");
-    q.bind(1, r.id);
-    for (std::size_t index = 1; q.step(); ++index) {
-      CdrReader cdr(q.blob(0), where(path, r.topic.name, index));
-      for (const Transform& t : transforms(cdr, r.topic.type))
-        if (std::find(r.topic.child_frames.begin(), r.topic.child_frames.end(), t.child) ==
-            r.topic.child_frames.end())
-          r.topic.child_frames.push_back(t.child);
-    }
-  }
   return rows;
+}
+
+// The child frames of a transform topic, in the order seen (a pass over its messages).
+void find_child_frames(const Database& db, const std::string& path, TopicRow& r) {
+  if (!bag::is_transform(r.topic.type) || r.serialization != "cdr") return;
+  Database::Query q(db, "SELECT data FROM messages WHERE topic_id = ? ORDER BY timestamp, id");
+  q.bind(1, r.id);
+  for (std::size_t index = 1; q.step(); ++index) {
+    CdrReader cdr(q.blob(0), where(path, r.topic.name, index));
+    for (const Transform& t : transforms(cdr, r.topic.type))
+      if (std::find(r.topic.child_frames.begin(), r.topic.child_frames.end(), t.child) ==
+          r.topic.child_frames.end())
+        r.topic.child_frames.push_back(t.child);
+  }
 }
 
 }  // namespace
@@ -262,33 +267,36 @@ std::vector<bag::Topic> topics(const std::string& file, const std::string& name)
   const std::string& path = name.empty() ? file : name;
   const Database db(file, path);
   std::vector<bag::Topic> out;
-  for (TopicRow& r : list(db, path))
+  for (TopicRow& r : list(db)) {
+    find_child_frames(db, path, r);
     out.push_back(std::move(r.topic));
+  }
   return out;
 }
 
 bag::Track read(const std::string& file, const BagSelection& want, const std::string& name) {
   const std::string& path = name.empty() ? file : name;
   const Database db(file, path);
-  const std::vector<TopicRow> rows = list(db, path);
+  std::vector<TopicRow> rows = list(db);
   std::vector<bag::Topic> all;
   for (const TopicRow& r : rows)
     all.push_back(r.topic);
   bag::Track track;
   track.format = "ROS 2 bag";
-  track.topic = bag::choose_topic(all, want, path);
-  const TopicRow& row = *std::find_if(rows.begin(), rows.end(), [&](const TopicRow& r) {
-    return r.topic.name == track.topic.name;
-  });
+  const std::string& chosen = bag::choose_topic(all, want, path).name;
+  TopicRow& row = *std::find_if(rows.begin(), rows.end(),
+                                [&](const TopicRow& r) { return r.topic.name == chosen; });
+  find_child_frames(db, path, row);  // of the chosen topic only: a bag's /tf is large
+  track.topic = row.topic;
   if (row.serialization != "cdr")
-    throw InputError(path, 0, 0,
-                     "topic " + track.topic.name + " is serialized as '" + row.serialization +
-                         "', not cdr");
+    throw InputError(
+        path, 0, 0,
+        "topic " + track.topic.name + " is serialized as '" + row.serialization + "', not cdr");
   const std::string type = bag::ros1_type(track.topic.type);
   if (bag::is_transform(type)) {
     const std::vector<std::string>& children = track.topic.child_frames;
-    track.child_frame = want.child_frame.empty() && !children.empty() ? children.front()
-                                                                      : want.child_frame;
+    track.child_frame =
+        want.child_frame.empty() && !children.empty() ? children.front() : want.child_frame;
     if (std::find(children.begin(), children.end(), track.child_frame) == children.end()) {
       std::string names;
       for (const std::string& c : children)
@@ -298,8 +306,8 @@ bag::Track read(const std::string& file, const BagSelection& want, const std::st
                            " (--child-frame NAME); it has: " + names);
     }
   }
-  Database::Query q(db,
-                    "SELECT timestamp, data FROM messages WHERE topic_id = ? ORDER BY timestamp, id");
+  Database::Query q(
+      db, "SELECT timestamp, data FROM messages WHERE topic_id = ? ORDER BY timestamp, id");
   q.bind(1, row.id);
   for (std::size_t index = 1; q.step(); ++index) {
     const double received = static_cast<double>(q.integer(0)) * 1e-9;

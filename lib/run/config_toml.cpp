@@ -486,17 +486,16 @@ void format_keys(std::vector<SettingKey>& k) {
                  return c.bag.topic.empty() ? Values{} : Values{c.bag.topic};
                },
                [](FilterConfig& c, const Values& v) { c.bag.topic = bag_name(v, "topic"); }});
-  k.push_back({"child-frame",
-               kFormat,
-               "a ROS bag's /tf child frame whose position is read (default: the first seen)",
-               Kind::Text,
-               {},
-               [](const FilterConfig& c) -> Values {
-                 return c.bag.child_frame.empty() ? Values{} : Values{c.bag.child_frame};
-               },
-               [](FilterConfig& c, const Values& v) {
-                 c.bag.child_frame = bag_name(v, "child-frame");
-               }});
+  k.push_back(
+      {"child-frame",
+       kFormat,
+       "a ROS bag's /tf child frame whose position is read (default: the first seen)",
+       Kind::Text,
+       {},
+       [](const FilterConfig& c) -> Values {
+         return c.bag.child_frame.empty() ? Values{} : Values{c.bag.child_frame};
+       },
+       [](FilterConfig& c, const Values& v) { c.bag.child_frame = bag_name(v, "child-frame"); }});
 }
 
 void column_keys(std::vector<SettingKey>& k) {

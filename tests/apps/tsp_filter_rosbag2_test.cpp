@@ -67,9 +67,10 @@ TEST(FilterRosbag2, ListsTheTopicsAndTracksTheBagsPoses) {
 
   const ToolResult missing = scratch.run(kFilter, {"circle", "-o", "out2", "--topic", "/odom"});
   EXPECT_EQ(missing.code, 1) << missing;
-  EXPECT_EQ(missing.err, "tsp-filter: error: circle/circle_0.db3: no topic /odom in the bag "
-                         "(--topic NAME); it has: /drone/pose (geometry_msgs/msg/PoseStamped), "
-                         "/imu (sensor_msgs/msg/Imu)\n");
+  EXPECT_EQ(missing.err,
+            "tsp-filter: error: circle/circle_0.db3: no topic /odom in the bag "
+            "(--topic NAME); it has: /drone/pose (geometry_msgs/msg/PoseStamped), "
+            "/imu (sensor_msgs/msg/Imu)\n");
   EXPECT_FALSE(fs::exists(scratch.work() / "out2"));
 }
 

@@ -58,8 +58,9 @@ geometry_msgs::TransformStamped tf(double t, const std::string& frame, const std
 class Rosbag1 : public ::testing::Test {
  protected:
   Rosbag1() {
-    dir = fs::temp_directory_path() / ("tsp-rosbag1-test-" + std::to_string(::getpid()) + "-" +
-                                       ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    dir = fs::temp_directory_path() /
+          ("tsp-rosbag1-test-" + std::to_string(::getpid()) + "-" +
+           ::testing::UnitTest::GetInstance()->current_test_info()->name());
     fs::create_directories(dir);
   }
   ~Rosbag1() override { fs::remove_all(dir); }
@@ -91,7 +92,8 @@ class Rosbag1 : public ::testing::Test {
       b.write("/point", ros::Time(21.0 + i), p);
     }
     tf2_msgs::TFMessage t1, t2, t3;
-    t1.transforms = {tf(30, "map", "base_link", 1, 2, 3), tf(30, "base_link", "camera", 0.5, 0, 0.25)};
+    t1.transforms = {tf(30, "map", "base_link", 1, 2, 3),
+                     tf(30, "base_link", "camera", 0.5, 0, 0.25)};
     t2.transforms = {tf(31, "base_link", "camera", 0.5, 0, 0.25)};
     t3.transforms = {tf(32, "map", "base_link", 4, 5, 6)};
     b.write("/tf", ros::Time(30.0), t1);
@@ -123,8 +125,8 @@ class Rosbag1 : public ::testing::Test {
 };
 
 TEST_F(Rosbag1, ReadsPoseStampedFromPlainBz2AndLz4Chunks) {
-  for (const auto compression : {rosbag::compression::Uncompressed, rosbag::compression::BZ2,
-                                 rosbag::compression::LZ4}) {
+  for (const auto compression :
+       {rosbag::compression::Uncompressed, rosbag::compression::BZ2, rosbag::compression::LZ4}) {
     SCOPED_TRACE(static_cast<int>(compression));
     const std::string bag = write_bag(compression);
     const PositionLog log = read(bag, "/pose");
@@ -199,17 +201,20 @@ TEST_F(Rosbag1, ListsTopicsWithTypesCountsAndChildFrames) {
 TEST_F(Rosbag1, MissingTopicUnknownTypeAndAnOpenChoiceEachSaySo) {
   const std::string bag = write_bag(rosbag::compression::Uncompressed);
   EXPECT_EQ(error_of([&] { read(bag, "/gps"); }),
-            bag + ": no topic /gps in the bag (--topic NAME); it has: /chatter (std_msgs/String), "
-                  "/marker (geometry_msgs/TransformStamped), /odom (nav_msgs/Odometry), /point "
-                  "(geometry_msgs/PointStamped), /pose (geometry_msgs/PoseStamped), /tf "
-                  "(tf2_msgs/TFMessage)");
+            bag +
+                ": no topic /gps in the bag (--topic NAME); it has: /chatter (std_msgs/String), "
+                "/marker (geometry_msgs/TransformStamped), /odom (nav_msgs/Odometry), /point "
+                "(geometry_msgs/PointStamped), /pose (geometry_msgs/PoseStamped), /tf "
+                "(tf2_msgs/TFMessage)");
   EXPECT_EQ(error_of([&] { read(bag, "/chatter"); }),
-            bag + ": topic /chatter is std_msgs/String, a message type tsp does not read "
-                  "(geometry_msgs/PoseStamped, PointStamped, TransformStamped, "
-                  "tf2_msgs/TFMessage or nav_msgs/Odometry)");
+            bag +
+                ": topic /chatter is std_msgs/String, a message type tsp does not read "
+                "(geometry_msgs/PoseStamped, PointStamped, TransformStamped, "
+                "tf2_msgs/TFMessage or nav_msgs/Odometry)");
   EXPECT_EQ(error_of([&] { read(bag, ""); }),
-            bag + ": the bag has 5 topics tsp can read (/marker, /odom, /point, /pose, /tf): name "
-                  "one with --topic NAME");
+            bag +
+                ": the bag has 5 topics tsp can read (/marker, /odom, /point, /pose, /tf): name "
+                "one with --topic NAME");
 }
 
 // Cut before its index, in it, and before the bag header's index_pos.
@@ -232,11 +237,13 @@ TEST_F(Rosbag1, ABagCutShortOrNeverClosedSaysSo) {
   EXPECT_EQ(before.substr(before.size() - ends.size()), ends) << before;
   // The last 3 bytes (of the last chunk info record) gone.
   EXPECT_EQ(cut_to(bytes.size() - 3),
-            cut + ": ROS 1 bag cut short or damaged (rosbag: Error reading from file: wanted 4 "
-                  "bytes, read 1 bytes)");
+            cut +
+                ": ROS 1 bag cut short or damaged (rosbag: Error reading from file: wanted 4 "
+                "bytes, read 1 bytes)");
   // The bag header's fields gone: no index_pos, as in a bag never closed.
-  EXPECT_EQ(cut_to(20), cut + ": ROS 1 bag never closed (no index): `rosbag reindex` rebuilds "
-                              "the index from the messages");
+  EXPECT_EQ(cut_to(20), cut +
+                            ": ROS 1 bag never closed (no index): `rosbag reindex` rebuilds "
+                            "the index from the messages");
 }
 
 TEST_F(Rosbag1, ParsedFromBytesNamedAsTheFile) {

@@ -54,7 +54,8 @@ class Rosbag2 : public ::testing::Test {
               testing::pose_stamped(10, 500'000'000, "map", 2.5, -3.25, 4.0, be));
     b.message(pose, 11'250'000'000, testing::pose_stamped(0, 0, "map", 3.5, -4.25, 5.0, be));
     b.message(point, 20'000'000'000, testing::point_stamped(20, 125'000'000, "odom", 7, 8, 9, be));
-    b.message(point, 21'000'000'000, testing::point_stamped(21, 125'000'000, "odom", 7.5, 8, 9, be));
+    b.message(point, 21'000'000'000,
+              testing::point_stamped(21, 125'000'000, "odom", 7.5, 8, 9, be));
     b.message(tf, 30'000'000'000,
               testing::tf_message({{30, 0, "map", "base_link", 1, 2, 3},
                                    {30, 0, "base_link", "camera", 0.1, 0, 0.2}},
@@ -62,8 +63,7 @@ class Rosbag2 : public ::testing::Test {
     b.message(tf, 31'000'000'000,
               testing::tf_message({{31, 0, "base_link", "camera", 0.1, 0, 0.2}}, be));
     b.message(tf, 32'000'000'000, testing::tf_message({{32, 0, "map", "base_link", 4, 5, 6}}, be));
-    b.message(odom, 40'000'000'000,
-              testing::odometry(40, 0, "odom", "base_link", -1, -2, -3, be));
+    b.message(odom, 40'000'000'000, testing::odometry(40, 0, "odom", "base_link", -1, -2, -3, be));
     b.message(ts, 50'000'000'000,
               testing::transform_stamped({50, 0, "world", "drone", 11, 12, 13}, be));
     b.message(imu, 60'000'000'000, std::string(100, '\0'));
@@ -173,17 +173,20 @@ TEST_F(Rosbag2, ListsTopicsWithTypesCountsAndChildFrames) {
 TEST_F(Rosbag2, MissingTopicUnknownTypeAndAnOpenChoiceEachSaySo) {
   const std::string db3 = write_bag(false);
   EXPECT_EQ(error_of([&] { read(db3, "/gps"); }),
-            db3 + ": no topic /gps in the bag (--topic NAME); it has: /imu (sensor_msgs/msg/Imu), "
-                  "/marker (geometry_msgs/msg/TransformStamped), /odom (nav_msgs/msg/Odometry), "
-                  "/point (geometry_msgs/msg/PointStamped), /pose "
-                  "(geometry_msgs/msg/PoseStamped), /tf (tf2_msgs/msg/TFMessage)");
+            db3 +
+                ": no topic /gps in the bag (--topic NAME); it has: /imu (sensor_msgs/msg/Imu), "
+                "/marker (geometry_msgs/msg/TransformStamped), /odom (nav_msgs/msg/Odometry), "
+                "/point (geometry_msgs/msg/PointStamped), /pose "
+                "(geometry_msgs/msg/PoseStamped), /tf (tf2_msgs/msg/TFMessage)");
   EXPECT_EQ(error_of([&] { read(db3, "/imu"); }),
-            db3 + ": topic /imu is sensor_msgs/msg/Imu, a message type tsp does not read "
-                  "(geometry_msgs/PoseStamped, PointStamped, TransformStamped, "
-                  "tf2_msgs/TFMessage or nav_msgs/Odometry)");
+            db3 +
+                ": topic /imu is sensor_msgs/msg/Imu, a message type tsp does not read "
+                "(geometry_msgs/PoseStamped, PointStamped, TransformStamped, "
+                "tf2_msgs/TFMessage or nav_msgs/Odometry)");
   EXPECT_EQ(error_of([&] { read(db3, ""); }),
-            db3 + ": the bag has 5 topics tsp can read (/marker, /odom, /point, /pose, /tf): name "
-                  "one with --topic NAME");
+            db3 +
+                ": the bag has 5 topics tsp can read (/marker, /odom, /point, /pose, /tf): name "
+                "one with --topic NAME");
 }
 
 TEST_F(Rosbag2, TheOneReadableTopicIsTheDefault) {
@@ -215,8 +218,9 @@ TEST_F(Rosbag2, ADatabaseCutShortSaysSo) {
                 " bytes of the " + std::to_string(bytes.size()) + " its header counts");
   testing::spit(cut, bytes.substr(0, 50));
   EXPECT_EQ(error_of([&] { read(cut, "/pose"); }),
-            cut + ": a ROS 2 bag's database cut short: 50 bytes, less than SQLite's 100-byte "
-                  "header");
+            cut +
+                ": a ROS 2 bag's database cut short: 50 bytes, less than SQLite's 100-byte "
+                "header");
 }
 
 TEST_F(Rosbag2, AMessageCutShortOrNotCdrSaysWhich) {
@@ -234,11 +238,13 @@ TEST_F(Rosbag2, AMessageCutShortOrNotCdrSaysWhich) {
     b.message(point, 3, xcdr2);
   }
   EXPECT_EQ(error_of([&] { read(db3, "/pose"); }),
-            db3 + ": message 2 of /pose: CDR data ends at byte 30, 8 more expected at byte 28: "
-                  "the message is cut short or not this type");
+            db3 +
+                ": message 2 of /pose: CDR data ends at byte 30, 8 more expected at byte 28: "
+                "the message is cut short or not this type");
   EXPECT_EQ(error_of([&] { read(db3, "/point"); }),
-            db3 + ": message 1 of /point: CDR encapsulation 0x0007 is not read (plain CDR only: "
-                  "0x0000 big endian, 0x0001 little endian)");
+            db3 +
+                ": message 1 of /point: CDR encapsulation 0x0007 is not read (plain CDR only: "
+                "0x0000 big endian, 0x0001 little endian)");
 }
 
 TEST_F(Rosbag2, NotABagAndMcapFoldersAreRefused) {
@@ -251,8 +257,9 @@ TEST_F(Rosbag2, NotABagAndMcapFoldersAreRefused) {
     sqlite3_close(db);
   }
   EXPECT_EQ(error_of([&] { read(other, "/pose"); }),
-            other + ": an SQLite database without rosbag2's topics and messages tables: not a "
-                    "ROS 2 bag (sqlite: no such table: topics)");
+            other +
+                ": an SQLite database without rosbag2's topics and messages tables: not a "
+                "ROS 2 bag (sqlite: no such table: topics)");
   fs::create_directories(dir / "mcap");
   testing::spit(dir / "mcap" / "mcap_0.mcap", "\x89MCAP0\r\n");
   EXPECT_EQ(error_of([&] { read((dir / "mcap").string(), "/pose"); }),
@@ -281,8 +288,9 @@ TEST_F(Rosbag2, TwoPositionsAtOneStampAreAnErrorARepeatIsDropped) {
   EXPECT_EQ(log.notes[1], "1 messages recorded out of stamp order: put in stamp order");
   EXPECT_EQ(log.notes[2], "1 messages repeated at the same stamp and position: dropped");
   EXPECT_EQ(error_of([&] { read(db3, "/point"); }),
-            db3 + ": /point messages 1 and 2 have the same time 1.000000000 s and different "
-                  "positions; times must strictly increase");
+            db3 +
+                ": /point messages 1 and 2 have the same time 1.000000000 s and different "
+                "positions; times must strictly increase");
 }
 
 }  // namespace

@@ -138,8 +138,8 @@ TEST(ConfigToml, EveryKeyIsInTheTableOnce) {
   std::set<std::string> keys;
   for (const SettingKey& k : setting_keys())
     EXPECT_TRUE(keys.insert(k.key).second) << k.key;
-  // 2 model, 13 noise, 7 fit, 8 prediction, 7 robustness, 3 log format, 13 columns
-  EXPECT_EQ(keys.size(), 53u);
+  // 2 model, 13 noise, 7 fit, 8 prediction, 7 robustness, 5 log format, 13 columns
+  EXPECT_EQ(keys.size(), 55u);
 }
 
 // The model bank's keys are in the file when the model uses them, and read
@@ -195,6 +195,26 @@ TEST(ConfigToml, ABadEntryNamesTheFileLineAndKey) {
   EXPECT_EQ(error("geofence=\"1,2,3\"\n"),
             "c.toml:1: geofence: expected 4 comma-separated numbers, got '1,2,3'");
   EXPECT_EQ(error("geofence=\"0,0,x,1\"\n"), "c.toml:1: geofence: 'x' is not a number");
+}
+
+// A bag's topic and child frame: read back as written, refused with a space.
+TEST(ConfigToml, ABagsTopicAndChildFrameReadBack) {
+  const FilterConfig c = parse_config_toml("topic=\"/tf\"\nchild-frame=\"base_link\"\n", "c.toml");
+  EXPECT_EQ(c.bag.topic, "/tf");
+  EXPECT_EQ(c.bag.child_frame, "base_link");
+  EXPECT_EQ(c.read_options().bag.child_frame, "base_link");
+  const std::string text = config_toml(c, "");
+  EXPECT_NE(text.find("\ntopic=\"/tf\"\n"), std::string::npos) << text;
+  EXPECT_NE(text.find("\nchild-frame=\"base_link\"\n"), std::string::npos) << text;
+  EXPECT_EQ(config_toml(FilterConfig{}, "").find("topic="), std::string::npos);
+  try {
+    parse_config_toml("topic=\"/drone pose\"\n", "c.toml");
+    ADD_FAILURE() << "a topic with a space was read";
+  } catch (const InputError& e) {
+    EXPECT_STREQ(
+        e.what(),
+        "c.toml:1: topic: expected a ROS name without spaces or commas, got '/drone pose'");
+  }
 }
 
 }  // namespace
