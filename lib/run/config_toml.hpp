@@ -26,7 +26,8 @@
 namespace tsp {
 
 /// Everything a filter run is told: the filter's settings and how to read
-/// its log (the CSV's columns, the format, a ULog's topic and fields).
+/// its log (the CSV's columns, the format, a ULog's topic and fields, a
+/// bag's topic and child frame).
 struct FilterConfig {
   FilterSettings settings;
   ColumnMap columns;
@@ -34,7 +35,8 @@ struct FilterConfig {
   UlogSelection ulog;
   std::string delimiter = "auto";  ///< the CSV's (LogReadOptions::delimiter)
   TimeReading time;                ///< the times' unit and window
-  LogReadOptions read_options() const { return {columns, format, ulog, delimiter, time}; }
+  BagSelection bag;
+  LogReadOptions read_options() const { return {columns, format, ulog, delimiter, time, bag}; }
 };
 
 /// One setting: its key, the group and help line it is listed under, and how
