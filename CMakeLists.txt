@@ -20,6 +20,10 @@ find_package(nlohmann_json 3.10 REQUIRED)
 # Only the vision target (tsp-ingest, tsp-simulate --video) links OpenCV.
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc videoio calib3d video)
 find_package(Ceres 2.1 REQUIRED)  # tuning (lib/tuning) and the Jet tests
+# Latitude and longitude to local east-north-up (lib/io/geodetic.cpp);
+# Debian's libgeographiclib-dev ships a pkg-config file, not a CMake package.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(GeographicLib REQUIRED IMPORTED_TARGET geographiclib)
 if(TSP_BUILD_TESTS)
   find_package(GTest REQUIRED)
 endif()

@@ -32,6 +32,10 @@ struct PositionLog {
   /// What the reader did that the user should be told, one line each (a
   /// ULog's topic and its turn from NED to ENU, its dropouts).
   std::vector<std::string> notes;
+  /// lat, lon, alt [deg, deg, m above WGS84] of the local frame's origin when
+  /// the log was read from latitude and longitude (lib/io/geodetic.hpp);
+  /// empty otherwise.
+  std::vector<double> geodetic_origin;
   bool has_truth() const { return !truth.empty(); }
 };
 

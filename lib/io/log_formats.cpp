@@ -4,9 +4,11 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <tuple>
 
 #include "core/error.hpp"
 #include "io/csv_reader.hpp"
+#include "io/geodetic.hpp"
 #include "io/read_file.hpp"
 #include "io/ulog.hpp"
 
@@ -108,7 +110,74 @@ struct Coordinate {
   ulog::Scalar at;
   double sign = 1.0;
   std::string as_named;
+  double per_unit = 1.0;  // stored counts per degree or metre (PX4's int32 lat: 1e7)
+  double of(const ulog::Log& ul, std::size_t row) const {
+    return sign * ul.value(row, at) / per_unit;
+  }
 };
+
+const std::vector<std::string> kNedFields{"y", "x", "-z"};
+
+// PX4's names of a GPS fix: sensor_gps and vehicle_gps_position have
+// int32 lat, lon (1e-7 degrees) and alt, alt_ellipsoid (mm) up to v1.14;
+// newer ones double latitude_deg, longitude_deg, altitude_ellipsoid_m.
+bool is_longitude(std::string_view f) {
+  return f == "lon" || f == "longitude_deg";
+}
+bool is_latitude(std::string_view f) {
+  return f == "lat" || f == "latitude_deg";
+}
+
+bool is_integer(ulog::Type t) {
+  return t != ulog::Type::Float && t != ulog::Type::Double && t != ulog::Type::Bool &&
+         t != ulog::Type::Char && t != ulog::Type::Nested;
+}
+
+// Fields naming a longitude and a latitude (east, north) are read as
+// degrees and turned into local metres; named the other way round or
+// negated, they are refused rather than turned into a mirrored track.
+bool is_geodetic(const std::string& name, const std::vector<std::string>& fields) {
+  const auto leaf = [](std::string_view f) {
+    if (!f.empty() && f.front() == '-') f.remove_prefix(1);
+    const std::size_t dot = f.rfind('.');
+    return dot == std::string_view::npos ? f : f.substr(dot + 1);
+  };
+  bool degrees = false;
+  for (const std::string& f : fields)
+    degrees = degrees || is_longitude(leaf(f)) || is_latitude(leaf(f));
+  if (!degrees) return false;
+  const bool east_north =
+      fields.size() >= 2 && is_longitude(leaf(fields[0])) && is_latitude(leaf(fields[1]));
+  bool negated = false;
+  for (const std::string& f : fields)
+    negated = negated || f.front() == '-';
+  if (!east_north || negated)
+    throw InputError(name, 0, 0,
+                     "ulog-fields " + ulog_fields_text({"", 0, fields}) +
+                         ": latitude and longitude are read as lon,lat[,alt] (east, north, up; "
+                         "not negated), e.g. --ulog-fields lon,lat,alt_ellipsoid");
+  return true;
+}
+
+// The fields of a GPS topic left to the defaults: lon, lat and the height
+// above the ellipsoid when logged (else above mean sea level).
+std::vector<std::string> geodetic_default_fields(const ulog::Log& ul, const ulog::Series& s) {
+  if (ul.has_scalar(s, "x")) return {};
+  for (const auto& [lon, lat, alts] :
+       {std::tuple<const char*, const char*, std::vector<const char*>>{
+            "lon", "lat", {"alt_ellipsoid", "alt"}},
+        {"longitude_deg", "latitude_deg", {"altitude_ellipsoid_m", "altitude_msl_m"}}}) {
+    if (!ul.has_scalar(s, lon) || !ul.has_scalar(s, lat)) continue;
+    std::vector<std::string> f{lon, lat};
+    for (const char* a : alts)
+      if (ul.has_scalar(s, a)) {
+        f.emplace_back(a);
+        break;
+      }
+    return f;
+  }
+  return {};
+}
 
 std::string seconds(double t) {
   char buf[32];
@@ -130,14 +199,26 @@ PositionLog UlogFormat::parse(std::string_view text, const std::string& name,
                          " in the log (--ulog-topic NAME[:INSTANCE]); it has: " + ul.series_list());
   if (s->rows.empty()) throw InputError(name, 0, 0, "topic " + topic + " has no rows");
 
-  const bool turned = want.fields.empty();  // the default: NED x, y, z to ENU
+  // A GPS topic (lat, lon and no x) read as it is, without fields named.
+  const std::vector<std::string> gps_fields = geodetic_default_fields(ul, *s);
+  const bool turned = want.fields.empty() && gps_fields.empty();  // NED x, y, z to ENU
+  const std::vector<std::string>& fields = !want.fields.empty() ? want.fields
+                                           : gps_fields.empty() ? kNedFields
+                                                                : gps_fields;
   std::vector<Coordinate> coords;
-  for (const std::string& f : turned ? std::vector<std::string>{"y", "x", "-z"} : want.fields) {
+  for (const std::string& f : fields) {
     const bool negated = f.front() == '-';
     const std::string_view path = std::string_view(f).substr(negated ? 1 : 0);
     if (turned && coords.size() == 2 && !ul.has_scalar(*s, path)) break;  // no up: planar
     coords.push_back({ul.scalar(*s, path), negated ? -1.0 : 1.0, f});
   }
+  const bool geodetic = is_geodetic(name, fields);
+  // PX4's int32 lat, lon count 1e-7 degrees and its int32 alt millimetres.
+  for (std::size_t k = 0; geodetic && k < coords.size(); ++k)
+    if (is_integer(coords[k].at.type)) coords[k].per_unit = k < 2 ? 1e7 : 1e3;
+  const bool has_fix_type = geodetic && ul.has_scalar(*s, "fix_type");
+  const ulog::Scalar fix_type = has_fix_type ? ul.scalar(*s, "fix_type") : ulog::Scalar{};
+  std::size_t no_fix = 0;
   // PX4's validity flags, where the numbers read are the ones they describe.
   const auto reads = [&](std::size_t k, const char* field) {
     return k < coords.size() && coords[k].at.name == field;
@@ -178,27 +259,38 @@ PositionLog UlogFormat::parse(std::string_view text, const std::string& name,
     last_us = t_us[i];
     Measurement m;
     m.t = static_cast<double>(t_us[i]) * 1e-6;
-    const Vec2 z(coords[0].sign * ul.value(at, coords[0].at),
-                 coords[1].sign * ul.value(at, coords[1].at));
+    const Vec2 z(coords[0].of(ul, at), coords[1].of(ul, at));
     if (has_xy_valid && ul.value(at, xy_valid) == 0.0) {
       m.has_position = false;
       ++invalid;
+    } else if (has_fix_type && ul.value(at, fix_type) < 2) {
+      m.has_position = false;  // PX4's fix_type 0, 1: no fix; 2: 2-D, 3: 3-D, ...
+      ++no_fix;
     } else if (!z.allFinite()) {
       m.has_position = false;
       ++not_finite;
     } else {
+      if (geodetic)
+        for (const std::string& problem : {latitude_problem(z.y()), longitude_problem(z.x())})
+          if (!problem.empty())
+            throw InputError(name, 0, 0,
+                             "at byte " + std::to_string(at) + ": " + problem + " (" + topic +
+                                 " fields " + coords[0].as_named + "," + coords[1].as_named + ")");
       m.z = z;
     }
     if (coords.size() == 3)
-      log.up.push_back(has_z_valid && ul.value(at, z_valid) == 0.0
-                           ? std::nan("")
-                           : coords[2].sign * ul.value(at, coords[2].at));
+      log.up.push_back(has_z_valid && ul.value(at, z_valid) == 0.0 ? std::nan("")
+                                                                   : coords[2].of(ul, at));
     log.rows.push_back(m);
     log.line.push_back(at);
   }
 
   std::string read = "read as ULog topic " + topic + ": ";
-  if (turned)
+  if (geodetic) {
+    read += "lon = " + coords[0].as_named + ", lat = " + coords[1].as_named;
+    if (coords.size() == 3) read += ", alt = " + coords[2].as_named;
+    if (is_integer(coords[0].at.type)) read += " (1e-7 degrees, mm)";
+  } else if (turned)
     read += coords.size() == 3 ? "NED x,y,z -> ENU (pe = y, pn = x, pu = -z)"
                                : "NED x,y -> ENU (pe = y, pn = x)";
   else
@@ -218,6 +310,7 @@ PositionLog UlogFormat::parse(std::string_view text, const std::string& name,
     log.notes.push_back("ULog dropouts: " + std::to_string(ul.dropouts) + ", " +
                         std::to_string(ul.dropout_ms) + " ms in all (messages the logger lost)");
   if (invalid) log.notes.push_back(std::to_string(invalid) + " rows with xy_valid false: gap rows");
+  if (no_fix) log.notes.push_back(std::to_string(no_fix) + " rows with fix_type below 2: gap rows");
   if (not_finite)
     log.notes.push_back(std::to_string(not_finite) + " rows without a finite position: gap rows");
   if (repeated)
@@ -230,6 +323,11 @@ PositionLog UlogFormat::parse(std::string_view text, const std::string& name,
     log.notes.push_back(std::to_string(ul.cut_at.size()) +
                         " messages cut short (the first at byte " +
                         std::to_string(ul.cut_at.front()) + "): discarded, as the ULog spec says");
+  if (geodetic) {
+    std::string what = "ULog fields " + coords[0].as_named + "," + coords[1].as_named;
+    if (coords.size() == 3) what += "," + coords[2].as_named;
+    to_local_enu(log, options.columns.origin, what);
+  }
   return log;
 }
 

@@ -31,6 +31,9 @@ enum Field : int {
   kRnn,
   kTruthPe,
   kTruthPn,
+  kLat,  // lat, lon, alt: the position in degrees instead of pe, pn, pu
+  kLon,
+  kAlt,
   kNumFields
 };
 constexpr int kSkip = -1;  // a header column that feeds no field
@@ -51,6 +54,9 @@ constexpr std::array<FieldNames, kNumFields> kNames{{
     {"r_nn", {}},
     {"truth_pe", {}},
     {"truth_pn", {}},
+    {"lat", {"latitude"}},
+    {"lon", {"longitude"}},
+    {"alt", {"altitude"}},
 }};
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
@@ -139,6 +145,10 @@ class Parser {
   PositionLog parse();
 
  private:
+  bool geodetic() const { return header_.has(kLat) || header_.has(kLon) || header_.has(kAlt); }
+  /// The columns of the position: lon, lat or pe, pn.
+  Field east() const { return geodetic() ? kLon : kPe; }
+  Field north() const { return geodetic() ? kLat : kPn; }
   const std::string& mapped(Field f) const {
     switch (f) {
       case kT:
@@ -163,6 +173,12 @@ class Parser {
         return map_.truth_pe;
       case kTruthPn:
         return map_.truth_pn;
+      case kLat:
+        return map_.lat;
+      case kLon:
+        return map_.lon;
+      case kAlt:
+        return map_.alt;
       default:
         return map_.t;
     }
@@ -188,6 +204,15 @@ class Parser {
     number_error(cells[f], f, r);
   }
   [[noreturn]] void number_error(std::string_view s, Field f, NumberParse r) const;
+  /// A row's (lon, lat) within their ranges.
+  void check_degrees(const Vec2& lon_lat) const {
+    if (!(std::abs(lon_lat.y()) <= kMaxLatitude))  // the message only when it fails: per row
+      fail(header_.col[kLat],
+           cat(latitude_problem(lon_lat.y()), " in column ", column_label(kLat)));
+    if (!(lon_lat.x() >= kMinLongitude && lon_lat.x() <= kMaxLongitude))
+      fail(header_.col[kLon],
+           cat(longitude_problem(lon_lat.x()), " in column ", column_label(kLon)));
+  }
 
   [[noreturn]] void fail(std::size_t col, const std::string& message) const {
     csv_.fail(col, message);
@@ -233,10 +258,11 @@ int Parser::role_of(std::string_view col_name, std::size_t col) {
   if (col_name.empty())
     fail(col, cat("empty column name (column ", col,
                   "); name every column of the header, or skip it with --ignore-column ''"));
-  fail(col, cat("unknown column ", quoted(col_name), " (column ", col,
-                "); expected one of t, pe, pn, pu, speed, sigma, r_ee, r_en, r_nn, truth_pe, "
-                "truth_pn or their aliases; map it with --col-<field> or skip it with "
-                "--ignore-column"));
+  fail(col,
+       cat("unknown column ", quoted(col_name), " (column ", col,
+           "); expected one of t, pe, pn, pu, speed, sigma, r_ee, r_en, r_nn, truth_pe, "
+           "truth_pn, lat, lon, alt or their aliases; map it with --col-<field> or skip it with "
+           "--ignore-column"));
 }
 
 void Parser::read_header() {
@@ -258,7 +284,22 @@ void Parser::read_header() {
 }
 
 void Parser::check_header_complete(std::string_view line) {
-  for (Field f : {kT, kPe, kPn}) {
+  // One family gives the position: metres or degrees, never both.
+  const auto first_of = [&](std::initializer_list<Field> fs) {
+    for (Field f : fs)
+      if (header_.has(f)) return f;
+    return kNumFields;
+  };
+  const Field metres = first_of({kPe, kPn, kPu}), degrees = first_of({kLat, kLon, kAlt});
+  if (metres != kNumFields && degrees != kNumFields) {
+    const Field later = header_.col[metres] > header_.col[degrees] ? metres : degrees;
+    fail(header_.col[later],
+         cat(quoted(header_.as_written[metres]), " (column ", header_.col[metres], ") and ",
+             quoted(header_.as_written[degrees]), " (column ", header_.col[degrees],
+             ") both give the position, in metres and in degrees; keep one family (pe,pn[,pu] or "
+             "lat,lon[,alt]), skip the other with --ignore-column"));
+  }
+  for (Field f : {kT, east(), north()}) {
     if (header_.has(f)) continue;
     const std::string& m = mapped(f);
     const std::string what =
@@ -319,7 +360,7 @@ void Parser::reserve(PositionLog& log, std::size_t lines) const {
   room(log.rows);
   room(log.line);
   if (header_.has(kTruthPe)) room(log.truth);
-  if (header_.has(kPu)) room(log.up);
+  if (header_.has(kPu) || header_.has(kAlt)) room(log.up);
 }
 
 PositionLog Parser::empty_log() const {
@@ -380,6 +421,12 @@ PositionLog Parser::parse() {
   }
   if (log.rows.empty())
     throw InputError(name_, 0, 0, cat("no data rows after the header (line ", header_line, ")"));
+  if (geodetic()) {
+    // After both halves: the origin may be the first fix of the file.
+    std::string what = cat("columns ", header_.as_written[kLat], ",", header_.as_written[kLon]);
+    if (header_.has(kAlt)) what += cat(",", header_.as_written[kAlt]);
+    to_local_enu(log, map_.origin, what);
+  }
   return log;
 }
 
@@ -404,20 +451,23 @@ void Parser::parse_rows(PositionLog& log, PreviousRow& prev) {
     prev.t = m.t;
     prev.t_text = cells[kT];
     prev.line = csv_.line();
-    const bool pe_empty = cells[kPe].empty();
-    const bool pn_empty = cells[kPn].empty();
+    const Field fe = east(), fn = north();
+    const bool pe_empty = cells[fe].empty();
+    const bool pn_empty = cells[fn].empty();
     if (pe_empty && pn_empty) {
       m.has_position = false;  // a gap row: no detection at this time
     } else if (pe_empty || pn_empty) {
-      const Field empty = pe_empty ? kPe : kPn;
-      const Field full = pe_empty ? kPn : kPe;
+      const Field empty = pe_empty ? fe : fn;
+      const Field full = pe_empty ? fn : fe;
       fail(header_.col[empty], cat(kNames[empty].name, " is empty but ", kNames[full].name,
                                    " is not; give both, or leave both empty for a gap row"));
     } else {
-      m.z = Vec2(number(cells, kPe), number(cells, kPn));
+      m.z = Vec2(number(cells, fe), number(cells, fn));
+      if (fe == kLon) check_degrees(m.z);
     }
 
     if (header_.has(kPu)) log.up.push_back(cells[kPu].empty() ? kNaN : number(cells, kPu));
+    if (header_.has(kAlt)) log.up.push_back(cells[kAlt].empty() ? kNaN : number(cells, kAlt));
     if (!cells[kSpeed].empty()) m.speed = number(cells, kSpeed);
 
     if (!cells[kSigma].empty()) {

@@ -488,6 +488,27 @@ void column_keys(std::vector<SettingKey>& k) {
       column_entry<&ColumnMap::truth_pe>("col-truth-pe", "header of the truth east column"));
   k.push_back(
       column_entry<&ColumnMap::truth_pn>("col-truth-pn", "header of the truth north column"));
+  k.push_back(column_entry<&ColumnMap::lat>(
+      "col-lat", "header of the latitude column, degrees (default: lat, latitude)"));
+  k.push_back(column_entry<&ColumnMap::lon>(
+      "col-lon", "header of the longitude column, degrees (default: lon, longitude)"));
+  k.push_back(column_entry<&ColumnMap::alt>(
+      "col-alt", "header of the altitude column, m above WGS84 (default: alt, altitude)"));
+  k.push_back({"origin",
+               kColumns,
+               "local east-north-up origin LAT,LON[,ALT] of a latitude/longitude log (default: "
+               "its first fix)",
+               Kind::Text,
+               {},
+               [](const FilterConfig& c) -> Values {
+                 return c.columns.origin ? Values{origin_text(*c.columns.origin)} : Values{};
+               },
+               [](FilterConfig& c, const Values& v) {
+                 if (v.empty() || v.back().empty())
+                   c.columns.origin.reset();
+                 else
+                   c.columns.origin = parse_origin("origin", v.back());
+               }});
   k.push_back({"ignore-column",
                kColumns,
                "a column to skip (repeatable)",

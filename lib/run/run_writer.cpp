@@ -124,6 +124,12 @@ std::string summary_json(const std::string& log_path, const PositionLog& log, co
   // Absolute, so that tsp-report finds the log from any folder.
   j["input"] = std::filesystem::absolute(log_path).lexically_normal().string();
   j["rows"] = log.rows.size();
+  // A latitude/longitude log's local frame, so that the track's metres convert back.
+  if (log.geodetic_origin.size() == 3)
+    j["origin"] = {{"lat", log.geodetic_origin[0]},
+                   {"lon", log.geodetic_origin[1]},
+                   {"alt", log.geodetic_origin[2]},
+                   {"frame", "local east-north-up, WGS84 (GeographicLib LocalCartesian)"}};
   j["time"] = {{"start", log.rows.front().t},
                {"end", log.rows.back().t},
                {"median_interval", rs.median_dt},

@@ -269,7 +269,8 @@ TEST(PositionLogReaderErrors, UnknownColumn) {
   const Failure f = failure_of("t,pe,pn,foo,speed\n0,1,2,3,4\n");
   EXPECT_EQ(f.what,
             "log.csv:1:4: unknown column 'foo' (column 4); expected one of t, pe, pn, pu, speed, "
-            "sigma, r_ee, r_en, r_nn, truth_pe, truth_pn or their aliases; map it with "
+            "sigma, r_ee, r_en, r_nn, truth_pe, truth_pn, lat, lon, alt or their aliases; map it "
+            "with "
             "--col-<field> or skip it with --ignore-column");
   EXPECT_EQ(f.line, 1u);
   EXPECT_EQ(f.col, 4u);

@@ -13,6 +13,7 @@
 #include <cstring>
 #include <filesystem>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "core/error.hpp"
@@ -446,6 +447,146 @@ TEST(Ulog, TheRealPx4LogReads) {
   for (const ulog::Series& s : ul.series)
     with_rows += !s.rows.empty();
   EXPECT_EQ(with_rows, 15u);  // pyulog lists 15 topics with data
+}
+
+// ------------------------------------------------------- GPS fixes (geodetic)
+
+// WGS84's radii of curvature at latitude `lat` [deg]: the tangent plane the
+// fixes below are checked against (good to a few mm over 100 m).
+constexpr double kWgsA = 6378137.0, kWgsE2 = (2 - 1 / 298.257223563) / 298.257223563;
+constexpr double kRad = 3.14159265358979323846 / 180;
+double meridian_radius(double lat) {
+  const double s = std::sin(lat * kRad);
+  return kWgsA * (1 - kWgsE2) / std::pow(1 - kWgsE2 * s * s, 1.5);
+}
+double normal_radius(double lat) {
+  const double s = std::sin(lat * kRad);
+  return kWgsA / std::sqrt(1 - kWgsE2 * s * s);
+}
+
+// sensor_gps as PX4 logged it up to v1.14: int32 lat, lon in 1e-7 degrees,
+// alt and alt_ellipsoid in mm, fix_type (0, 1: none; 3: 3-D).
+struct GpsFix {
+  std::uint64_t t_us;
+  std::int32_t lat, lon, alt_ellipsoid;
+  std::uint8_t fix_type = 3;
+};
+const char* kGps =
+    "sensor_gps:uint64_t timestamp;int32_t lat;int32_t lon;int32_t alt;int32_t alt_ellipsoid;"
+    "uint8_t fix_type;uint8_t[3] _padding0;";
+
+// The file, and the byte each fix's data starts at.
+struct GpsFile {
+  std::string bytes;
+  std::vector<std::size_t> at;
+};
+GpsFile gps_file(const std::vector<GpsFix>& fixes) {
+  UlogWriter w;
+  w.flag_bits(false);
+  w.message('F', kGps);
+  w.add(0, 0, "sensor_gps");
+  GpsFile f;
+  for (const GpsFix& g : fixes) {
+    std::string r;
+    put(r, g.t_us);
+    put(r, g.lat);
+    put(r, g.lon);
+    put(r, g.alt_ellipsoid - 50000);  // alt: above mean sea level, 50 m below the ellipsoid's
+    put(r, g.alt_ellipsoid);
+    r += static_cast<char>(g.fix_type);
+    f.at.push_back(w.bytes.size() + 3 + 2);
+    w.data(0, r);
+  }
+  f.bytes = w.bytes;
+  return f;
+}
+
+// PX4's SITL home, then 9000e-7 degrees north (about 100 m), 10 m higher,
+// a fix of type 0 (no fix), and 12000e-7 degrees east.
+const std::vector<GpsFix> kFixes = {{1000000, 473977419, 85455938, 488000},
+                                    {1200000, 473986419, 85455938, 498000},
+                                    {1400000, 0, 0, 0, 0},
+                                    {1600000, 473977419, 85467938, 488000}};
+
+TEST(UlogGps, AGpsTopicIsReadAsDegreesIntoLocalMetresAroundItsFirstFix) {
+  const GpsFile f = gps_file(kFixes);
+  const PositionLog log = parse_log(f.bytes, "t.ulg", ulog_options("sensor_gps", 0));
+  ASSERT_EQ(log.rows.size(), 4u);
+  const double lat0 = 47.3977419, h0 = 488;
+  EXPECT_NEAR(log.rows[0].z.norm(), 0, 1e-9);
+  EXPECT_NEAR(log.up[0], 0, 1e-9);
+  EXPECT_NEAR(log.rows[1].z.x(), 0, 3e-3);
+  EXPECT_NEAR(log.rows[1].z.y(), (meridian_radius(lat0) + h0) * 0.0009 * kRad, 3e-3);
+  EXPECT_NEAR(log.up[1], 10, 3e-3);  // alt_ellipsoid, not alt
+  EXPECT_FALSE(log.rows[2].has_position);
+  EXPECT_NEAR(log.rows[3].z.x(), (normal_radius(lat0) + h0) * std::cos(lat0 * kRad) * 0.0012 * kRad,
+              3e-3);
+  EXPECT_NEAR(log.rows[3].z.y(), 0, 3e-3);
+  EXPECT_EQ(log.geodetic_origin, (std::vector<double>{47.3977419, 8.5455938, 488}));
+  EXPECT_TRUE(has_note(log,
+                       "read as ULog topic sensor_gps[0]: lon = lon, lat = lat, alt = "
+                       "alt_ellipsoid (1e-7 degrees, mm)"));
+  EXPECT_TRUE(has_note(log, "1 rows with fix_type below 2: gap rows"));
+  EXPECT_TRUE(has_note(log,
+                       "ULog fields lon,lat,alt_ellipsoid (degrees, WGS84) -> local "
+                       "east-north-up metres around the first fix (t = 1 s) "
+                       "47.3977419,8.5455938,488 (LAT,LON,ALT; --origin to choose)"));
+}
+
+TEST(UlogGps, NamedFieldsAndAGivenOrigin) {
+  LogReadOptions o = ulog_options("sensor_gps", 0, {"lon", "lat"});
+  o.columns.origin = GeodeticOrigin{47.3986419, 8.5455938, 0, true};
+  const PositionLog log = parse_log(gps_file(kFixes).bytes, "t.ulg", o);
+  EXPECT_TRUE(log.up.empty());
+  EXPECT_NEAR(log.rows[1].z.norm(), 0, 1e-9);  // the origin is the second fix
+  EXPECT_NEAR(log.rows[0].z.y(), -meridian_radius(47.3977419) * 0.0009 * kRad, 3e-3);
+  EXPECT_EQ(log.geodetic_origin, (std::vector<double>{47.3986419, 8.5455938, 0}));
+}
+
+TEST(UlogGps, DoublesInDegreesAsNewerPx4LogsThem) {
+  UlogWriter w;
+  w.flag_bits(false);
+  w.message('F',
+            "sensor_gps:uint64_t timestamp;double latitude_deg;double longitude_deg;"
+            "double altitude_msl_m;double altitude_ellipsoid_m;uint8_t fix_type;");
+  w.add(0, 0, "sensor_gps");
+  for (const auto& [t, lat, h] : {std::tuple{1000000ull, 10.0, 30.0}, {2000000ull, 10.001, 35.0}}) {
+    std::string r;
+    put<std::uint64_t>(r, t);
+    put(r, lat);
+    put(r, 20.0);
+    put(r, h - 1);
+    put(r, h);
+    r += char(3);
+    w.data(0, r);
+  }
+  const PositionLog log = parse_log(w.bytes, "t.ulg", ulog_options("sensor_gps", 0));
+  EXPECT_NEAR(log.rows[1].z.y(), (meridian_radius(10) + 30) * 0.001 * kRad, 0.02);
+  EXPECT_NEAR(log.up[1], 5, 0.02);
+  EXPECT_TRUE(has_note(log, "lon = longitude_deg, lat = latitude_deg, alt = altitude_ellipsoid_m"));
+}
+
+TEST(UlogGps, DegreesOutOfRangeOrTurnedRoundAreOneLineErrors) {
+  std::vector<GpsFix> bad = kFixes;
+  bad[1].lat = 910000000;  // 91 degrees
+  const GpsFile f = gps_file(bad);
+  EXPECT_EQ(error_of(f.bytes, ulog_options("sensor_gps", 0)),
+            "t.ulg: at byte " + std::to_string(f.at[1]) +
+                ": latitude 91 is outside [-90, 90] degrees (sensor_gps[0] fields lon,lat)");
+  bad = kFixes;
+  bad[3].lon = -1810000000;  // -181 degrees
+  const GpsFile g = gps_file(bad);
+  EXPECT_EQ(error_of(g.bytes, ulog_options("sensor_gps", 0)),
+            "t.ulg: at byte " + std::to_string(g.at[3]) +
+                ": longitude -181 is outside [-180, 180] (or [0, 360]) degrees (sensor_gps[0] "
+                "fields lon,lat)");
+  const std::string turned =
+      ": latitude and longitude are read as lon,lat[,alt] (east, north, up; not negated), e.g. "
+      "--ulog-fields lon,lat,alt_ellipsoid";
+  EXPECT_EQ(error_of(f.bytes, ulog_options("sensor_gps", 0, {"lat", "lon"})),
+            "t.ulg: ulog-fields lat,lon" + turned);
+  EXPECT_EQ(error_of(f.bytes, ulog_options("sensor_gps", 0, {"lon", "-lat"})),
+            "t.ulg: ulog-fields lon,-lat" + turned);
 }
 
 }  // namespace
