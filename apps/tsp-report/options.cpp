@@ -47,9 +47,15 @@ void add_report_options(CLI::App& app, ReportCommand& o) {
       ->capture_default_str()
       ->group("Time association");
   app.add_option("--max-dt", o.settings.association.max_dt,
-                 "truth must lie this close on both sides of an estimate [s]")
+                 "truth must lie this close on both sides of an estimate (nearest: to it) [s]")
       ->capture_default_str()
       ->check(CLI::PositiveNumber)
+      ->group("Time association");
+  app.add_option("--association", o.association,
+                 "how estimate and truth are paired: interpolate (truth on both sides within "
+                 "--max-dt, interpolated) or nearest (as evo: the nearest stamp within --max-dt)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"interpolate", "nearest"}))
       ->group("Time association");
   app.add_option("--intercept", o.settings.intercept_horizon,
                  "interception horizon of the final-point error in summary.csv [s] "
@@ -81,6 +87,7 @@ void add_report_options(CLI::App& app, ReportCommand& o) {
 }
 
 void resolve_report_options(const CLI::App& app, ReportCommand& o) {
+  o.settings.association.method = eval::parse_association_method(o.association);
   if (!std::isfinite(o.settings.association.time_offset))
     throw ConfigError("--time-offset: expected a finite number");
   if (app.count("--from-t") > 0) {

@@ -22,10 +22,11 @@ struct ReportCommand {
   std::string truth_path;             ///< --truth; empty: the logs' truth columns
   bool quiet = false, no_plots = false;
   eval::ReportSettings settings;
-  double from_t = 0;             ///< --from-t, when given
-  std::string interceptor;       ///< --interceptor "E,N"
-  std::string interceptor_log;   ///< --interceptor-log FILE
-  double interceptor_speed = 0;  ///< --interceptor-speed, when given
+  double from_t = 0;                        ///< --from-t, when given
+  std::string interceptor;                  ///< --interceptor "E,N"
+  std::string interceptor_log;              ///< --interceptor-log FILE
+  double interceptor_speed = 0;             ///< --interceptor-speed, when given
+  std::string association = "interpolate";  ///< --association interpolate|nearest
 };
 
 /// Registers tsp-report's description, its options and --config on `app`,

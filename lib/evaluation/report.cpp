@@ -71,10 +71,20 @@ void evaluate_smoothed(const RunInput& in, const Association& a, RunReport& r) {
 
 void evaluate_track(const RunInput& in, const ReportSettings& settings, RunReport& r) {
   const auto& track = in.files.track;
+  // Nearest pairs among the estimates only, as evo among the poses of its
+  // trajectory: a row without an estimate would take a truth stamp from the
+  // row beside it.
+  const bool estimates_only = settings.association.method == AssociationMethod::Nearest;
   std::vector<double> times;
-  for (const TrackRow& row : track)
-    times.push_back(row.t);
-  const Association a = associate(times, in.truth, settings.association);
+  std::vector<std::size_t> row_of;  // the track row of each time
+  for (std::size_t i = 0; i < track.size(); ++i)
+    if (!estimates_only || track[i].has_estimate()) {
+      times.push_back(track[i].t);
+      row_of.push_back(i);
+    }
+  Association a = associate(times, in.truth, settings.association);
+  for (std::size_t& q : a.index)
+    q = row_of[q];
 
   std::vector<Vec2> est, est_truth, raw, raw_truth;
   std::vector<double> nees_values;
@@ -94,9 +104,21 @@ void evaluate_track(const RunInput& in, const ReportSettings& settings, RunRepor
     }
   }
   r.matched = est.size();
-  for (const TrackRow& row : track)
-    if (row.has_estimate()) ++r.unmatched;
-  r.unmatched -= r.matched;
+  // Rows with an estimate in no pair (nearest may pair a row twice).
+  std::vector<bool> paired(track.size(), false);
+  for (std::size_t i : a.index)
+    paired[i] = true;
+  for (std::size_t i = 0; i < track.size(); ++i)
+    if (track[i].has_estimate() && !paired[i]) ++r.unmatched;
+  if (est.empty() && a.matched() == 0)
+    if (const std::string hint = no_match_hint(times, in.truth, settings.association);
+        !hint.empty())
+      throw InputError(track_name(in), 0, 0,
+                       "no track row has truth within --max-dt although the spans overlap (track " +
+                           seconds(track.front().t) + ".." + seconds(track.back().t) +
+                           " s, truth " + seconds(in.truth.t.front()) + ".." +
+                           seconds(in.truth.t.back()) + " s before the offset of " +
+                           seconds(settings.association.time_offset) + " s): " + hint);
   if (est.empty())
     throw InputError(track_name(in), 0, 0,
                      "truth never overlaps the track in time (track " + seconds(track.front().t) +

@@ -150,6 +150,7 @@ std::string report_json(const std::vector<RunReport>& runs, const std::vector<Ru
   json report = {{"tool", "tsp-report"},
                  {"time_offset", settings.association.time_offset},
                  {"max_dt", settings.association.max_dt},
+                 {"association", to_string(settings.association.method)},
                  {"from_t", std::isfinite(settings.from_t) ? json(settings.from_t) : json(nullptr)},
                  {"runs", list}};
   if (!outputs.empty()) report["outputs"] = outputs;

@@ -1,6 +1,7 @@
 #include "evaluation/run_input.hpp"
 
 #include "core/error.hpp"
+#include "evaluation/truth_file.hpp"
 #include "io/log_formats.hpp"
 
 namespace fs = std::filesystem;
@@ -22,7 +23,17 @@ RunInput load_run(const fs::path& dir, const std::string& log_path,
   in.measurements = log.rows;
   for (Measurement& m : in.measurements)
     if (!m.has_noise) m.R = config.settings.R;
-  if (truth_file) {
+  if (truth_file && truth_file->geodetic) {
+    // Degrees mean nothing against the track's metres but in the log's frame.
+    if (log.geodetic_origin.size() != 3)
+      throw InputError(truth_path, 0, 0,
+                       "truth in latitude and longitude, but the log " + log_path +
+                           " is in metres: no shared origin to place it by; give the truth in "
+                           "the log's local metres");
+    const std::vector<double>& o = log.geodetic_origin;
+    in.truth = read_truth_file(truth_path, GeodeticOrigin{o[0], o[1], o[2], true});
+    truth_source = truth_path + " (lat, lon around the log's origin)";
+  } else if (truth_file) {
     in.truth = *truth_file;
     truth_source = truth_path;
   } else if (log.has_truth()) {
@@ -38,6 +49,11 @@ RunInput load_run(const fs::path& dir, const std::string& log_path,
 
 TimedPath read_interceptor_log(const std::string& path) {
   const PositionLog log = read_log(path);
+  // Its own first fix is no origin shared with the runs: refused, not misplaced.
+  if (!log.geodetic_origin.empty())
+    throw InputError(path, 0, 0,
+                     "an interceptor log in latitude and longitude is not placed in the runs' "
+                     "frame; give it in their local east-north-up metres");
   TimedPath positions;
   for (const Measurement& m : log.rows)
     if (m.has_position) {

@@ -53,11 +53,14 @@ void check_stated_units(std::string_view text, const std::string& name) {
 
 }  // namespace
 
-TimedPath read_truth_file(const std::string& path) {
+TimedPath read_truth_file(const std::string& path, const std::optional<GeodeticOrigin>& origin) {
   const std::string text = read_file(path);
   check_stated_units(text, path);
-  const PositionLog log = parse_log(text, path);
+  LogReadOptions options;
+  options.columns.origin = origin;
+  const PositionLog log = parse_log(text, path, options);
   TimedPath truth;
+  truth.geodetic = !log.geodetic_origin.empty();
   for (std::size_t i = 0; i < log.rows.size(); ++i) {
     const Vec2 p = log.has_truth() ? log.truth[i] : log.rows[i].z;
     const bool present = log.has_truth() ? p.allFinite() : log.rows[i].has_position;

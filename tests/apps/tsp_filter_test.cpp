@@ -856,6 +856,60 @@ TEST_F(FilterTool, ColumnAliasesAndMappedColumnsGiveTheSameTrack) {
   EXPECT_FALSE(fs::exists(work_ / "unmapped"));
 }
 
+// A log in latitude and longitude (the simulated eight's metres turned into
+// degrees here with the tangent plane, WGS84's radii of curvature at the
+// origin; under 0.1 mm off at 20 m) tracks as the log in metres does, around
+// --origin; summary.json and config.toml say the origin; a latitude out of
+// range is one line.
+TEST_F(FilterTool, ALatitudeLongitudeLogTracksInLocalMetresAroundItsOrigin) {
+  const fs::path sim =
+      simulate("sim.csv", {"--shape", "gerono", "--size", "20", "--speed", "4.5", "--rate", "20",
+                           "--duration", "10", "--sigma", "0.5", "--seed", "11"});
+  const Csv metres = parse_csv(slurp(sim));
+  const double lat0 = 47.3977419, lon0 = 8.5455938, a = 6378137, f = 1 / 298.257223563;
+  const double e2 = f * (2 - f), rad = 3.14159265358979323846 / 180;
+  const double s0 = std::sin(lat0 * rad);
+  const double r_n = a / std::sqrt(1 - e2 * s0 * s0), r_m = r_n * (1 - e2) / (1 - e2 * s0 * s0);
+  std::ostringstream gps;
+  gps.precision(15);
+  gps << "t,lat,lon,truth_pe,truth_pn\n";
+  for (std::size_t i = 0; i < metres.rows.size(); ++i)
+    gps << metres.cell(i, "t") << "," << lat0 + metres.num(i, "pn") / r_m / rad << ","
+        << lon0 + metres.num(i, "pe") / (r_n * std::cos(lat0 * rad)) / rad << ","
+        << metres.cell(i, "truth_pe") << "," << metres.cell(i, "truth_pn") << "\n";
+  spit(work_ / "gps.csv", gps.str());
+
+  const fs::path standard = run_ok({"sim.csv"}, "standard");
+  const fs::path local = run_ok({"gps.csv", "--origin", "47.3977419,8.5455938"}, "local");
+  const Csv want = parse_csv(slurp(standard / "track.csv"));
+  const Csv got = parse_csv(slurp(local / "track.csv"));
+  ASSERT_EQ(got.rows.size(), want.rows.size());
+  for (std::size_t i = 0; i < want.rows.size(); ++i) {
+    if (want.cell(i, "pe").empty()) continue;
+    ASSERT_NEAR(got.num(i, "pe"), want.num(i, "pe"), 1e-3) << "row " << i;
+    ASSERT_NEAR(got.num(i, "pn"), want.num(i, "pn"), 1e-3) << "row " << i;
+  }
+  const json summary = json::parse(slurp(local / "summary.json"));
+  EXPECT_EQ(summary["origin"]["lat"].get<double>(), lat0);
+  EXPECT_EQ(summary["origin"]["lon"].get<double>(), lon0);
+  EXPECT_EQ(summary["origin"]["alt"].get<double>(), 0.0);
+  EXPECT_FALSE(json::parse(slurp(standard / "summary.json")).contains("origin"));
+  const std::string config = slurp(local / "config.toml");
+  EXPECT_TRUE(contains(config, "\norigin=\"47.3977419,8.5455938\"\n")) << config;
+  const fs::path replay = run_ok({"gps.csv", "--config", "local/config.toml"}, "replay");
+  EXPECT_EQ(slurp(replay / "track.csv"), slurp(local / "track.csv"));
+
+  spit(work_ / "far.csv", "t,lat,lon\n0,47,8\n0.1,47,8\n0.2,-91,8\n");
+  const Result r = run({"far.csv", "-o", "far"});
+  EXPECT_EQ(r.code, 1) << r;
+  expect_one_error_line(r,
+                        "far.csv:4:2: latitude -91 is outside [-90, 90] degrees in column 'lat'");
+  EXPECT_FALSE(fs::exists(work_ / "far"));
+  const Result bad_origin = run({"gps.csv", "--origin", "47.3", "-o", "bad"});
+  EXPECT_EQ(bad_origin.code, 1) << bad_origin;
+  expect_one_error_line(bad_origin, "origin: expected LAT,LON or LAT,LON,ALT");
+}
+
 // --ignore-unknown was once lost on the way through config.toml: the replay
 // of a run on a log with extra columns then refused the log.
 TEST_F(FilterTool, IgnoreUnknownIsReplayedFromConfigToml) {

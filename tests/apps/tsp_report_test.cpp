@@ -411,6 +411,122 @@ TEST_F(ReportTool, TruthFileWithATimeOffset) {
   EXPECT_GT(without.num(0, "filtered_rmse"), 2 * own.num(0, "filtered_rmse"));
 }
 
+// Truth from another system every 0.3 s, its stamps between the track's
+// (20 Hz): interpolation within the default 0.1 s finds no truth on both
+// sides and says the spacing is why; --association nearest pairs as evo's
+// associate_trajectories does (the shorter truth walked, each stamp with its
+// nearest track row within --max-dt), and its RMSE is evo's APE on those
+// pairs, computed here from track.csv.
+TEST_F(ReportTool, TruthAtAnotherRateNearestAsEvo) {
+  const std::string run_dir = simulate_and_filter("eight", kEight);
+  const Csv log = parse_csv(slurp(work_ / "eight.csv"));
+  std::vector<double> lt, le, ln;
+  for (std::size_t i = 0; i < log.rows.size(); ++i) {
+    lt.push_back(log.num(i, "t"));
+    le.push_back(log.num(i, "truth_pe"));
+    ln.push_back(log.num(i, "truth_pn"));
+  }
+  std::ostringstream csv;
+  csv.precision(12);
+  csv << "t,pe,pn\n";
+  std::vector<double> tt, te, tn;
+  for (int k = 0; 0.3 * k + 0.013 < lt.back(); ++k) {
+    double e = 0, n = 0;
+    if (!interpolate(lt, le, ln, 0.3 * k + 0.013, e, n)) continue;
+    tt.push_back(0.3 * k + 0.013);
+    te.push_back(e);
+    tn.push_back(n);
+    csv << tt.back() << "," << e << "," << n << "\n";
+  }
+  spit(work_ / "slow.csv", csv.str());
+
+  const Result interpolated =
+      run(kReport, {run_dir, "-o", "i", "--no-plots", "--truth", "slow.csv"});
+  expect_error(interpolated, "although the spans overlap (track 0..", "i");
+  EXPECT_NE(interpolated.err.find(
+                "): truth spacing 0.3 s, --max-dt 0.1 s: try --max-dt 0.3 or --association "
+                "nearest\n"),
+            std::string::npos)
+      << interpolated;
+
+  const Result nearest = run(kReport, {run_dir, "-o", "n", "--no-plots", "--truth", "slow.csv",
+                                       "--association", "nearest"});
+  ASSERT_EQ(nearest.code, 0) << nearest;
+  // The estimated trajectory evo would read: the rows with an estimate.
+  const Csv track = parse_csv(slurp(work_ / run_dir / "track.csv"));
+  std::vector<double> et, ee, en;
+  for (std::size_t i = 0; i < track.rows.size(); ++i)
+    if (!track.cell(i, "pe").empty()) {
+      et.push_back(track.num(i, "t"));
+      ee.push_back(track.num(i, "pe"));
+      en.push_back(track.num(i, "pn"));
+    }
+  ASSERT_LT(tt.size(), et.size());  // truth is evo's shorter side
+  double sum = 0;
+  std::size_t pairs = 0;
+  for (std::size_t k = 0; k < tt.size(); ++k) {
+    std::size_t best = 0;  // numpy's argmin: the first of the nearest
+    for (std::size_t i = 1; i < et.size(); ++i)
+      if (std::abs(et[i] - tt[k]) < std::abs(et[best] - tt[k])) best = i;
+    if (std::abs(et[best] - tt[k]) > 0.1) continue;
+    const double de = ee[best] - te[k], dn = en[best] - tn[k];
+    sum += de * de + dn * dn;
+    ++pairs;
+  }
+  ASSERT_GT(pairs, 50u);
+  const Csv summary = parse_csv(slurp(work_ / "n/summary.csv"));
+  EXPECT_EQ(summary.num(0, "matched"), static_cast<double>(pairs));
+  EXPECT_NEAR(summary.num(0, "filtered_rmse"), std::sqrt(sum / static_cast<double>(pairs)), 1e-6);
+}
+
+// A log in latitude and longitude and a truth file in them too: the truth
+// is placed around the log's origin (its first fix here), so the errors are
+// those of the same log in metres against its own truth columns; truth in
+// degrees for a log in metres has no shared origin and is refused.
+TEST_F(ReportTool, TruthInLatitudeAndLongitudeIsPlacedAroundTheLogsOrigin) {
+  const std::string metres_run = simulate_and_filter("eight", kEight);
+  const Csv log = parse_csv(slurp(work_ / "eight.csv"));
+  // The tangent plane at the origin, WGS84's radii: under 0.1 mm off at 20 m.
+  const double lat0 = 47.3977419, lon0 = 8.5455938, a = 6378137, f = 1 / 298.257223563;
+  const double e2 = f * (2 - f), rad = 3.14159265358979323846 / 180;
+  const double s0 = std::sin(lat0 * rad);
+  const double r_n = a / std::sqrt(1 - e2 * s0 * s0), r_m = r_n * (1 - e2) / (1 - e2 * s0 * s0);
+  const auto lat = [&](double pn) { return lat0 + pn / r_m / rad; };
+  const auto lon = [&](double pe) { return lon0 + pe / (r_n * std::cos(lat0 * rad)) / rad; };
+  std::ostringstream gps, truth;
+  gps.precision(15);
+  truth.precision(15);
+  gps << "t,lat,lon\n";
+  truth << "t,lat,lon\n";
+  for (std::size_t i = 0; i < log.rows.size(); ++i) {
+    if (log.cell(i, "pe").empty())
+      gps << log.cell(i, "t") << ",,\n";
+    else
+      gps << log.cell(i, "t") << "," << lat(log.num(i, "pn")) << "," << lon(log.num(i, "pe"))
+          << "\n";
+    truth << log.cell(i, "t") << "," << lat(log.num(i, "truth_pn")) << ","
+          << lon(log.num(i, "truth_pe")) << "\n";
+  }
+  spit(work_ / "gps.csv", gps.str());
+  spit(work_ / "truth_gps.csv", truth.str());
+  // The origin given is where pe = pn = 0 of the simulated log.
+  ASSERT_EQ(run(kFilter, {"gps.csv", "-o", "gps", "-q", "--origin", "47.3977419,8.5455938"}).code,
+            0);
+
+  ASSERT_EQ(run(kReport, {metres_run, "-o", "own", "--no-plots"}).code, 0);
+  const Result placed =
+      run(kReport, {"gps", "-o", "placed", "--no-plots", "--truth", "truth_gps.csv"});
+  ASSERT_EQ(placed.code, 0) << placed;
+  const Csv own = parse_csv(slurp(work_ / "own/summary.csv"));
+  const Csv from_degrees = parse_csv(slurp(work_ / "placed/summary.csv"));
+  EXPECT_EQ(from_degrees.num(0, "matched"), own.num(0, "matched"));
+  EXPECT_NEAR(from_degrees.num(0, "filtered_rmse"), own.num(0, "filtered_rmse"), 1e-3);
+  EXPECT_NEAR(from_degrees.num(0, "raw_rmse"), own.num(0, "raw_rmse"), 1e-3);
+
+  expect_error(run(kReport, {metres_run, "-o", "mixed", "--no-plots", "--truth", "truth_gps.csv"}),
+               "truth_gps.csv: truth in latitude and longitude, but the log ", "mixed");
+}
+
 // Without truth: NIS only, and predictions scored against the later
 // measurements; taking the measurement noise out of those gives about the
 // error against truth of the same predictions.

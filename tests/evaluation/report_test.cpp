@@ -167,6 +167,56 @@ TEST(ReportFromTime, ScoresOnlyTheRowsFromThen) {
   EXPECT_THROW(evaluate_run(graded_run(), settings), InputError);
 }
 
+// evo's APE against tsp-report's track error on a small case worked by hand.
+// evo_ape (no alignment, translation part) pairs the stamps with
+// associate_trajectories and reports, over the N pairs, the RMSE
+// sqrt(sum |p_est - p_ref|^2 / N), the mean and the max of |p_est - p_ref|.
+// Truth every 0.3 s at 0.02 .. 0.92 s, the track every 0.1 s at
+// x_k = (k, 0.2 k) but lost at 0.3 s (no pose in the trajectory evo reads);
+// evo walks the shorter truth and pairs 0.02-0.0, 0.32-0.4 (0.3 has no
+// pose; 0.2 is 0.12 s away), 0.62-0.6, 0.92-0.9 with --t_max_diff 0.1 (and
+// tsp-report --association nearest --max-dt 0.1). Planar, as tsp is: z = 0
+// in evo.
+TEST(ReportAgreesWithEvo, ApeOfTheSamePairsToOneMicrometre) {
+  RunInput in;
+  in.name = "evo";
+  in.truth = {{0.02, 0.32, 0.62, 0.92}, {{0, 0}, {3, 0}, {6, 1}, {9, 1}}};
+  for (int k = 0; k <= 10; ++k) {
+    TrackRow row;
+    row.t = 0.1 * k;
+    row.x = k == 3 ? Vec2::Constant(kNaN) : Vec2(k, 0.2 * k);
+    row.P = Mat2::Identity();
+    row.status = k == 3 ? TrackStatus::Lost : TrackStatus::Updated;
+    in.files.track.push_back(row);
+    Measurement m;
+    m.t = row.t;
+    m.z = Vec2(k, 0.2 * k);
+    in.measurements.push_back(m);
+  }
+  ReportSettings settings;
+  settings.association = {0.0, 0.1, AssociationMethod::Nearest};
+  const RunReport r = evaluate_run(in, settings);
+  EXPECT_EQ(r.matched, 4u);
+  EXPECT_EQ(r.unmatched, 6u);  // of the 10 rows with an estimate
+  ASSERT_TRUE(r.track);
+  // Pairs: (0,0)-(0,0) = 0; (4,0.8)-(3,0) = sqrt(1.64); (6,1.2)-(6,1) = 0.2;
+  // (9,1.8)-(9,1) = 0.8.
+  EXPECT_NEAR(r.track->filtered.norm.rmse, std::sqrt((0 + 1.64 + 0.04 + 0.64) / 4), 1e-6);
+  EXPECT_NEAR(r.track->filtered.norm.mean, (0 + std::sqrt(1.64) + 0.2 + 0.8) / 4, 1e-6);
+  EXPECT_NEAR(r.track->filtered.norm.max, std::sqrt(1.64), 1e-6);
+  // Interpolated at 0.1 s nothing matches; the error names the spacing.
+  settings.association.method = AssociationMethod::Interpolate;
+  try {
+    evaluate_run(in, settings);
+    ADD_FAILURE() << "no InputError";
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(),
+                 "track.csv: no track row has truth within --max-dt although the spans "
+                 "overlap (track 0..1 s, truth 0.02..0.92 s before the offset of 0 s): truth "
+                 "spacing 0.3 s, --max-dt 0.1 s: try --max-dt 0.3 or --association nearest");
+  }
+}
+
 // Decisions at t = 0, 1, 5; the predictions say the target goes east at
 // 10 m/s from its filtered position (the truth), missing its drift north.
 // Interceptor at (30, -40), 20 m/s.
