@@ -42,7 +42,7 @@ std::string ulog_topic_text(const UlogSelection& s);
 std::string ulog_fields_text(const UlogSelection& s);
 
 struct LogReadOptions {
-  ColumnMap columns{};          ///< for the CSV contract's header names
+  ColumnMap columns{};          ///< the CSV's header names; its origin for a ULog's GPS too
   std::string format = "auto";  ///< a LogFormat's name, or "auto": the first that recognises it
   UlogSelection ulog{};         ///< for a ULog's topic and fields
 };
@@ -91,6 +91,12 @@ class TumFormat : public LogFormat {
 /// byte for byte at the same timestamp is dropped (counted in the notes);
 /// any other time that does not increase is an error, as in the CSV. The
 /// notes say what was read, the turn, dropouts and gap rows.
+/// Fields lon,lat[,alt] (by name: lon/longitude_deg, lat/latitude_deg), or
+/// a topic without x that has them (sensor_gps, vehicle_gps_position) left
+/// to the defaults, are degrees: int32 in 1e-7 degrees and mm, floating
+/// point in degrees and m, turned into local east-north-up metres around
+/// options.columns.origin or the first fix (lib/io/geodetic.hpp); fix_type
+/// below 2 is a gap row; out of range, named lat,lon or negated: an error.
 class UlogFormat : public LogFormat {
  public:
   const char* name() const override { return "ulog"; }

@@ -906,8 +906,9 @@ TEST_F(FilterTool, ALatitudeLongitudeLogTracksInLocalMetresAroundItsOrigin) {
                         "far.csv:4:2: latitude -91 is outside [-90, 90] degrees in column 'lat'");
   EXPECT_FALSE(fs::exists(work_ / "far"));
   const Result bad_origin = run({"gps.csv", "--origin", "47.3", "-o", "bad"});
-  EXPECT_EQ(bad_origin.code, 1) << bad_origin;
+  EXPECT_EQ(bad_origin.code, 2) << bad_origin;  // a bad setting, as every other one
   expect_one_error_line(bad_origin, "origin: expected LAT,LON or LAT,LON,ALT");
+  EXPECT_FALSE(fs::exists(work_ / "bad"));
 }
 
 // --ignore-unknown was once lost on the way through config.toml: the replay

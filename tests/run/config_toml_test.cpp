@@ -49,6 +49,10 @@ FilterConfig unusual() {
   m.sigma = "s";
   m.truth_pe = "gt_x";
   m.truth_pn = "gt_y";
+  m.lat = "Latitude (deg)";
+  m.lon = "Longitude (deg)";
+  m.alt = "h";
+  m.origin = GeodeticOrigin{47.397741900000012, -122.08, 488.125, true};  // 17 digits back exactly
   m.ignore = {"frame", "b ar", "with,comma"};
   m.ignore_unknown = true;
   c.format = "ulog";
@@ -95,6 +99,16 @@ void expect_same(const FilterConfig& a, const FilterConfig& b) {
   EXPECT_EQ(m.r_ee, n.r_ee);
   EXPECT_EQ(m.truth_pe, n.truth_pe);
   EXPECT_EQ(m.truth_pn, n.truth_pn);
+  EXPECT_EQ(m.lat, n.lat);
+  EXPECT_EQ(m.lon, n.lon);
+  EXPECT_EQ(m.alt, n.alt);
+  ASSERT_EQ(m.origin.has_value(), n.origin.has_value());
+  if (m.origin) {
+    EXPECT_EQ(m.origin->lat, n.origin->lat);
+    EXPECT_EQ(m.origin->lon, n.origin->lon);
+    EXPECT_EQ(m.origin->alt, n.origin->alt);
+    EXPECT_EQ(m.origin->has_alt, n.origin->has_alt);
+  }
   EXPECT_EQ(m.ignore, n.ignore);
   EXPECT_EQ(m.ignore_unknown, n.ignore_unknown);
   EXPECT_EQ(a.format, b.format);
@@ -138,8 +152,8 @@ TEST(ConfigToml, EveryKeyIsInTheTableOnce) {
   std::set<std::string> keys;
   for (const SettingKey& k : setting_keys())
     EXPECT_TRUE(keys.insert(k.key).second) << k.key;
-  // 2 model, 13 noise, 7 fit, 8 prediction, 7 robustness, 3 log format, 13 columns
-  EXPECT_EQ(keys.size(), 53u);
+  // 2 model, 13 noise, 7 fit, 8 prediction, 7 robustness, 3 log format, 17 columns
+  EXPECT_EQ(keys.size(), 57u);
 }
 
 // The model bank's keys are in the file when the model uses them, and read
