@@ -70,7 +70,8 @@ int main(int argc, char** argv) {
     for (tsp::eval::RunSource& src : sources) {
       const tsp::eval::RunInput in =
           tsp::eval::load_run(src.folder, src.log, truth_file, cmd.truth_path,
-                              tsp::eval::run_name(src.folder, names), src.truth_source);
+                              tsp::eval::run_name(src.folder, names), src.truth_source,
+                              cmd.truth_reading);
       reports.push_back(tsp::eval::evaluate_run(in, cmd.settings));
     }
 

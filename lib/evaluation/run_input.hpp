@@ -9,6 +9,7 @@
 #include <string>
 
 #include "evaluation/report.hpp"
+#include "io/log_formats.hpp"
 
 namespace tsp::eval {
 
@@ -16,10 +17,13 @@ namespace tsp::eval {
 /// log at `log_path` read with the columns of the run's config.toml (rows
 /// without their own noise get its R), and the truth: `truth_file` when
 /// given (its path in `truth_path`), else the log's truth columns, else none.
-/// `truth_source` says which. Throws InputError naming the file at fault.
+/// `truth_source` says which. A truth file in latitude and longitude is
+/// read again (with `truth_reading`) around the log's origin. Throws
+/// InputError naming the file at fault.
 RunInput load_run(const std::filesystem::path& dir, const std::string& log_path,
                   const std::optional<TimedPath>& truth_file, const std::string& truth_path,
-                  const std::string& name, std::string& truth_source);
+                  const std::string& name, std::string& truth_source,
+                  const LogReadOptions& truth_reading = {});
 
 /// An interceptor's positions over time from any log tsp reads (the CSV
 /// contract, TUM): its rows with a position (pe, pn), gaps left out.

@@ -58,6 +58,7 @@ TimedPath read_truth_file(const std::string& path, const LogReadOptions& reading
   check_stated_units(text, path);
   const PositionLog log = parse_log(text, path, reading);
   TimedPath truth;
+  truth.geodetic = !log.geodetic_origin.empty();
   for (std::size_t i = 0; i < log.rows.size(); ++i) {
     const Vec2 p = log.has_truth() ? log.truth[i] : log.rows[i].z;
     const bool present = log.has_truth() ? p.allFinite() : log.rows[i].has_position;

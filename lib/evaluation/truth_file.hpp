@@ -3,6 +3,7 @@
 // log format (lib/io/log_formats.hpp: the CSV contract in any delimiter, TUM,
 // EuRoC ground truth, ULog), with the same time units.
 
+#include <optional>
 #include <string>
 
 #include "evaluation/association.hpp"
@@ -18,7 +19,10 @@ namespace tsp::eval {
 /// doubtful unit is refused with a hint, as for a log). Rows without truth
 /// are left out (gaps). A '#' comment above the data that states other
 /// units or another frame ("# units: s, ft", "# frame: local NED") is
-/// refused. Throws InputError (ConfigError for a contradicting scale).
+/// refused. A file in latitude and longitude is placed around
+/// `reading.columns.origin` (the run's log's; none: its own first fix, and
+/// the path says `geodetic`). Throws InputError (ConfigError for a
+/// contradicting scale).
 TimedPath read_truth_file(const std::string& path, const LogReadOptions& reading = {});
 
 }  // namespace tsp::eval

@@ -38,6 +38,7 @@ find_package(SQLite3 REQUIRED)
 
 add_library(tsp_io csv_reader.cpp csv_writer.cpp config_reader.cpp atomic_output.cpp
                    position_log_reader.cpp log_formats.cpp log_times.cpp read_file.cpp number_list.cpp
-                   ulog.cpp rosbag.cpp rosbag2.cpp)
-target_link_libraries(tsp_io PUBLIC tsp::core PRIVATE tsp_rosbag1 SQLite::SQLite3 tsp_warnings)
+                   ulog.cpp rosbag.cpp rosbag2.cpp geodetic.cpp)
+target_link_libraries(tsp_io PUBLIC tsp::core PRIVATE tsp_rosbag1 SQLite::SQLite3 tsp_warnings
+                                                     PkgConfig::GeographicLib)
 add_library(tsp::io ALIAS tsp_io)

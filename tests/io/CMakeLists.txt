@@ -3,7 +3,7 @@ find_package(SQLite3 REQUIRED)
 tsp_add_test(io_test
   SOURCES position_log_reader_test.cpp csv_reader_test.cpp csv_writer_test.cpp
           config_reader_test.cpp log_formats_test.cpp atomic_output_test.cpp
-          ulog_test.cpp text_formats_test.cpp rosbag2_test.cpp
+          ulog_test.cpp text_formats_test.cpp rosbag2_test.cpp geodetic_test.cpp
   LIBS tsp::io SQLite::SQLite3)
 
 # The ROS 1 bag tests write their bags with rosbag::Bag: C++17, as the reader
