@@ -3,12 +3,15 @@
 #include <CLI/CLI.hpp>
 #include <cmath>
 #include <cstdio>
+#include <exception>
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <set>
 #include <string>
 #include <vector>
 
+#include "batch.hpp"
 #include "core/error.hpp"
 #include "evaluation/plots.hpp"
 #include "evaluation/report.hpp"
@@ -20,6 +23,24 @@
 #include "run/run_folder.hpp"
 
 namespace fs = std::filesystem;
+
+namespace {
+
+bool is_run_folder(const fs::path& p) {
+  std::error_code ec;
+  return fs::is_regular_file(p / tsp::kSummaryFile, ec);
+}
+
+// A folder of run folders (a tsp-filter batch's -o), not one run itself.
+bool has_run_folders(const fs::path& p) {
+  std::error_code ec;
+  if (!fs::is_directory(p, ec) || is_run_folder(p)) return false;
+  for (const auto& e : fs::directory_iterator(p, ec))
+    if (is_run_folder(e.path())) return true;
+  return false;
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app("", "tsp-report");
@@ -40,22 +61,39 @@ int main(int argc, char** argv) {
     return 2;
   }
 
+  // RUN_DIRs, a folder of run folders expanded; with several, a run that
+  // fails is one line and left out of the report, not the end of it.
+  std::vector<tsp::cli::BatchInput> runs = tsp::cli::expand_batch_inputs(
+      cmd.run_dirs, [](const fs::path& p) { return !has_run_folders(p); }, is_run_folder,
+      "tsp-filter run folders");
+  const bool batch = runs.size() > 1;
+  std::vector<std::string> failed;  // one line each, in the order of the runs
+  const auto fail = [&](std::size_t k, const std::exception& e) {
+    runs[k].error = tsp::cli::failure_line(runs[k].path, e.what());
+    std::fprintf(stderr, "tsp-report: error: %s\n", runs[k].error.c_str());
+  };
+
   try {
     // Inputs are every file read; no output may replace one of them.
     std::vector<fs::path> inputs;
-    for (const std::string& d : cmd.run_dirs)
+    for (const auto& r : runs)
       for (const char* f :
            {tsp::kTrackFile, tsp::kPredictionsFile, tsp::kSummaryFile, tsp::kConfigFile})
-        inputs.push_back(fs::path(d) / f);
+        inputs.push_back(fs::path(r.path) / f);
     if (!cmd.truth_path.empty()) inputs.emplace_back(cmd.truth_path);
     if (!cmd.interceptor_log.empty()) inputs.emplace_back(cmd.interceptor_log);
     if (auto* c = app.get_config_ptr(); c && c->count() > 0)
       inputs.emplace_back(c->as<std::string>());
-    std::vector<tsp::eval::RunSource> sources;
-    for (const std::string& d : cmd.run_dirs) {
-      tsp::check_run_folder(d);
-      sources.push_back({d, tsp::read_run_summary(d).input, ""});
-      inputs.emplace_back(sources.back().log);
+    std::vector<tsp::eval::RunSource> sources(runs.size());
+    for (std::size_t k = 0; k < runs.size(); ++k) {
+      try {
+        tsp::check_run_folder(runs[k].path);
+        sources[k] = {runs[k].path, tsp::read_run_summary(runs[k].path).input, ""};
+        inputs.emplace_back(sources[k].log);
+      } catch (const std::exception& e) {
+        if (!batch) throw;
+        fail(k, e);
+      }
     }
     tsp::OutputSet out(cmd.out_dir, inputs);
 
@@ -64,14 +102,47 @@ int main(int argc, char** argv) {
     if (!cmd.interceptor_log.empty())
       cmd.settings.interceptor->log = tsp::eval::read_interceptor_log(cmd.interceptor_log);
 
-    std::vector<tsp::eval::RunReport> reports;
+    // Names in the order of the runs, whichever thread scores which first.
     std::set<std::string> names;
-    for (tsp::eval::RunSource& src : sources) {
-      const tsp::eval::RunInput in =
-          tsp::eval::load_run(src.folder, src.log, truth_file, cmd.truth_path,
-                              tsp::eval::run_name(src.folder, names), src.truth_source);
-      reports.push_back(tsp::eval::evaluate_run(in, cmd.settings));
+    std::vector<std::string> run_names(runs.size());
+    for (std::size_t k = 0; k < runs.size(); ++k)
+      if (runs[k].error.empty()) run_names[k] = tsp::eval::run_name(runs[k].path, names);
+    std::vector<std::optional<tsp::eval::RunReport>> scored(runs.size());
+    std::vector<std::exception_ptr> errors(runs.size());
+    {
+      tsp::cli::ProgressBar bar("tsp-report", runs.size(),
+                                batch && tsp::cli::show_progress(cmd.quiet || cmd.json));
+      tsp::cli::run_batch(runs.size(), cmd.jobs, [&](std::size_t k) {
+        try {
+          if (runs[k].error.empty()) {
+            tsp::eval::RunSource& src = sources[k];
+            const tsp::eval::RunInput in = tsp::eval::load_run(
+                src.folder, src.log, truth_file, cmd.truth_path, run_names[k], src.truth_source);
+            scored[k] = tsp::eval::evaluate_run(in, cmd.settings);
+          }
+        } catch (...) {
+          errors[k] = std::current_exception();
+        }
+        bar.done();
+      });
     }
+    std::vector<tsp::eval::RunReport> reports;
+    std::vector<tsp::eval::RunSource> scored_sources;
+    for (std::size_t k = 0; k < runs.size(); ++k) {
+      if (errors[k]) {
+        if (!batch) std::rethrow_exception(errors[k]);
+        try {
+          std::rethrow_exception(errors[k]);
+        } catch (const std::exception& e) {
+          fail(k, e);
+        }
+      }
+      if (!runs[k].error.empty()) continue;
+      reports.push_back(std::move(*scored[k]));
+      scored_sources.push_back(sources[k]);
+    }
+    sources = std::move(scored_sources);
+    if (reports.empty()) throw std::runtime_error("every run failed; nothing written");
 
     std::vector<tsp::eval::NamedFile> files = {
         {"summary.csv", tsp::eval::summary_csv(reports)},
@@ -104,14 +175,25 @@ int main(int argc, char** argv) {
     out.stage("report.json", tsp::eval::report_json(reports, sources, cmd.settings, outputs));
     out.commit();
 
-    if (!cmd.quiet) {
+    for (const auto& r : runs)
+      if (!r.error.empty()) failed.push_back(r.error);
+    if (cmd.json) {
+      nlohmann::json j =
+          nlohmann::json::parse(tsp::eval::report_json(reports, sources, cmd.settings, outputs));
+      j["output"] = cmd.out_dir;
+      j["failed"] = failed;
+      std::printf("%s\n", j.dump(2).c_str());
+    } else if (!cmd.quiet) {
       std::fputs(tsp::eval::console_summary(reports).c_str(), stdout);
       std::printf("  wrote %s/{", cmd.out_dir.c_str());
       for (std::size_t k = 0; k < outputs.size(); ++k)
         std::printf("%s%s", k ? ", " : "", outputs[k].c_str());
       std::printf("}\n");
+      if (!failed.empty())
+        std::printf("  %zu of %zu runs failed (above) and are left out\n", failed.size(),
+                    runs.size());
     }
-    return 0;
+    return failed.empty() ? 0 : 1;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "tsp-report: error: %s\n", e.what());
     return 1;

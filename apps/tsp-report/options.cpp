@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "batch.hpp"
 #include "config_format.hpp"
 #include "core/error.hpp"
 #include "number_list.hpp"
@@ -22,14 +23,21 @@ const char* kDescription =
     "report.json, PNG plots and report.html; with an interceptor, the aim point and\n"
     "miss distance per decision (interception.csv, interception_by_source.csv).\n"
     "\n"
+    "Many runs: a folder that is not a run folder stands for the run folders in it\n"
+    "(tsp-filter's batch output); each run is one row of the same tables. With more\n"
+    "than one run, a run that cannot be read or scored is one line on stderr and is\n"
+    "left out, the others are reported, and the exit code is 1.\n"
+    "\n"
     "Example: tsp-report out/eight out/eight-gated -o out/report\n"
+    "         tsp-report out/batch -o out/batch-report -j 2   # every run of a tsp-filter batch\n"
     "         tsp-report out/eight --interceptor 0,-30 --interceptor-speed 10 -o out/r\n";
 }  // namespace
 
 void add_report_options(CLI::App& app, ReportCommand& o) {
   app.description(kDescription);
   app.get_formatter()->column_width(34);
-  app.add_option("RUN_DIR", o.run_dirs, "tsp-filter output folders (one or more)")
+  app.add_option("RUN_DIR", o.run_dirs,
+                 "tsp-filter output folders (one or more), or folders of them (a batch's -o)")
       ->required()
       ->configurable(false);
   app.add_option("-o,--output", o.out_dir, "output folder (created if missing)")
@@ -39,6 +47,15 @@ void add_report_options(CLI::App& app, ReportCommand& o) {
   app.add_flag("--no-plots", o.no_plots, "write the tables only (no PNGs, no report.html)")
       ->group("Output");
   app.add_flag("-q,--quiet", o.quiet, "print nothing but errors")->group("Output");
+  app.add_flag("--json", o.json,
+               "print report.json on stdout instead of the summary, with the runs that failed")
+      ->configurable(false)
+      ->group("Output");
+  o.jobs = default_jobs();
+  app.add_option("-j,--jobs", o.jobs, "runs evaluated at once (default: every core)")
+      ->check(CLI::PositiveNumber)
+      ->configurable(false)
+      ->group("Output");
   app.add_option("--truth", o.truth_path,
                  "truth file (CSV of the log contract, or TUM); default: the log's truth columns")
       ->group("Time association");

@@ -21,6 +21,8 @@ struct ReportCommand {
   std::string out_dir;                ///< -o
   std::string truth_path;             ///< --truth; empty: the logs' truth columns
   bool quiet = false, no_plots = false;
+  bool json = false;  ///< --json: report.json on stdout instead of the console summary
+  unsigned jobs = 1;  ///< -j: runs evaluated at once
   eval::ReportSettings settings;
   double from_t = 0;             ///< --from-t, when given
   std::string interceptor;       ///< --interceptor "E,N"
