@@ -1,5 +1,6 @@
 #include "filter_batch.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -101,7 +102,10 @@ std::vector<std::string> row_cells(const LogRow& r) {
 LogRow run_row(const FilterBatch& batch, const BatchInput& in, const std::string& out,
                const std::vector<fs::path>& inputs) {
   LogRow r{in.path, out, in.renamed, in.error, false, std::nullopt, 0, 0, 0, {}};
-  if (!r.error.empty()) return r;
+  if (!r.error.empty()) {
+    r.error = failure_line(in.path, r.error);
+    return r;
+  }
   try {
     LogRun run = batch.run_one(in.path, out, inputs);
     r.rows = run.log.rows.size();
@@ -153,6 +157,17 @@ int run_filter_batch(const FilterBatch& batch) {
       },
       "logs (.csv, .txt, .tum, .ulg)");
   name_batch_outputs(ins);
+  if (batch.plan) {
+    // What a Slurm array task or a GNU parallel job runs: one log into its
+    // folder, by the same names a batch here would give (scripts/slurm).
+    for (const BatchInput& in : ins)
+      if (in.error.empty())
+        std::printf("%s\t%s\n", in.path.c_str(), (fs::path(batch.out_dir) / in.name).c_str());
+      else
+        std::fprintf(stderr, "tsp-filter: error: %s\n", failure_line(in.path, in.error).c_str());
+    return std::any_of(ins.begin(), ins.end(),
+                       [](const BatchInput& in) { return !in.error.empty(); });
+  }
   std::vector<fs::path> inputs = batch.inputs;
   for (const BatchInput& in : ins)
     if (in.error.empty()) inputs.emplace_back(in.path);

@@ -33,6 +33,7 @@ struct FilterBatch {
   std::string out_dir;            ///< -o: one folder per log inside it
   unsigned jobs = 1;              ///< -j
   bool quiet = false, json = false;
+  bool plan = false;  ///< --plan: print "LOG<TAB>OUTPUT" per log and run nothing
   /// One log into one folder; throws ConfigError for settings that do not
   /// fit the log, anything else for bad input or output.
   std::function<LogRun(const std::string& log, const std::string& out_dir,

@@ -200,7 +200,7 @@ int main(int argc, char** argv) {
   app.get_formatter()->column_width(34);
   std::vector<std::string> logs;
   std::string out_dir, topics_path;
-  bool quiet = false, smooth = false, json = false;
+  bool quiet = false, smooth = false, json = false, plan = false;
   unsigned jobs = tsp::cli::default_jobs();
   // LOG and --output are required but for --list-topics (checked below).
   app.add_option("LOG", logs,
@@ -220,6 +220,11 @@ int main(int argc, char** argv) {
       ->configurable(false)
       ->group("Batch");
   app.add_flag("--json", json, "print a summary as JSON on stdout (one entry per log) instead")
+      ->configurable(false)
+      ->group("Batch");
+  app.add_flag("--plan", plan,
+               "print LOG<TAB>OUTPUT_FOLDER for each log as a batch names them, and run nothing "
+               "(a Slurm array's or GNU parallel's list: scripts/slurm)")
       ->configurable(false)
       ->group("Batch");
   app.set_config("--config", "", "read settings from a TOML file (as written to config.toml)");
@@ -254,8 +259,8 @@ int main(int argc, char** argv) {
   }
   // Several logs, or a folder: one output folder each under OUTDIR.
   std::error_code ec;
-  if (logs.size() > 1 || std::filesystem::is_directory(logs[0], ec)) {
-    tsp::cli::FilterBatch batch{logs, out_dir, jobs, quiet, json, {}, inputs};
+  if (plan || logs.size() > 1 || std::filesystem::is_directory(logs[0], ec)) {
+    tsp::cli::FilterBatch batch{logs, out_dir, jobs, quiet, json, plan, {}, inputs};
     batch.run_one = [&](const std::string& log, const std::string& out,
                         const std::vector<std::filesystem::path>& in) {
       return run_one(log, out, in, rq);

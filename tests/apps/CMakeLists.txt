@@ -20,3 +20,9 @@ tsp_add_test(ingest_tool_test
   SOURCES tsp_ingest_test.cpp
   LIBS tsp::vision nlohmann_json::nlohmann_json)
 add_dependencies(ingest_tool_test tsp-ingest tsp-simulate tsp-filter tsp-report)
+
+# tsp-filter and tsp-report over many inputs: folders, -j, batch.csv, --json.
+tsp_add_test(batch_tool_test
+  SOURCES batch_test.cpp
+  LIBS nlohmann_json::nlohmann_json)
+add_dependencies(batch_tool_test tsp-filter tsp-report)
