@@ -37,7 +37,14 @@ const char* kDescription =
     "A PX4 ULog is read too: vehicle_local_position[0] by default, turned from NED to ENU;\n"
     "--list-topics FILE lists a ULog's topics and fields for --ulog-topic and --ulog-fields.\n"
     "\n"
-    "Example: tsp-filter data/eight_gerono_20hz.csv -o out/eight --gate-probability 0.9999\n";
+    "Many logs: several LOGs, or a folder (its .csv, .txt, .tum and .ulg files), each\n"
+    "into OUTDIR/NAME (the log's name without extension; -2, -3 on a clash, said) on -j\n"
+    "threads, the same files as a run on its own. A log that fails is one line on stderr\n"
+    "and the others go on; the table of every log's result is printed and written to\n"
+    "OUTDIR/batch.csv; exit 1 when any failed (2 when for its settings).\n"
+    "\n"
+    "Example: tsp-filter data/eight_gerono_20hz.csv -o out/eight --gate-probability 0.9999\n"
+    "         tsp-filter data/ flights/*.ulg -o out/all -j 2\n";
 
 // --list-topics: each topic instance of a ULog with its rows, time span and fields.
 int list_topics(const std::string& path) {

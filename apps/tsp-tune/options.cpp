@@ -38,6 +38,9 @@ const char* kDescription =
     "window or baseline to search.\n"
     "Every tsp-filter setting (flags or --config) is the starting config, the first row\n"
     "of the table (its fit-window and baseline too; the search uses --windows, --baselines).\n"
+    "Several LOGs are one tune over all of them (one config that suits every log), not a\n"
+    "batch as in tsp-filter: for a config per log, run tsp-tune once per log (README,\n"
+    "*Many flights*).\n"
     "\n"
     "Example: tsp-tune data/eight_gerono_20hz.csv -o tuned.toml --table tuning.csv\n"
     "         tsp-filter data/eight_gerono_20hz.csv -o out/tuned --config tuned.toml\n";

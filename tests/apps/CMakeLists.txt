@@ -26,3 +26,7 @@ tsp_add_test(batch_tool_test
   SOURCES batch_test.cpp
   LIBS nlohmann_json::nlohmann_json)
 add_dependencies(batch_tool_test tsp-filter tsp-report)
+
+# cmake --install: the tools, their manual pages and bash completion.
+add_test(NAME InstallPutsToolsPagesAndCompletion
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${PROJECT_BINARY_DIR})
