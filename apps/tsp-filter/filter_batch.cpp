@@ -160,6 +160,10 @@ int run_filter_batch(const FilterBatch& batch) {
   if (batch.plan) {
     // What a Slurm array task or a GNU parallel job runs: one log into its
     // folder, by the same names a batch here would give (scripts/slurm).
+    for (BatchInput& in : ins)
+      if (in.error.empty() &&
+          (in.path + batch.out_dir).find_first_of("\t\n\r") != std::string::npos)
+        in.error = "a path with a tab or a line break cannot be a line of the plan";
     for (const BatchInput& in : ins)
       if (in.error.empty())
         std::printf("%s\t%s\n", in.path.c_str(), (fs::path(batch.out_dir) / in.name).c_str());

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <exception>
 #include <filesystem>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <set>
@@ -38,6 +39,27 @@ bool has_run_folders(const fs::path& p) {
   for (const auto& e : fs::directory_iterator(p, ec))
     if (is_run_folder(e.path())) return true;
   return false;
+}
+
+// Several runs side by side, one line each (summary.csv has every column).
+std::string comparison_table(const std::vector<tsp::eval::RunReport>& reports) {
+  const auto num = [](double v) {
+    char s[32];
+    std::snprintf(s, sizeof s, "%.3f", v);
+    return std::isfinite(v) ? std::string(s) : std::string();
+  };
+  std::vector<std::vector<std::string>> rows;
+  for (const tsp::eval::RunReport& r : reports) {
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    rows.push_back(
+        {r.name, std::to_string(r.matched), num(r.track ? r.track->filtered.norm.rmse : nan),
+         num(r.track ? r.track->raw.norm.rmse : nan), num(r.track ? r.track->ratio : nan),
+         num(r.nees ? r.nees->mean : nan), num(r.nis ? r.nis->mean : nan)});
+  }
+  return "tsp-report: " + std::to_string(reports.size()) + " runs\n" +
+         tsp::cli::table_text({"run", "matched", "filtered_rmse", "raw_rmse", "filtered_raw",
+                               "nees_mean", "nis_mean"},
+                              rows);
 }
 
 }  // namespace
@@ -185,6 +207,7 @@ int main(int argc, char** argv) {
       std::printf("%s\n", j.dump(2).c_str());
     } else if (!cmd.quiet) {
       std::fputs(tsp::eval::console_summary(reports).c_str(), stdout);
+      if (reports.size() > 1) std::fputs(comparison_table(reports).c_str(), stdout);
       std::printf("  wrote %s/{", cmd.out_dir.c_str());
       for (std::size_t k = 0; k < outputs.size(); ++k)
         std::printf("%s%s", k ? ", " : "", outputs[k].c_str());

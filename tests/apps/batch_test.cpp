@@ -261,6 +261,18 @@ TEST_F(Batch, FolderArgumentTakesItsLogsInNameOrder) {
   EXPECT_EQ(r.err, "tsp-filter: error: empty: a folder without logs (.csv, .txt, .tum, .ulg)\n");
 }
 
+// --plan's lines are LOG<TAB>FOLDER: a path that would break them is refused.
+TEST_F(Batch, PlanRefusesAPathWithATab) {
+  spit(work_ / "a.csv", circle_log(100, 0.3));
+  spit(work_ / "b\tc.csv", circle_log(100, 0.3));
+  const Result r = filter({"a.csv", "b\tc.csv", "-o", "out", "--plan"});
+  EXPECT_EQ(r.code, 1) << r;
+  EXPECT_EQ(r.out, "a.csv\tout/a\n");
+  EXPECT_EQ(r.err,
+            "tsp-filter: error: b\tc.csv: a path with a tab or a line break cannot be a line of "
+            "the plan\n");
+}
+
 // Two logs with the same stem: the second gets name-2, and it is said.
 TEST_F(Batch, ClashingNamesAreNumberedInOrderAndSaid) {
   fs::create_directories(work_ / "x");
@@ -367,8 +379,11 @@ TEST_F(Batch, ReportOverABatchFolder) {
   copy_data("logs");
   Result r = filter({"logs", "-o", "runs", "-q"});
   ASSERT_EQ(r.code, 0) << r;
-  r = run(kReport, {"runs", "-o", "rep", "--no-plots", "-j", "2", "-q"});
+  r = run(kReport, {"runs", "-o", "rep", "--no-plots", "-j", "2"});
   ASSERT_EQ(r.code, 0) << r;
+  // The console's comparison: one line per run, with its matched rows.
+  EXPECT_NE(r.out.find("tsp-report: 4 runs\n  run "), std::string::npos) << r;
+  EXPECT_NE(r.out.find("\n  circle_10hz                 900 "), std::string::npos) << r;
   Csv summary = parse_csv(slurp(work_ / "rep/summary.csv"));
   EXPECT_EQ(summary.column("run"),
             (std::vector<std::string>{"circle_10hz", "eight_bernoulli_30hz", "eight_gerono_20hz",
