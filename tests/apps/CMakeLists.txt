@@ -30,3 +30,13 @@ tsp_add_test(ingest_tool_test
   SOURCES tsp_ingest_test.cpp
   LIBS tsp::vision nlohmann_json::nlohmann_json)
 add_dependencies(ingest_tool_test tsp-ingest tsp-simulate tsp-filter tsp-report)
+
+# tsp-filter and tsp-report over many inputs: folders, -j, batch.csv, --json.
+tsp_add_test(batch_tool_test
+  SOURCES batch_test.cpp
+  LIBS nlohmann_json::nlohmann_json)
+add_dependencies(batch_tool_test tsp-filter tsp-report)
+
+# cmake --install: the tools, their manual pages and bash completion.
+add_test(NAME InstallPutsToolsPagesAndCompletion
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${PROJECT_BINARY_DIR})
