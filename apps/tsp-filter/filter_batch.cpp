@@ -24,6 +24,15 @@ const std::vector<std::string>& batch_log_extensions() {
   return ext;
 }
 
+bool is_log_folder(const fs::path& p) {
+  std::error_code ec;
+  if (!fs::is_directory(p, ec)) return false;
+  if (fs::exists(p / "metadata.yaml", ec)) return true;
+  for (const fs::directory_entry& e : fs::directory_iterator(p, ec))
+    if (e.path().extension() == ".db3") return true;
+  return false;
+}
+
 namespace {
 
 // One log's line of the table: what tsp-filter prints of a single run.
@@ -150,11 +159,12 @@ int run_filter_batch(const FilterBatch& batch) {
       batch.logs,
       [](const fs::path& p) {
         std::error_code ec;
-        return !fs::is_directory(p, ec);
+        return !fs::is_directory(p, ec) || is_log_folder(p);
       },
       [](const fs::path& p) {
         std::error_code ec;
-        return fs::is_regular_file(p, ec) && has_extension(p, batch_log_extensions());
+        return (fs::is_regular_file(p, ec) && has_extension(p, batch_log_extensions())) ||
+               is_log_folder(p);
       },
       "logs (.csv, .txt, .tum, .ulg, .bag, .db3)");
   name_batch_outputs(ins);

@@ -283,7 +283,8 @@ int main(int argc, char** argv) {
   }
   // Several logs, or a folder: one output folder each under OUTDIR.
   std::error_code ec;
-  if (plan || logs.size() > 1 || std::filesystem::is_directory(logs[0], ec)) {
+  if (plan || logs.size() > 1 ||
+      (std::filesystem::is_directory(logs[0], ec) && !tsp::cli::is_log_folder(logs[0]))) {
     tsp::cli::FilterBatch batch{logs, out_dir, jobs, quiet, json, plan, {}, inputs};
     batch.run_one = [&](const std::string& log, const std::string& out,
                         const std::vector<std::filesystem::path>& in) {
