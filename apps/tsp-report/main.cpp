@@ -139,9 +139,9 @@ int main(int argc, char** argv) {
         try {
           if (runs[k].error.empty()) {
             tsp::eval::RunSource& src = sources[k];
-            const tsp::eval::RunInput in = tsp::eval::load_run(
-                src.folder, src.log, truth_file, cmd.truth_path, run_names[k], src.truth_source,
-                cmd.truth_reading);
+            const tsp::eval::RunInput in =
+                tsp::eval::load_run(src.folder, src.log, truth_file, cmd.truth_path, run_names[k],
+                                    src.truth_source, cmd.truth_reading);
             scored[k] = tsp::eval::evaluate_run(in, cmd.settings);
           }
         } catch (...) {

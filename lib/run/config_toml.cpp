@@ -493,18 +493,18 @@ std::string bag_name(const Values& v, const char* key) {
 
 void format_keys(std::vector<SettingKey>& k) {
   static const UlogSelection kDefault;
-  k.push_back({"format",
-               kFormat,
-               "the log's format: auto (recognised), ulog (PX4), ros1 or ros2 (bags), euroc (ground "
-               "truth), tum or csv",
-               Kind::Choice,
-               {"auto", "ulog", "ros1", "ros2", "euroc", "tum", "csv"},
-               [](const FilterConfig& c) -> Values { return {c.format}; },
-               [](FilterConfig& c, const Values& v) {
-                 c.format =
-                     choice(v, "format", {"auto", "ulog", "ros1", "ros2", "euroc", "tum", "csv"});
-               },
-               [](const FilterConfig& c) { return c.format != "auto"; }});
+  k.push_back(
+      {"format",
+       kFormat,
+       "the log's format: auto (recognised), ulog (PX4), ros1 or ros2 (bags), euroc (ground "
+       "truth), tum or csv",
+       Kind::Choice,
+       {"auto", "ulog", "ros1", "ros2", "euroc", "tum", "csv"},
+       [](const FilterConfig& c) -> Values { return {c.format}; },
+       [](FilterConfig& c, const Values& v) {
+         c.format = choice(v, "format", {"auto", "ulog", "ros1", "ros2", "euroc", "tum", "csv"});
+       },
+       [](const FilterConfig& c) { return c.format != "auto"; }});
   k.push_back(
       {"ulog-topic",
        kFormat,

@@ -1027,7 +1027,18 @@ TuneResult tune(const std::vector<PositionLog>& logs, const FilterSettings& star
   result.bounds = best_tuned.bounds;
   result.warnings = best_tuned.warnings;
   result.best = best_row;
-  result.kept_start = !(best_tuned.held_out < result.table[0].held_out);
+  // With the likelihood, by more than chance: the likelihood-ratio test's
+  // 95% threshold, 1.92 per the pieces' rows (a mean per row). Measured on
+  // 16 simulated eights held out: two tunes that won by less than that
+  // were 1.6% and 2.1% worse than the start; none that won by more lost it.
+  double margin = 0;
+  if (options.objective == Objective::Likelihood) {
+    std::size_t rows = 0;
+    for (const PositionLog* p : search.pieces)
+      rows += p->rows.size();
+    margin = 1.92 / static_cast<double>(std::max<std::size_t>(rows, 1));
+  }
+  result.kept_start = !(best_tuned.held_out < result.table[0].held_out - margin);
   result.chosen = result.kept_start ? 0 : best_row;
   if (result.kept_start) {
     result.settings = start;

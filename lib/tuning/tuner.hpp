@@ -207,8 +207,8 @@ struct TuneOptions {
   /// Tune R too where it is estimated from the logs (measurement-noise auto);
   /// otherwise that estimate stays. An R given is always tuned.
   bool tune_r = false;
-  int max_iterations = 200;      ///< per Ceres solve
-  int threads = 2;               ///< folds (and the logs of one solve) run in parallel
+  int max_iterations = 200;  ///< per Ceres solve
+  int threads = 2;           ///< folds (and the logs of one solve) run in parallel
   /// Starting points per candidate: the warm start (the best so far), then
   /// its process noise x0.1 and x10; the best training objective is kept.
   int starts = 3;

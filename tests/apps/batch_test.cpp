@@ -258,7 +258,9 @@ TEST_F(Batch, FolderArgumentTakesItsLogsInNameOrder) {
   fs::create_directories(work_ / "empty");
   r = filter({"empty", "flights/b.csv", "-o", "out2"});
   EXPECT_EQ(r.code, 1) << r;
-  EXPECT_EQ(r.err, "tsp-filter: error: empty: a folder without logs (.csv, .txt, .tum, .ulg, .bag, .db3)\n");
+  EXPECT_EQ(
+      r.err,
+      "tsp-filter: error: empty: a folder without logs (.csv, .txt, .tum, .ulg, .bag, .db3)\n");
 }
 
 // --plan's lines are LOG<TAB>FOLDER: a path that would break them is refused.

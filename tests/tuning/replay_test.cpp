@@ -121,7 +121,7 @@ TEST(Replay, MatchesTheGatedTrackerAtTheRecordingNoise) {
   PositionLog log = eventful_log();
   for (std::size_t i = 50; i < log.rows.size(); i += 97)
     if (log.rows[i].has_position) log.rows[i].z += Vec2(12.0, -9.0);  // well past the gate
-  FilterSettings s;  // the default gate, 0.9999
+  FilterSettings s;                                                   // the default gate, 0.9999
   s.Q = Mat2::Identity() * 0.5;
   s.R = Mat2::Identity() * 0.25;
   const ResolvedSettings rs = resolve(s, log);
