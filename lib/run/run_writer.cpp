@@ -124,6 +124,9 @@ std::string summary_json(const std::string& log_path, const PositionLog& log, co
   // Absolute, so that tsp-report finds the log from any folder.
   j["input"] = std::filesystem::absolute(log_path).lexically_normal().string();
   j["rows"] = log.rows.size();
+  // What the reader said of the log (its format, unit, turn, dropped rows):
+  // the same lines tsp-filter prints, for scripts that read this instead.
+  j["reading"] = log.notes;
   // A latitude/longitude log's local frame, so that the track's metres convert back.
   if (log.geodetic_origin.size() == 3)
     j["origin"] = {{"lat", log.geodetic_origin[0]},

@@ -71,6 +71,11 @@ TEST(TextFormatsTools, ATabLogInNanosecondsRunsAndIsReadAgainByTheReport) {
   const auto ran = s.run(kFilter, {"log.tsv", "-o", "run", "--time-scale", "ns"});
   ASSERT_EQ(ran.code, 0) << ran;
   EXPECT_NE(ran.out.find("fields separated by tab"), std::string::npos) << ran;
+  // The same notes in summary.json, for scripts.
+  const std::string summary_json = slurp(s.work() / "run/summary.json");
+  EXPECT_NE(summary_json.find("\"reading\": ["), std::string::npos) << summary_json;
+  EXPECT_NE(summary_json.find("fields separated by tab"), std::string::npos) << summary_json;
+  EXPECT_NE(summary_json.find("times read as nanoseconds"), std::string::npos) << summary_json;
   EXPECT_NE(slurp(s.work() / "run/config.toml").find("time-scale=\"ns\""), std::string::npos);
   const auto track = parse_csv(slurp(s.work() / "run/track.csv"));
   ASSERT_EQ(track.rows.size(), 200u);
