@@ -45,6 +45,38 @@ std::vector<BatchInput> expand_batch_inputs(const std::vector<std::string>& args
   return inputs;
 }
 
+const std::vector<std::string>& batch_log_extensions() {
+  // The formats tsp reads (CSV of the contract and EuRoC, TUM as .txt or
+  // .tum, PX4 ULog, ROS 1 bags, ROS 2 .db3); other files in a folder
+  // (README.md, the runs' own outputs) are not logs.
+  static const std::vector<std::string> ext = {".csv", ".txt", ".tum", ".ulg", ".bag", ".db3"};
+  return ext;
+}
+
+bool is_log_folder(const fs::path& p) {
+  std::error_code ec;
+  if (!fs::is_directory(p, ec)) return false;
+  if (fs::exists(p / "metadata.yaml", ec)) return true;
+  for (const fs::directory_entry& e : fs::directory_iterator(p, ec))
+    if (e.path().extension() == ".db3") return true;
+  return false;
+}
+
+std::vector<BatchInput> expand_log_inputs(const std::vector<std::string>& args) {
+  return expand_batch_inputs(
+      args,
+      [](const fs::path& p) {
+        std::error_code ec;
+        return !fs::is_directory(p, ec) || is_log_folder(p);
+      },
+      [](const fs::path& p) {
+        std::error_code ec;
+        return (fs::is_regular_file(p, ec) && has_extension(p, batch_log_extensions())) ||
+               is_log_folder(p);
+      },
+      "logs (.csv, .txt, .tum, .ulg, .bag, .db3)");
+}
+
 void name_batch_outputs(std::vector<BatchInput>& inputs) {
   std::set<std::string> taken;
   for (BatchInput& in : inputs) {

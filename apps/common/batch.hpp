@@ -45,6 +45,17 @@ std::vector<BatchInput> expand_batch_inputs(
     const std::function<bool(const std::filesystem::path&)>& is_input,
     const std::function<bool(const std::filesystem::path&)>& is_member, const std::string& what);
 
+/// The log extensions a folder argument expands to.
+const std::vector<std::string>& batch_log_extensions();
+
+/// A folder that is one log, not a folder of logs: a ROS 2 bag (its
+/// metadata.yaml, or a .db3 in it).
+bool is_log_folder(const std::filesystem::path& p);
+
+/// expand_batch_inputs for logs: a file or a log folder is one, another
+/// folder its files of batch_log_extensions() and its log folders.
+std::vector<BatchInput> expand_log_inputs(const std::vector<std::string>& args);
+
 /// Each input's output name, its file name without extension (a folder's
 /// own name); when that is taken by an earlier input, name-2, name-3, ...,
 /// the first free, in command-line order, and `renamed` says so.

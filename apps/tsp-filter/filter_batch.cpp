@@ -16,23 +16,6 @@ namespace tsp::cli {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-const std::vector<std::string>& batch_log_extensions() {
-  // The formats tsp reads (CSV of the contract and EuRoC, TUM as .txt or
-  // .tum, PX4 ULog, ROS 1 bags, ROS 2 .db3); other files in a folder
-  // (README.md, the runs' own outputs) are not logs.
-  static const std::vector<std::string> ext = {".csv", ".txt", ".tum", ".ulg", ".bag", ".db3"};
-  return ext;
-}
-
-bool is_log_folder(const fs::path& p) {
-  std::error_code ec;
-  if (!fs::is_directory(p, ec)) return false;
-  if (fs::exists(p / "metadata.yaml", ec)) return true;
-  for (const fs::directory_entry& e : fs::directory_iterator(p, ec))
-    if (e.path().extension() == ".db3") return true;
-  return false;
-}
-
 namespace {
 
 // One log's line of the table: what tsp-filter prints of a single run.
@@ -155,18 +138,7 @@ json batch_json(const std::string& out_dir, const std::vector<LogRow>& rows, dou
 
 int run_filter_batch(const FilterBatch& batch) {
   const auto start = std::chrono::steady_clock::now();
-  std::vector<BatchInput> ins = expand_batch_inputs(
-      batch.logs,
-      [](const fs::path& p) {
-        std::error_code ec;
-        return !fs::is_directory(p, ec) || is_log_folder(p);
-      },
-      [](const fs::path& p) {
-        std::error_code ec;
-        return (fs::is_regular_file(p, ec) && has_extension(p, batch_log_extensions())) ||
-               is_log_folder(p);
-      },
-      "logs (.csv, .txt, .tum, .ulg, .bag, .db3)");
+  std::vector<BatchInput> ins = expand_log_inputs(batch.logs);
   name_batch_outputs(ins);
   if (batch.plan) {
     // What a Slurm array task or a GNU parallel job runs: one log into its

@@ -25,13 +25,6 @@ struct LogRun {
   double seconds = 0;
 };
 
-/// The log extensions a folder argument expands to.
-const std::vector<std::string>& batch_log_extensions();
-
-/// A folder that is one log, not a folder of logs: a ROS 2 bag (its
-/// metadata.yaml, or a .db3 in it).
-bool is_log_folder(const std::filesystem::path& p);
-
 struct FilterBatch {
   std::vector<std::string> logs;  ///< LOG... as given (files and folders)
   std::string out_dir;            ///< -o: one folder per log inside it

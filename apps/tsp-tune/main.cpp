@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "batch.hpp"
 #include "core/error.hpp"
 #include "filter_options.hpp"
 #include "io/atomic_output.hpp"
@@ -44,7 +45,13 @@ int main(int argc, char** argv) {
     const tsp::FilterSettings start = options.settings();
     tsp::tuning::TuneOptions tuning = cmd.tune_options();
 
-    std::vector<fs::path> inputs(cmd.log_paths.begin(), cmd.log_paths.end());
+    // A folder stands for its logs, as for tsp-filter; all of them are tuned jointly.
+    std::vector<std::string> log_paths;
+    for (const tsp::cli::BatchInput& in : tsp::cli::expand_log_inputs(cmd.log_paths)) {
+      if (!in.error.empty()) throw tsp::InputError(in.path, 0, 0, in.error);
+      log_paths.push_back(in.path);
+    }
+    std::vector<fs::path> inputs(log_paths.begin(), log_paths.end());
     if (auto* c = app.get_config_ptr(); c && c->count() > 0)
       inputs.emplace_back(c->as<std::string>());
     std::vector<fs::path> files{cmd.config_path};
@@ -59,7 +66,7 @@ int main(int argc, char** argv) {
     std::vector<tsp::PositionLog> logs;
     std::size_t rows = 0;
     const tsp::LogReadOptions reading = options.config().read_options();
-    for (const std::string& path : cmd.log_paths) {
+    for (const std::string& path : log_paths) {
       logs.push_back(tsp::read_log(path, reading));
       rows += logs.back().rows.size();
     }

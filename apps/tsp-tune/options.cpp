@@ -63,8 +63,10 @@ tuning::TuneOptions TuneCommand::tune_options() const {
 void add_tune_options(CLI::App& app, TuneCommand& o) {
   app.description(kDescription);
   app.get_formatter()->column_width(34);
-  app.add_option("LOG", o.log_paths,
-                 "position logs (CSV: t,pe,pn[,...], see README), tuned jointly")
+  app.add_option(
+         "LOG", o.log_paths,
+         "position logs (any format tsp-filter reads) or folders of them, all tuned jointly "
+         "(one config)")
       ->required()
       ->configurable(false);
   app.add_option("-o,--output", o.config_path,

@@ -125,6 +125,20 @@ TEST_F(TspTune, TunesSeveralLogsAgainstTruthQuietly) {
   EXPECT_NE(config.find("# objective: truth-rmse"), std::string::npos);
   EXPECT_EQ(run(kFilter + " b.csv -o out --config sub/tuned.toml -q").code, 0);
 
+  // A folder stands for its logs: the same two, the same tune, the same
+  // settings (the header names the logs by path, so only the settings are compared).
+  fs::create_directory(dir_ / "flights");
+  fs::copy_file(dir_ / "a.csv", dir_ / "flights" / "a.csv");
+  fs::copy_file(dir_ / "b.csv", dir_ / "flights" / "b.csv");
+  std::ofstream(dir_ / "flights" / "notes.md") << "not a log\n";
+  const Result f = run(kTune + " flights -o folder.toml --objective truth-rmse -q --no-refine");
+  ASSERT_EQ(f.code, 0) << f.err;
+  EXPECT_EQ(toml_values(slurp(dir_ / "folder.toml")), toml_values(config));
+  fs::create_directory(dir_ / "empty");
+  const Result e = run(kTune + " empty -o e.toml -q");
+  EXPECT_EQ(e.code, 1);
+  EXPECT_NE(e.err.find("empty: a folder without logs"), std::string::npos) << e.err;
+
   const Result p =
       run(kTune + " a.csv b.csv -o predict.toml --objective prediction --horizon 2 -q --no-refine");
   ASSERT_EQ(p.code, 0) << p.err;
