@@ -8,7 +8,9 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
 #include "batch.hpp"
+
 #include "core/error.hpp"
 #include "filter_options.hpp"
 #include "io/atomic_output.hpp"
@@ -22,6 +24,40 @@ namespace {
 namespace fs = std::filesystem;
 using tsp::tuning::Candidate;
 using tsp::tuning::matrix_text;
+
+}  // namespace
+
+namespace {
+
+// What the console says, for scripts: the choice, the scores, the noise,
+// the warnings and the files written.
+std::string result_json(const tsp::tuning::TuneResult& r, const std::vector<tsp::PositionLog>& logs,
+                        const tsp::tuning::TuneOptions& tuning, const tsp::cli::TuneCommand& cmd) {
+  using nlohmann::json;
+  const tsp::tuning::Candidate& chosen = r.table[r.chosen];
+  const auto matrix = [](const tsp::Mat2& m) {
+    return json{{m(0, 0), m(0, 1)}, {m(1, 0), m(1, 1)}};
+  };
+  json j;
+  j["tool"] = "tsp-tune";
+  j["logs"] = json::array();
+  for (const tsp::PositionLog& log : logs)
+    j["logs"].push_back({{"path", log.path}, {"rows", log.rows.size()}});
+  j["objective"] = tsp::tuning::to_string(tuning.objective);
+  j["held_out_scheme"] = r.held_out_scheme;
+  j["kept_start"] = r.kept_start;
+  j["held_out"] = {{"start", r.table.front().held_out}, {"chosen", chosen.held_out}};
+  j["fit_window"] = chosen.window.str();
+  j["baseline"] = chosen.baseline.str();
+  j["Q"] = matrix(r.settings.Q);
+  j["R"] = matrix(r.settings.R);
+  j["r_from_estimate"] = r.r_from_estimate;
+  j["candidates"] = r.table.size() - 1;
+  j["warnings"] = r.warnings;
+  j["config"] = cmd.config_path;
+  j["table"] = cmd.table_path.empty() ? json(nullptr) : json(cmd.table_path);
+  return j.dump(2);
+}
 
 }  // namespace
 
@@ -99,6 +135,10 @@ int main(int argc, char** argv) {
 
     for (const std::string& w : r.warnings)  // even with --quiet: it is about the result
       std::fprintf(stderr, "tsp-tune: warning: %s\n", w.c_str());
+    if (cmd.json) {
+      std::printf("%s\n", result_json(r, logs, tuning, cmd).c_str());
+      return 0;
+    }
     if (!cmd.quiet) {
       const double seconds =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - start_time).count();

@@ -76,6 +76,9 @@ void add_tune_options(CLI::App& app, TuneCommand& o) {
   app.add_option("--table", o.table_path, "tuning table to write (CSV, one row per candidate)")
       ->configurable(false);
   app.add_flag("-q,--quiet", o.quiet, "print nothing but errors")->configurable(false);
+  app.add_flag("--json", o.json,
+               "print the result as one JSON document on stdout instead (for scripts)")
+      ->configurable(false);
   app.add_option("--objective", o.objective_name, "what is minimised")
       ->check(CLI::IsMember({"likelihood", "truth-rmse", "prediction"}))
       ->capture_default_str()

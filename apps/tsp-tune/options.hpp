@@ -24,7 +24,7 @@ struct TuneCommand {
   std::string config_path;             ///< -o
   std::string table_path;              ///< --table; empty: none
   std::string objective_name = "likelihood";
-  bool quiet = false, no_refine = false;
+  bool quiet = false, no_refine = false, json = false;
   tuning::TuneOptions tuning;  ///< all but the objective and refine
 
   /// The tuning options, the objective and refine from their words,

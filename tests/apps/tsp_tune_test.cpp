@@ -16,6 +16,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "../support/csv_table.hpp"
 #include "../support/tool_runner.hpp"
 
@@ -134,6 +136,19 @@ TEST_F(TspTune, TunesSeveralLogsAgainstTruthQuietly) {
   const Result f = run(kTune + " flights -o folder.toml --objective truth-rmse -q --no-refine");
   ASSERT_EQ(f.code, 0) << f.err;
   EXPECT_EQ(toml_values(slurp(dir_ / "folder.toml")), toml_values(config));
+  // --json: the same result for scripts, on stdout alone.
+  const Result js = run(kTune + " a.csv b.csv -o j.toml --objective truth-rmse --no-refine --json");
+  ASSERT_EQ(js.code, 0) << js.err;
+  const nlohmann::json j = nlohmann::json::parse(js.out);
+  const auto kv = toml_values(slurp(dir_ / "j.toml"));
+  EXPECT_EQ(j.at("logs").size(), 2u);
+  EXPECT_EQ(j.at("logs")[0].at("rows").get<int>(), 600);
+  EXPECT_EQ(j.at("objective"), "truth-rmse");
+  EXPECT_NEAR(j.at("Q")[0][0].get<double>(), std::stod(kv.at("q-ee")), 1e-12);
+  EXPECT_EQ("\"" + j.at("fit_window").get<std::string>() + "\"", kv.at("fit-window"));
+  EXPECT_EQ(j.at("config"), "j.toml");
+  EXPECT_LE(j.at("held_out").at("chosen").get<double>(),
+            j.at("held_out").at("start").get<double>());
   fs::create_directory(dir_ / "empty");
   const Result e = run(kTune + " empty -o e.toml -q");
   EXPECT_EQ(e.code, 1);
