@@ -1029,8 +1029,8 @@ TuneResult tune(const std::vector<PositionLog>& logs, const FilterSettings& star
   result.best = best_row;
   // With the likelihood, by more than chance: the likelihood-ratio test's
   // 95% threshold, 1.92 per the pieces' rows (a mean per row). Measured on
-  // 16 simulated eights held out: two tunes that won by less than that
-  // were 1.6% and 2.1% worse than the start; none that won by more lost it.
+  // 16 simulated eights held out: the two tunes that won by less than that
+  // were 1.6% and 2.1% worse than the start, and now keep it (README).
   double margin = 0;
   if (options.objective == Objective::Likelihood) {
     std::size_t rows = 0;
