@@ -128,6 +128,19 @@ bool is_transform(const std::string& type) {
   return t == "tf2_msgs/TFMessage" || t == "tf/tfMessage" || t == "geometry_msgs/TransformStamped";
 }
 
+void choose_child_frame(Track& track, const BagSelection& want, const std::string& name) {
+  const std::vector<std::string>& children = track.topic.child_frames;
+  track.child_frame =
+      want.child_frame.empty() && !children.empty() ? children.front() : want.child_frame;
+  if (std::find(children.begin(), children.end(), track.child_frame) != children.end()) return;
+  std::string names;
+  for (const std::string& c : children)
+    names += (names.empty() ? "" : ", ") + c;
+  throw InputError(name, 0, 0,
+                   "no child frame " + track.child_frame + " on " + track.topic.name +
+                       " (--child-frame NAME); it has: " + names);
+}
+
 const Topic& choose_topic(const std::vector<Topic>& topics, const BagSelection& want,
                           const std::string& name) {
   static const std::string kTypes =

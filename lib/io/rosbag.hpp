@@ -64,6 +64,11 @@ bool is_transform(const std::string& type);
 const Topic& choose_topic(const std::vector<Topic>& topics, const BagSelection& want,
                           const std::string& name);
 
+/// Sets track.child_frame of a transform topic: the one `want` names, or
+/// the first of track.topic.child_frames; throws InputError (file `name`)
+/// naming the frames there are when it is not among them.
+void choose_child_frame(Track& track, const BagSelection& want, const std::string& name);
+
 /// The log of `track` (the file `name`): t = header.stamp, or the receive
 /// time where the stamp is zero; pe, pn, pu = x, y, z (REP-103: a world
 /// frame is east-north-up); in stamp order, a message repeated at the same

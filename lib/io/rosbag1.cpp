@@ -176,19 +176,7 @@ bag::Track read_track(const rosbag::Bag& b, const BagSelection& want, const std:
   track.topic = bag::choose_topic(all, want, path);
   find_child_frames(b, path, track.topic);  // of the chosen topic only: a bag's /tf is large
   const std::string& type = track.topic.type;
-  if (bag::is_transform(type)) {
-    const std::vector<std::string>& children = track.topic.child_frames;
-    track.child_frame =
-        want.child_frame.empty() && !children.empty() ? children.front() : want.child_frame;
-    if (std::find(children.begin(), children.end(), track.child_frame) == children.end()) {
-      std::string names;
-      for (const std::string& c : children)
-        names += (names.empty() ? "" : ", ") + c;
-      throw InputError(path, 0, 0,
-                       "no child frame " + track.child_frame + " on " + track.topic.name +
-                           " (--child-frame NAME); it has: " + names);
-    }
-  }
+  if (bag::is_transform(type)) bag::choose_child_frame(track, want, path);
   rosbag::View view(b, rosbag::TopicQuery(track.topic.name));
   std::size_t index = 0;
   for (const rosbag::MessageInstance& m : view) {

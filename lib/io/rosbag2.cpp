@@ -293,19 +293,7 @@ bag::Track read(const std::string& file, const BagSelection& want, const std::st
         path, 0, 0,
         "topic " + track.topic.name + " is serialized as '" + row.serialization + "', not cdr");
   const std::string type = bag::ros1_type(track.topic.type);
-  if (bag::is_transform(type)) {
-    const std::vector<std::string>& children = track.topic.child_frames;
-    track.child_frame =
-        want.child_frame.empty() && !children.empty() ? children.front() : want.child_frame;
-    if (std::find(children.begin(), children.end(), track.child_frame) == children.end()) {
-      std::string names;
-      for (const std::string& c : children)
-        names += (names.empty() ? "" : ", ") + c;
-      throw InputError(path, 0, 0,
-                       "no child frame " + track.child_frame + " on " + track.topic.name +
-                           " (--child-frame NAME); it has: " + names);
-    }
-  }
+  if (bag::is_transform(type)) bag::choose_child_frame(track, want, path);
   Database::Query q(
       db, "SELECT timestamp, data FROM messages WHERE topic_id = ? ORDER BY timestamp, id");
   q.bind(1, row.id);

@@ -37,6 +37,15 @@ FilterSettings given_r() {
 
 using testing::simulated_log;
 
+// One candidate: fit-window 2 s, baseline 0.5 s, no refinement.
+TuneOptions one_candidate() {
+  TuneOptions o;
+  o.refine = false;
+  o.windows = {2};
+  o.baselines = {0.5};
+  return o;
+}
+
 sim::Scenario eight(double duration = 60, std::uint64_t seed = 1) {
   sim::Scenario sc;  // gerono, 20 m, 4.5 m/s, 20 Hz, sigma 0.5 m
   sc.duration = duration;
@@ -406,10 +415,7 @@ TEST(Tune, KeepsTheGateItWasGiven) {
   start.gate.max_speed = 9;
   start.gate.fence = {Vec2(-100, -100), Vec2(100, 100), true};
   start.fit_source = FitSource::Filtered;
-  TuneOptions options;
-  options.refine = false;
-  options.baselines = {0.5};
-  options.windows = {2};
+  TuneOptions options = one_candidate();
   const TuneResult r = tune({simulated_log(eight(30))}, start, options);
   EXPECT_EQ(r.settings.gate.nis, 13.8);
   EXPECT_EQ(r.settings.gate.probability, 0.99);
@@ -498,10 +504,7 @@ TEST(Tune, HoldsRAtItsBoundAndGoesOnOnTheRealRacingLaps) {
 // tunes it from there.
 TEST(Tune, KeepsTheNoiseEstimateAsRUnlessAskedToTuneIt) {
   const PositionLog log = simulated_log(eight(40));
-  TuneOptions options;
-  options.refine = false;
-  options.windows = {2};
-  options.baselines = {0.5};
+  TuneOptions options = one_candidate();
   const TuneResult kept = tune({log}, FilterSettings{}, options);
   EXPECT_TRUE(kept.r_from_estimate);
   ASSERT_FALSE(kept.kept_start);
@@ -524,10 +527,7 @@ TEST(Tune, KeepsTheNoiseEstimateAsRUnlessAskedToTuneIt) {
 // slots set equal by the test, not tied by the parameters).
 TEST(Tune, TunesOneQForBothAxesAtTheIsotropicOptimum) {
   const PositionLog log = simulated_log(eight(40));
-  TuneOptions options;
-  options.refine = false;
-  options.windows = {2};
-  options.baselines = {0.5};
+  TuneOptions options = one_candidate();
   const TuneResult r = tune({log}, given_r(), options);
   ASSERT_EQ(r.table.size(), 2u);
   const Mat2 Q = r.table[1].settings.Q;
@@ -622,10 +622,7 @@ TEST(TuningProblem, HoldsRAtTheNoiseEstimatesLowerLimitWhereTheLikelihoodRunsItT
   EXPECT_LT(problem.evaluate(below), s.cost);
 
   // Through the tune: the table's row says so and the warning names it.
-  TuneOptions options;
-  options.refine = false;
-  options.windows = {2};
-  options.baselines = {0.5};
+  TuneOptions options = one_candidate();
   options.tune_r = true;  // by default the estimate itself stays
   const TuneResult r = tune({log}, FilterSettings{}, options);
   ASSERT_EQ(r.table.size(), 2u);
@@ -645,10 +642,7 @@ TEST(TuningProblem, HoldsRAtTheNoiseEstimatesLowerLimitWhereTheLikelihoodRunsItT
 // it, and the warning says so by name.
 TEST(Tune, WarnsOfAParameterTheObjectiveIsFlatIn) {
   const PositionLog log = simulated_log(eight(60));
-  TuneOptions options;
-  options.refine = false;
-  options.windows = {2};
-  options.baselines = {0.5};
+  TuneOptions options = one_candidate();
   options.tune_p0 = true;
   const TuneResult r = tune({log}, given_r(), options);
   ASSERT_EQ(r.table.size(), 2u);
@@ -671,10 +665,7 @@ TEST(Tune, SeveralStartsFindABetterOptimumThanOneBadStart) {
   const PositionLog log = simulated_log(eight(40));
   FilterSettings start = given_r();
   start.Q = Mat2::Identity() * 1e6;
-  TuneOptions options;
-  options.refine = false;
-  options.windows = {2};
-  options.baselines = {0.5};
+  TuneOptions options = one_candidate();
   options.objective = Objective::TruthRmse;
   options.max_iterations = 1;
   options.starts = 1;
