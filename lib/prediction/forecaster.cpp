@@ -109,6 +109,9 @@ std::size_t Forecaster::forecast(double t, std::vector<Prediction>& out) {
     } else {
       combine(k, t, out_k);
     }
+    // P exactly symmetric, as the track's (METHOD.md item 8): the
+    // calibration's products round the two off-diagonals apart.
+    out_k.P(0, 1) = out_k.P(1, 0) = 0.5 * (out_k.P(0, 1) + out_k.P(1, 0));
     out.push_back(out_k);
     ++made_[k][static_cast<std::size_t>(out_k.source)];
     ++n;
