@@ -2,6 +2,7 @@
 
 #include "config_format.hpp"
 #include "core/error.hpp"
+#include "core/printable.hpp"
 #include "io/config_reader.hpp"
 #include "io/csv_reader.hpp"
 
@@ -25,7 +26,7 @@ const char* type_name(SettingKey::Kind kind) {
 
 FilterOptions::FilterOptions(CLI::App& app, const FilterConfig& initial)
     : app_(app), initial_(initial) {
-  use_tsp_config_format(app);
+  use_tsp_config_format(app, true);
   using Kind = SettingKey::Kind;
   for (const SettingKey& k : setting_keys()) {
     const std::string flag = std::string("--") + k.key;
@@ -35,7 +36,8 @@ FilterOptions::FilterOptions(CLI::App& app, const FilterConfig& initial)
       opt = app.add_flag(flag, flags_.emplace_back(false), k.help);
     } else if (k.is_array()) {
       opt = app.add_option(flag, lists_.emplace_back(), k.help);
-      if (k.kind == Kind::List) opt->delimiter(',');
+      // No CLI11 delimiter: it drops empty items ("0.5,,1" read as 0.5,1);
+      // config() splits, keeping them, so that they are refused.
       if (!now.empty()) opt->default_str(config_array(now));
     } else {
       opt = app.add_option(flag, scalars_.emplace_back(), k.help);
@@ -74,6 +76,8 @@ FilterConfig FilterOptions::config() const {
     if (r.option->count() == 0) continue;
     if (is_flag)
       apply_setting(k, c, {flags_[i] ? "true" : "false"});
+    else if (k.kind == Kind::List)
+      apply_setting(k, c, split_items(lists_[i]));
     else if (is_list)
       apply_setting(k, c, lists_[i]);
     else
@@ -98,7 +102,8 @@ FilterConfig FilterOptions::config() const {
       s.Q = Mat2::Identity() * q;
       s.process_noise_from_log = false;
     } else {
-      throw ConfigError("--q: expected auto or a process noise PSD >= 0 m^2/s, got '" + q_ + "'");
+      throw ConfigError("--q: expected auto or a process noise PSD >= 0 m^2/s, got " +
+                        quoted_excerpt(q_));
     }
   }
   // R given by value (flag or config file) and no word on where it comes
@@ -117,8 +122,8 @@ FilterConfig FilterOptions::config() const {
       s.R = Mat2::Identity() * sigma * sigma;
       s.noise_from_log = false;
     } else {
-      throw ConfigError("--sigma: expected auto or a standard deviation > 0 m, got '" + sigma_ +
-                        "'");
+      throw ConfigError("--sigma: expected auto or a standard deviation > 0 m, got " +
+                        quoted_excerpt(sigma_));
     }
   }
   // A NIS threshold and no word of a probability (a config from before

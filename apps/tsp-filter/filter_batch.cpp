@@ -1,4 +1,5 @@
 #include "filter_batch.hpp"
+#include "core/printable.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -109,10 +110,10 @@ LogRow run_row(const FilterBatch& batch, const BatchInput& in, const std::string
     run.smoothed.clear();
     r.run = std::move(run);
   } catch (const ConfigError& e) {
-    r.error = e.what();
+    r.error = tsp::printable(e.what());
     r.settings_error = true;
   } catch (const std::exception& e) {
-    r.error = e.what();
+    r.error = tsp::printable(e.what());
   }
   if (!r.error.empty()) r.error = failure_line(in.path, r.error);
   return r;
@@ -167,7 +168,7 @@ int run_filter_batch(const FilterBatch& batch) {
     fs::create_directories(out_dir, ec);
     if (ec) throw OutputError(batch.out_dir + ": cannot create output folder: " + ec.message());
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "tsp-filter: error: %s\n", e.what());
+    std::fprintf(stderr, "tsp-filter: error: %s\n", tsp::printable(e.what()).c_str());
     return 1;
   }
 
@@ -196,7 +197,7 @@ int run_filter_batch(const FilterBatch& batch) {
   try {
     write_file_atomically(table_path, table_csv(kColumns, cells), inputs);
   } catch (const std::exception& e) {
-    bar.print(stderr, std::string("tsp-filter: error: ") + e.what());
+    bar.print(stderr, std::string("tsp-filter: error: ") + tsp::printable(e.what()));
     code = std::max(code, 1);
   }
   const double seconds =

@@ -9,7 +9,9 @@
 #include <string>
 
 #include "batch.hpp"
+#include "config_format.hpp"
 #include "core/error.hpp"
+#include "core/printable.hpp"
 #include "filter_batch.hpp"
 #include "filter_options.hpp"
 #include "io/atomic_output.hpp"
@@ -68,7 +70,7 @@ int list_topics(const std::string& path) {
     std::fputs(table.c_str(), stdout);
     return 0;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "tsp-filter: error: %s\n", e.what());
+    std::fprintf(stderr, "tsp-filter: error: %s\n", tsp::printable(e.what()).c_str());
     return 1;
   }
 }
@@ -240,7 +242,7 @@ int main(int argc, char** argv) {
   app.add_flag("--smooth", smooth, "also write smoothed.csv (RTS smoother; not with --model imm)")
       ->configurable(false);
   app.add_option("-j,--jobs", jobs, "logs filtered at once, in a batch (default: every core)")
-      ->check(CLI::PositiveNumber)
+      ->check(tsp::cli::positive_number())
       ->configurable(false)
       ->group("Batch");
   app.add_flag("--json", json, "print a summary as JSON on stdout (one entry per log) instead")
@@ -259,7 +261,7 @@ int main(int argc, char** argv) {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     if (e.get_exit_code() == 0) return app.exit(e);  // --help
-    std::fprintf(stderr, "tsp-filter: error: %s (see --help)\n", e.what());
+    std::fprintf(stderr, "tsp-filter: error: %s (see --help)\n", tsp::printable(e.what()).c_str());
     return 2;
   }
   if (!topics_path.empty()) return list_topics(topics_path);
@@ -278,7 +280,7 @@ int main(int argc, char** argv) {
     rq.smooth = smooth;
     if (smooth) tsp::check_smoothable(rq.config.settings.model);
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "tsp-filter: error: %s\n", e.what());
+    std::fprintf(stderr, "tsp-filter: error: %s\n", tsp::printable(e.what()).c_str());
     return dynamic_cast<const tsp::ConfigError*>(&e) ? 2 : 1;
   }
   // Several logs, or a folder: one output folder each under OUTDIR.
@@ -305,12 +307,12 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "tsp-filter: warning: %s: %s\n", log_path.c_str(), w.c_str());
     if (!quiet && !json) print_run(log_path, out_dir, *result, rq);
   } catch (const tsp::ConfigError& e) {
-    std::fprintf(stderr, "tsp-filter: error: %s\n", e.what());
-    failed = tsp::cli::failure_line(log_path, e.what());
+    std::fprintf(stderr, "tsp-filter: error: %s\n", tsp::printable(e.what()).c_str());
+    failed = tsp::cli::failure_line(log_path, tsp::printable(e.what()));
     code = 2;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "tsp-filter: error: %s\n", e.what());
-    failed = tsp::cli::failure_line(log_path, e.what());
+    std::fprintf(stderr, "tsp-filter: error: %s\n", tsp::printable(e.what()).c_str());
+    failed = tsp::cli::failure_line(log_path, tsp::printable(e.what()));
     code = 1;
   }
   if (json)

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "core/error.hpp"
+#include "core/printable.hpp"
 #include "io/atomic_output.hpp"
 #include "options.hpp"
 #include "overlay/overlay.hpp"
@@ -80,7 +81,7 @@ int main(int argc, char** argv) {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     if (e.get_exit_code() == 0) return app.exit(e);  // --help
-    std::fprintf(stderr, "%s: error: %s (see --help)\n", kName, e.what());
+    std::fprintf(stderr, "%s: error: %s (see --help)\n", kName, tsp::printable(e.what()).c_str());
     return 2;
   }
 
@@ -125,10 +126,10 @@ int main(int argc, char** argv) {
     if (!cli.quiet) print_summary(cli, s, projection, decode);
     return 0;
   } catch (const tsp::ConfigError& e) {
-    std::fprintf(stderr, "%s: error: %s\n", kName, e.what());
+    std::fprintf(stderr, "%s: error: %s\n", kName, tsp::printable(e.what()).c_str());
     return 2;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "%s: error: %s\n", kName, e.what());
+    std::fprintf(stderr, "%s: error: %s\n", kName, tsp::printable(e.what()).c_str());
     return 1;
   }
 }

@@ -1,5 +1,7 @@
 #include "options.hpp"
 
+#include "config_format.hpp"
+
 #include <sstream>
 #include <string_view>
 
@@ -189,6 +191,7 @@ void add_ingest_options(CLI::App& app, IngestCli& cli) {
   app.add_flag("-q,--quiet", cli.quiet, "print nothing but errors; no progress bar")
       ->configurable(false);
   app.set_config("--config", "", "read settings from a TOML file (keys: the long option names)");
+  tsp::cli::use_tsp_config_format(app);  // errors with FILE:LINE, as every tool's
   app.allow_config_extras(false);
 
   add_detector_options(app, cli.options);

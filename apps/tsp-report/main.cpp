@@ -9,11 +9,13 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <set>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "batch.hpp"
 #include "core/error.hpp"
+#include "core/printable.hpp"
 #include "evaluation/plots.hpp"
 #include "evaluation/report.hpp"
 #include "evaluation/report_json.hpp"
@@ -73,13 +75,13 @@ int main(int argc, char** argv) {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     if (e.get_exit_code() == 0) return app.exit(e);  // --help
-    std::fprintf(stderr, "tsp-report: error: %s (see --help)\n", e.what());
+    std::fprintf(stderr, "tsp-report: error: %s (see --help)\n", tsp::printable(e.what()).c_str());
     return 2;
   }
   try {
     tsp::cli::resolve_report_options(app, cmd);
   } catch (const tsp::ConfigError& e) {
-    std::fprintf(stderr, "tsp-report: error: %s\n", e.what());
+    std::fprintf(stderr, "tsp-report: error: %s\n", tsp::printable(e.what()).c_str());
     return 2;
   }
 
@@ -91,7 +93,7 @@ int main(int argc, char** argv) {
   const bool batch = runs.size() > 1;
   std::vector<std::string> failed;  // one line each, in the order of the runs
   const auto fail = [&](std::size_t k, const std::exception& e) {
-    runs[k].error = tsp::cli::failure_line(runs[k].path, e.what());
+    runs[k].error = tsp::cli::failure_line(runs[k].path, tsp::printable(e.what()));
     std::fprintf(stderr, "tsp-report: error: %s\n", runs[k].error.c_str());
   };
 
@@ -120,8 +122,17 @@ int main(int argc, char** argv) {
     tsp::OutputSet out(cmd.out_dir, inputs);
 
     std::optional<tsp::eval::TimedPath> truth_file;
-    if (!cmd.truth_path.empty())
-      truth_file = tsp::eval::read_truth_file(cmd.truth_path, cmd.truth_reading);
+    if (!cmd.truth_path.empty()) {
+      try {
+        truth_file = tsp::eval::read_truth_file(cmd.truth_path, cmd.truth_reading);
+      } catch (const tsp::InputError& e) {
+        // The reader names the log's flag; for the truth it is --truth-time-scale.
+        std::string line = e.what();
+        if (const auto at = line.find("say --time-scale "); at != std::string::npos)
+          line.replace(at, 17, "say --truth-time-scale ");
+        throw std::runtime_error(line);
+      }
+    }
     if (!cmd.interceptor_log.empty())
       cmd.settings.interceptor->log = tsp::eval::read_interceptor_log(cmd.interceptor_log);
 
@@ -220,7 +231,7 @@ int main(int argc, char** argv) {
     }
     return failed.empty() ? 0 : 1;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "tsp-report: error: %s\n", e.what());
+    std::fprintf(stderr, "tsp-report: error: %s\n", tsp::printable(e.what()).c_str());
     return 1;
   }
 }

@@ -53,7 +53,7 @@ void add_report_options(CLI::App& app, ReportCommand& o) {
       ->group("Output");
   o.jobs = default_jobs();
   app.add_option("-j,--jobs", o.jobs, "runs evaluated at once (default: every core)")
-      ->check(CLI::PositiveNumber)
+      ->check(tsp::cli::positive_number())
       ->configurable(false)
       ->group("Output");
   app.add_option("--truth", o.truth_path,
@@ -84,7 +84,7 @@ void add_report_options(CLI::App& app, ReportCommand& o) {
   app.add_option("--max-dt", o.settings.association.max_dt,
                  "truth must lie this close on both sides of an estimate (nearest: to it) [s]")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber)
+      ->check(tsp::cli::positive_number())
       ->group("Time association");
   app.add_option("--association", o.association,
                  "how estimate and truth are paired: interpolate (truth on both sides within "
@@ -95,7 +95,7 @@ void add_report_options(CLI::App& app, ReportCommand& o) {
   app.add_option("--intercept", o.settings.intercept_horizon,
                  "interception horizon of the final-point error in summary.csv [s] "
                  "(default: each run's longest)")
-      ->check(CLI::PositiveNumber)
+      ->check(tsp::cli::positive_number())
       ->group("Metrics");
   app.add_option("--from-t", o.from_t,
                  "score from this time on: track rows and predictions made at t >= T [s]")

@@ -12,6 +12,7 @@
 
 #include "command_line.hpp"
 #include "core/error.hpp"
+#include "core/printable.hpp"
 #include "io/atomic_output.hpp"
 #include "options.hpp"
 #include "simulate/scenario.hpp"
@@ -26,7 +27,7 @@ std::string one_line(std::string text) {
     text.pop_back();
   for (char& c : text)
     if (c == '\n' || c == '\r') c = ' ';
-  return text;
+  return tsp::printable(text);
 }
 
 int fail(const std::string& message, int code) {

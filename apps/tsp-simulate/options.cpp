@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <vector>
 
+#include "config_format.hpp"
 #include "core/error.hpp"
 #include "number_list.hpp"
 
@@ -151,7 +152,8 @@ void add_options(CLI::App& app, SimulateOptions& o) {
                  "Read settings from a TOML file, one per line by long name: rate = 20, "
                  "shape = \"circle\" (the command line wins)")
       ->type_name("FILE");
-  app.allow_config_extras(false);  // a misspelt key is an error, not a silent default
+  tsp::cli::use_tsp_config_format(app);  // errors with FILE:LINE, as every tool's
+  app.allow_config_extras(false);        // a misspelt key is an error, not a silent default
 }
 
 sim::Scenario scenario(const SimulateOptions& o) {

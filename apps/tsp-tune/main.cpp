@@ -10,6 +10,7 @@
 
 #include <nlohmann/json.hpp>
 #include "batch.hpp"
+#include "core/printable.hpp"
 
 #include "core/error.hpp"
 #include "filter_options.hpp"
@@ -72,7 +73,7 @@ int main(int argc, char** argv) {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     if (e.get_exit_code() == 0) return app.exit(e);  // --help
-    std::fprintf(stderr, "tsp-tune: error: %s (see --help)\n", e.what());
+    std::fprintf(stderr, "tsp-tune: error: %s (see --help)\n", tsp::printable(e.what()).c_str());
     return 2;
   }
 
@@ -182,13 +183,13 @@ int main(int argc, char** argv) {
     }
     return 0;
   } catch (const tsp::ConfigError& e) {
-    std::fprintf(stderr, "tsp-tune: error: %s\n", e.what());
+    std::fprintf(stderr, "tsp-tune: error: %s\n", tsp::printable(e.what()).c_str());
     return 2;
   } catch (const tsp::tuning::SolverError& e) {
-    std::fprintf(stderr, "tsp-tune: error: solver failed: %s\n", e.what());
+    std::fprintf(stderr, "tsp-tune: error: solver failed: %s\n", tsp::printable(e.what()).c_str());
     return 1;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "tsp-tune: error: %s\n", e.what());
+    std::fprintf(stderr, "tsp-tune: error: %s\n", tsp::printable(e.what()).c_str());
     return 1;
   }
 }

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "core/error.hpp"
+#include "core/printable.hpp"
 
 namespace tsp {
 
@@ -25,7 +26,7 @@ const char* to_string(FilterModel m) {
 FilterModel parse_filter_model(const std::string& name) {
   for (FilterModel m : {FilterModel::Circle, FilterModel::Cv, FilterModel::Ctrv, FilterModel::Imm})
     if (name == to_string(m)) return m;
-  throw ConfigError("model: expected circle, cv, ctrv or imm, got '" + name + "'");
+  throw ConfigError("model: expected circle, cv, ctrv or imm, got " + quoted_excerpt(name));
 }
 
 int SampleSpan::samples(double dt, int min) const {
@@ -52,8 +53,8 @@ SampleSpan SampleSpan::parse(const std::string& text, const std::string& key) {
   if (s.empty() || res.ec != std::errc() || res.ptr != end || !std::isfinite(span.value) ||
       !(span.value > 0) || (!span.seconds && !whole))
     throw ConfigError(key +
-                      ": expected a whole number of samples (\"10\") or seconds (\"0.5s\"), got '" +
-                      text + "'");
+                      ": expected a whole number of samples (\"10\") or seconds (\"0.5s\"), got " +
+                      quoted_excerpt(text));
   return span;
 }
 
@@ -97,7 +98,8 @@ void FilterSettings::validate() const {
   if (predict_every < 1) throw ConfigError("predict-every must be >= 1");
   if (predictor != "paper" && predictor != "cv" && predictor != "ct" && predictor != "lap" &&
       predictor != "auto")
-    throw ConfigError("predictor: expected paper, cv, ct, lap or auto, got '" + predictor + "'");
+    throw ConfigError("predictor: expected paper, cv, ct, lap or auto, got " +
+                      quoted_excerpt(predictor));
   if (!(lap_radius > 0) || !std::isfinite(lap_radius))
     throw ConfigError("lap-radius must be a finite number of metres > 0");
   if (lap_passages < 1) throw ConfigError("lap-passages must be >= 1");

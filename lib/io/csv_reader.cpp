@@ -5,6 +5,7 @@
 #include <cstdlib>
 
 #include "core/error.hpp"
+#include "core/printable.hpp"
 
 namespace tsp {
 
@@ -12,11 +13,7 @@ namespace {
 
 // Long cells are cut so that a message stays one readable line.
 std::string quoted(std::string_view s) {
-  constexpr std::size_t kMax = 40;
-  std::string q = "'";
-  q.append(s.substr(0, kMax));
-  if (s.size() > kMax) q.append("...");
-  return q.append("'");
+  return quoted_excerpt(s);  // a NUL or a line end in it written \xNN
 }
 
 }  // namespace

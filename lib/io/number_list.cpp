@@ -4,6 +4,7 @@
 #include <string_view>
 
 #include "core/error.hpp"
+#include "core/printable.hpp"
 #include "io/csv_reader.hpp"
 
 namespace tsp {
@@ -20,13 +21,13 @@ std::vector<double> number_list(const std::string& option, const std::string& te
     number.remove_suffix(number.size() - (number.find_last_not_of(" \t") + 1));
     double x = 0;
     if (tsp::parse_number(number, x) != NumberParse::Ok)
-      throw ConfigError(option + ": '" + cell + "' is not a number");
+      throw ConfigError(option + ": " + quoted_excerpt(cell) + " is not a number");
     v.push_back(x);
     pos = end + 1;
   }
   if (v.size() != n)
     throw ConfigError(option + ": expected " + std::to_string(n) +
-                      " comma-separated numbers, got '" + text + "'");
+                      " comma-separated numbers, got " + quoted_excerpt(text));
   return v;
 }
 

@@ -11,7 +11,9 @@
 
 #include "core/error.hpp"
 #include "core/memory.hpp"
+#include "core/printable.hpp"
 #include "io/csv_reader.hpp"
+#include "io/limits.hpp"
 #include "io/read_file.hpp"
 
 namespace tsp {
@@ -99,10 +101,9 @@ std::string cat(const Pieces&... pieces) {
 }
 
 std::string quoted(std::string_view s) {
-  // Long cells are cut so the message stays one readable line.
-  constexpr std::size_t kMax = 40;
-  if (s.size() > kMax) return cat("'", s.substr(0, kMax), "...'");
-  return cat("'", s, "'");
+  // Long cells are cut, and a NUL or a line end written \xNN, so the
+  // message stays one readable line.
+  return quoted_excerpt(s);
 }
 
 std::string field_list_with_aliases(Field f) {
@@ -206,6 +207,16 @@ class Parser {
     number_error(cells[f], f, r);
   }
   [[noreturn]] void number_error(std::string_view s, Field f, NumberParse r) const;
+  /// A length in metres: a number within kMaxMetres, so that its square
+  /// and differences stay finite (1e308 would make the filter's inf).
+  double metres(const Cells& cells, Field f) const {
+    const double v = number(cells, f);
+    if (!(std::abs(v) <= kMaxMetres))  // the message only when it fails: per row
+      fail(header_.col[f], cat(quoted(cells[f]), " in column ", column_label(f),
+                               " is beyond 1e9 m; expected metres in a local frame (a latitude "
+                               "and longitude log: name its columns lat, lon)"));
+    return v;
+  }
   /// A row's (lon, lat) within their ranges.
   void check_degrees(const Vec2& lon_lat) const {
     if (!(std::abs(lon_lat.y()) <= kMaxLatitude))  // the message only when it fails: per row
@@ -468,16 +479,20 @@ void Parser::parse_rows(PositionLog& log, PreviousRow& prev) {
       fail(header_.col[empty], cat(kNames[empty].name, " is empty but ", kNames[full].name,
                                    " is not; give both, or leave both empty for a gap row"));
     } else {
-      m.z = Vec2(number(cells, fe), number(cells, fn));
-      if (fe == kLon) check_degrees(m.z);
+      if (fe == kLon) {
+        m.z = Vec2(number(cells, fe), number(cells, fn));
+        check_degrees(m.z);
+      } else {
+        m.z = Vec2(metres(cells, fe), metres(cells, fn));
+      }
     }
 
-    if (header_.has(kPu)) log.up.push_back(cells[kPu].empty() ? kNaN : number(cells, kPu));
+    if (header_.has(kPu)) log.up.push_back(cells[kPu].empty() ? kNaN : metres(cells, kPu));
     if (header_.has(kAlt)) log.up.push_back(cells[kAlt].empty() ? kNaN : number(cells, kAlt));
     if (!cells[kSpeed].empty()) m.speed = number(cells, kSpeed);
 
     if (!cells[kSigma].empty()) {
-      const double sigma = number(cells, kSigma);
+      const double sigma = metres(cells, kSigma);
       if (!(sigma > 0.0))
         fail(header_.col[kSigma],
              cat("sigma ", cells[kSigma], " must be positive (a standard deviation in metres)"));
@@ -501,8 +516,8 @@ void Parser::parse_rows(PositionLog& log, PreviousRow& prev) {
       }
     }
     if (header_.has(kTruthPe))
-      log.truth.emplace_back(cells[kTruthPe].empty() ? kNaN : number(cells, kTruthPe),
-                             cells[kTruthPn].empty() ? kNaN : number(cells, kTruthPn));
+      log.truth.emplace_back(cells[kTruthPe].empty() ? kNaN : metres(cells, kTruthPe),
+                             cells[kTruthPn].empty() ? kNaN : metres(cells, kTruthPn));
 
     log.rows.push_back(m);
     log.line.push_back(csv_.line());

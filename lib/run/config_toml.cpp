@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "core/error.hpp"
+#include "core/printable.hpp"
 #include "io/config_reader.hpp"
 #include "io/csv_reader.hpp"
 #include "io/number_list.hpp"
@@ -41,7 +42,7 @@ double real(const Values& v, const char* key) {
   const std::string& s = one(v, key);
   double x = 0;
   if (parse_number(s, x) != NumberParse::Ok)
-    throw ConfigError(std::string(key) + ": expected a number, got '" + s + "'");
+    throw ConfigError(std::string(key) + ": expected a number, got " + quoted_excerpt(s));
   return x;
 }
 
@@ -50,7 +51,7 @@ int integer(const Values& v, const char* key) {
   int n = 0;
   const auto [p, ec] = std::from_chars(s.data(), s.data() + s.size(), n);
   if (ec != std::errc() || p != s.data() + s.size())
-    throw ConfigError(std::string(key) + ": expected a whole number, got '" + s + "'");
+    throw ConfigError(std::string(key) + ": expected a whole number, got " + quoted_excerpt(s));
   return n;
 }
 
@@ -58,7 +59,7 @@ bool flag(const Values& v, const char* key) {
   const std::string& s = one(v, key);
   if (s == "true" || s == "1") return true;
   if (s == "false" || s == "0") return false;
-  throw ConfigError(std::string(key) + ": expected true or false, got '" + s + "'");
+  throw ConfigError(std::string(key) + ": expected true or false, got " + quoted_excerpt(s));
 }
 
 const std::string& choice(const Values& v, const char* key,
@@ -69,7 +70,7 @@ const std::string& choice(const Values& v, const char* key,
     if (s == a) return s;
     names += (names.empty() ? "" : ", ") + std::string(a);
   }
-  throw ConfigError(std::string(key) + ": expected one of " + names + ", got '" + s + "'");
+  throw ConfigError(std::string(key) + ": expected one of " + names + ", got " + quoted_excerpt(s));
 }
 
 std::string fit_source_name(FitSource f) {
@@ -87,7 +88,8 @@ std::string heading_name(HeadingFrom h) {
 double number_value(const Values& v) {
   double x = 0;
   if (v.size() != 1 || parse_number(v.front(), x) != NumberParse::Ok)
-    throw ConfigError("expected a number, got '" + (v.empty() ? "" : v.front()) + "'");
+    throw ConfigError("expected a number, got " +
+                      quoted_excerpt(v.empty() ? std::string() : v.front()));
   return x;
 }
 

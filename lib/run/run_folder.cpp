@@ -1,5 +1,8 @@
 #include "run/run_folder.hpp"
 
+#include <algorithm>
+#include <cstdio>
+
 #include <nlohmann/json.hpp>
 
 #include "core/error.hpp"
@@ -8,6 +11,50 @@
 namespace fs = std::filesystem;
 
 namespace tsp {
+
+namespace {
+
+// The line of the n-th data row (0-based) of a CSV: past the header, blank
+// lines and '#' comments.
+std::size_t data_row_line(const std::string& text, std::size_t n) {
+  std::size_t line = 0, rows = 0, pos = 0;
+  bool header = true;
+  while (pos < text.size()) {
+    const std::size_t end = std::min(text.find('\n', pos), text.size());
+    ++line;
+    if (end > pos && text[pos] != '#' && text[pos] != '\r') {
+      if (header)
+        header = false;
+      else if (rows++ == n)
+        return line;
+    }
+    pos = end + 1;
+  }
+  return 0;
+}
+
+// Each prediction is made at a row of the track (both files print the same
+// time the same way): one at another time is from another run or edited, and
+// would be scored from a state the track does not have.
+void check_prediction_times(const RunTables& run, const std::string& text,
+                            const std::string& name) {
+  std::size_t k = 0;
+  for (std::size_t i = 0; i < run.predictions.size(); ++i) {
+    const double t = run.predictions[i].t;
+    while (k < run.track.size() && run.track[k].t < t)
+      ++k;
+    if (k == run.track.size() || run.track[k].t != t) {
+      char when[32];
+      std::snprintf(when, sizeof when, "%.6f", t);
+      throw InputError(name, data_row_line(text, i), 1,
+                       std::string("time ") + when +
+                           " is no row of track.csv; expected predictions made at the track's "
+                           "times (files of two runs in one folder?)");
+    }
+  }
+}
+
+}  // namespace
 
 void check_run_folder(const fs::path& dir) {
   const std::string name = dir.string();
@@ -24,7 +71,9 @@ RunTables read_run_tables(const fs::path& dir) {
   run.dir = dir;
   const fs::path track = dir / kTrackFile, predictions = dir / kPredictionsFile;
   run.track = parse_track_csv(read_file(track), track.string());
-  run.predictions = parse_predictions_csv(read_file(predictions), predictions.string());
+  const std::string predictions_text = read_file(predictions);
+  run.predictions = parse_predictions_csv(predictions_text, predictions.string());
+  check_prediction_times(run, predictions_text, predictions.string());
   if (const fs::path smoothed = dir / kSmoothedFile; fs::exists(smoothed))
     run.smoothed = parse_smoothed_csv(read_file(smoothed), smoothed.string());
   return run;
@@ -33,8 +82,20 @@ RunTables read_run_tables(const fs::path& dir) {
 RunSummary read_run_summary(const fs::path& dir) {
   const fs::path summary = dir / kSummaryFile;
   nlohmann::json j;
+  const std::string text = read_file(summary);
   try {
-    j = nlohmann::json::parse(read_file(summary));
+    j = nlohmann::json::parse(text);
+  } catch (const nlohmann::json::parse_error& e) {
+    // Where, as every reader says it (FILE:LINE:COL), and what the parser
+    // expected, without its "[json.exception.parse_error.101] ... column N" prefix.
+    const std::size_t pos = e.byte > 0 ? std::min<std::size_t>(e.byte - 1, text.size()) : 0;
+    const std::size_t line = 1 + std::size_t(std::count(text.begin(), text.begin() + pos, '\n'));
+    const std::size_t nl = pos == 0 ? std::string::npos : text.rfind('\n', pos - 1);
+    const std::size_t col = nl == std::string::npos ? pos + 1 : pos - nl;
+    const std::string what = e.what();
+    const std::size_t k = what.find(": ");
+    throw InputError(summary.string(), line, col,
+                     "not JSON: " + (k == std::string::npos ? what : what.substr(k + 2)));
   } catch (const nlohmann::json::exception& e) {
     throw InputError(summary.string(), 0, 0, std::string("not JSON: ") + e.what());
   }

@@ -2,6 +2,7 @@
 
 #include <Eigen/Geometry>
 #include <cmath>
+#include <cstdio>
 #include <opencv2/calib3d.hpp>
 #include <string>
 
@@ -13,6 +14,14 @@ namespace {
 
 double radians(double deg) {
   return deg * M_PI / 180.0;
+}
+
+constexpr double kMaxDistortion = 1e6;
+
+std::string short_text(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", v);
+  return buf;
 }
 
 std::string field_error(const std::string& name, const std::string& what) {
@@ -51,6 +60,13 @@ CameraModel read_calibration(const std::filesystem::path& path) {
                        field_error("distortion_coefficients", "expected 4, 5, 8, 12 or 14 values"));
     d.convertTo(d, CV_64F);
     cam.distortion.assign(d.begin<double>(), d.end<double>());
+    // OpenCV's fits give coefficients of order 1 (rational models some
+    // hundreds); 1e308 is a broken file, and undistorting by it gives NaN.
+    for (double k : cam.distortion)
+      if (!(std::abs(k) <= kMaxDistortion))
+        throw InputError(file, 0, 0,
+                         field_error("distortion_coefficients",
+                                     "expected finite values within +-1e6, got " + short_text(k)));
     int w = 0, h = 0;
     node("image_width") >> w;
     node("image_height") >> h;
@@ -58,7 +74,11 @@ CameraModel read_calibration(const std::filesystem::path& path) {
       throw InputError(file, 0, 0, field_error("image_width/image_height", "must be positive"));
     cam.size = {w, h};
   } catch (const cv::Exception& e) {
-    throw InputError(file, 0, 0, "malformed calibration: " + e.err);
+    throw InputError(file, 0, 0,
+                     "malformed calibration: expected camera_matrix and distortion_coefficients "
+                     "as opencv-matrix of plain numbers, image_width and image_height as integers "
+                     "(OpenCV: " +
+                         e.err + ")");
   }
   const bool finite = std::isfinite(cam.K(0, 0)) && std::isfinite(cam.K(1, 1)) &&
                       std::isfinite(cam.K(0, 2)) && std::isfinite(cam.K(1, 2));

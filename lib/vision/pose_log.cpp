@@ -5,7 +5,9 @@
 #include <cmath>
 
 #include "core/error.hpp"
+#include "core/printable.hpp"
 #include "io/csv_reader.hpp"
+#include "io/limits.hpp"
 #include "vision/input_text.hpp"
 
 namespace tsp::vision {
@@ -47,6 +49,12 @@ std::array<int, kFields> read_columns(const CsvReader& csv) {
   const auto require = [&](Field f) {
     if (index[f] < 0) csv.fail(0, "missing column " + names_of(f) + " in the header");
   };
+  // Any other column is a misspelt one (or someone else's): refused, as
+  // the position log does, rather than read as if it were not there.
+  for (std::size_t c = 0; c < csv.size(); ++c)
+    if (std::find(index.begin(), index.end(), int(c)) == index.end())
+      csv.fail(c + 1, "unknown column " + quoted_excerpt(csv.cell(c)) +
+                          "; expected t, pe, pn, pu and qw,qx,qy,qz or roll,pitch,yaw");
   for (Field f : {t, pe, pn, pu})
     require(f);
   const int quat = (index[qw] >= 0) + (index[qx] >= 0) + (index[qy] >= 0) + (index[qz] >= 0);
@@ -69,6 +77,11 @@ BodyPose read_row(const CsvReader& csv, const std::array<int, kFields>& index) {
   BodyPose row;
   row.t = v[t];
   row.position = {v[pe], v[pn], v[pu]};
+  for (Field f : {pe, pn, pu})
+    if (!(std::abs(v[f]) <= kMaxMetres))
+      csv.fail(std::size_t(index[f]) + 1,
+               kNames[f][0] + " " + std::string(csv.cell(std::size_t(index[f]))) +
+                   " is beyond 1e9 m; expected metres in the world frame");
   if (index[qw] >= 0) {
     const Eigen::Quaterniond q(v[qw], v[qx], v[qy], v[qz]);
     // A norm far from 1 is a mix-up of columns, not rounding.

@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <limits>
 
 #include "core/error.hpp"
@@ -13,10 +16,15 @@ namespace tsp::vision {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr double kMaxContainerTime = 1e6;  // s
 
 cv::VideoCapture open_video(const std::filesystem::path& video) {
   const std::string name = video.string();
   if (!std::filesystem::is_regular_file(video)) throw InputError(name, 0, 0, "cannot be read");
+  // FFmpeg logs damaged frames to stderr itself ("[mjpeg @ 0x...] overread
+  // 8"): quiet it, so that a tool's stderr is its own one line (an
+  // OPENCV_FFMPEG_LOGLEVEL set by the user stays).
+  ::setenv("OPENCV_FFMPEG_LOGLEVEL", "-8", 0);
   cv::VideoCapture cap;
   try {
     cap.open(name, cv::CAP_FFMPEG);
@@ -24,6 +32,12 @@ cv::VideoCapture open_video(const std::filesystem::path& video) {
   }
   if (!cap.isOpened()) throw InputError(name, 0, 0, "not a video OpenCV (FFmpeg) can read");
   return cap;
+}
+
+std::string short_text(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", v);
+  return buf;
 }
 
 std::string size_text(cv::Size s) {
@@ -93,6 +107,12 @@ double SightingReader::frame_time() {
   double t = !times.empty()    ? times[k]
              : timing_.fps > 0 ? timing_.start + double(k) / timing_.fps
                                : capture_.get(cv::CAP_PROP_POS_MSEC) / 1000.0;
+  // A stream without timestamps (raw MJPEG) gives FFmpeg's "no time"
+  // (-7.7e12 s) as the frame's time: no video is 11 days long.
+  if (times.empty() && timing_.fps <= 0 && !(std::abs(t) <= kMaxContainerTime))
+    throw InputError(name_, 0, 0,
+                     "frame " + std::to_string(k) + ": the container gives no usable time (" +
+                         short_text(t) + " s); give --fps or --timestamps");
   t += timing_.offset;
   if (!(t > last_t_))
     throw InputError(name_, 0, 0,

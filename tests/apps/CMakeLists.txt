@@ -40,3 +40,10 @@ add_dependencies(batch_tool_test tsp-filter tsp-report)
 # cmake --install: the tools, their manual pages and bash completion.
 add_test(NAME InstallPutsToolsPagesAndCompletion
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${PROJECT_BINARY_DIR})
+
+# The hostile-input corpus (tests/hostile/*/cases.tsv): every tool on every
+# case, its exit code, its one error line or its accepted result.
+tsp_add_test(hostile_test
+  SOURCES hostile_test.cpp
+  LIBS nlohmann_json::nlohmann_json)
+add_dependencies(hostile_test tsp-filter tsp-tune tsp-report tsp-ingest tsp-simulate)

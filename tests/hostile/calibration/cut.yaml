@@ -1,0 +1,10 @@
+%YAML:1.0
+---
+image_width: 160
+image_height: 120
+camera_matrix: !!opencv-matrix
+   rows: 3
+   cols: 3
+   dt: d
+   data: [ 120., 0., 7.9500000000000000e+01, 0., 120.,
+       5.9500000000000000e+01, 0.,
