@@ -1,8 +1,8 @@
 #pragma once
-// Text from a file, made fit for a one-line message: control bytes and bytes
-// that are not UTF-8 written as \xNN (a NUL no longer ends the message, a CR
-// or LF no longer breaks it), and a quoted value cut after 40 bytes (a 1 MB
-// cell no longer makes a 1 MB message).
+// Text from a file, made fit for a one-line message: control bytes (but tab)
+// and bytes that are not UTF-8 written as \xNN (a NUL no longer ends the
+// message, a CR or LF no longer breaks it), and a quoted value cut after 40
+// bytes (a 1 MB cell no longer makes a 1 MB message).
 //
 //   printable("9.9\0" "87")     // 9.9\x0087
 //   quoted_excerpt(cell)        // '1111111111111111111111111111111111111111...'
@@ -27,7 +27,7 @@ inline std::string printable(std::string_view s) {
                                                : 0;
     for (std::size_t k = 1; k < n; ++k)
       if (i + k >= s.size() || (byte(i + k) & 0xc0) != 0x80) n = 0;
-    if (n == 1 && b >= 0x20 && b != 0x7f) {
+    if (n == 1 && (b >= 0x20 || b == '\t') && b != 0x7f) {  // a tab stays: it breaks no line
       out.push_back(s[i]);
     } else if (n > 1) {
       out.append(s.substr(i, n));

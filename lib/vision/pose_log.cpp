@@ -5,7 +5,6 @@
 #include <cmath>
 
 #include "core/error.hpp"
-#include "core/printable.hpp"
 #include "io/csv_reader.hpp"
 #include "io/limits.hpp"
 #include "vision/input_text.hpp"
@@ -49,12 +48,6 @@ std::array<int, kFields> read_columns(const CsvReader& csv) {
   const auto require = [&](Field f) {
     if (index[f] < 0) csv.fail(0, "missing column " + names_of(f) + " in the header");
   };
-  // Any other column is a misspelt one (or someone else's): refused, as
-  // the position log does, rather than read as if it were not there.
-  for (std::size_t c = 0; c < csv.size(); ++c)
-    if (std::find(index.begin(), index.end(), int(c)) == index.end())
-      csv.fail(c + 1, "unknown column " + quoted_excerpt(csv.cell(c)) +
-                          "; expected t, pe, pn, pu and qw,qx,qy,qz or roll,pitch,yaw");
   for (Field f : {t, pe, pn, pu})
     require(f);
   const int quat = (index[qw] >= 0) + (index[qx] >= 0) + (index[qy] >= 0) + (index[qz] >= 0);

@@ -340,8 +340,11 @@ TEST_P(Hostile, GivesTheStatedOutcome) {
     for (const std::string& p : props)
       check_property(p, out);
     // Accepted: every number written is finite.
-    for (const auto& e : fs::recursive_directory_iterator(out))
-      if (e.path().extension() == ".csv") EXPECT_FALSE(has_non_finite(slurp(e.path()))) << e.path();
+    for (const auto& e : fs::recursive_directory_iterator(out)) {
+      if (e.path().extension() == ".csv") {
+        EXPECT_FALSE(has_non_finite(slurp(e.path()))) << e.path();
+      }
+    }
     return;
   }
 

@@ -187,8 +187,12 @@ TEST(RunFolder, FilesThatAreNotARunsSayWhy) {
                 ": not a tsp-filter summary (expected \"tool\": \"tsp-filter\" and \"input\": "
                 "the log path)");
   std::ofstream(dir / "summary.json") << "{not json";
-  EXPECT_NE(error([&] { read_run_summary(dir); }).find("summary.json: not JSON: "),
-            std::string::npos);
+  // Where, as every reader says it: "n" may begin null, the 'o' at line 1,
+  // column 3 can begin nothing.
+  const std::string not_json = error([&] { read_run_summary(dir); });
+  EXPECT_NE(not_json.find("summary.json:1:3: not JSON: syntax error while parsing object key"),
+            std::string::npos)
+      << not_json;
   // No config.toml: the defaults (a run from before config.toml).
   EXPECT_EQ(read_run_config(dir).settings.R, FilterSettings{}.R);
   std::ofstream(dir / "config.toml") << "r-ee=0.5\nr-nn=0.7\n";
