@@ -163,12 +163,13 @@ TEST(TextFormatsTools, EurocAndNanosecondCsvAreTruthForATumRun) {
     EXPECT_EQ(summary.num(0, "matched"), 181) << args[1];
     EXPECT_NEAR(summary.num(0, "raw_rmse"), 0.5, 1e-4) << args[1];
   }
-  // The nanosecond CSV without its scale: refused, naming the truth file.
+  // The nanosecond CSV without its scale: refused, naming the truth file and
+  // the flag that says the truth's unit (the one the loop above gives).
   const auto refused = s.run(kReport, {"run", "-o", "rep2", "--no-plots", "--truth", "gt_ns.csv"});
   EXPECT_EQ(refused.code, 1) << refused;
   EXPECT_EQ(refused.err,
             "tsp-report: error: gt_ns.csv:2:1: times look like nanoseconds (1.4e18, median step "
-            "5e6); say --time-scale ns (or s to read them as seconds)\n");
+            "5e6); say --truth-time-scale ns (or s to read them as seconds)\n");
 }
 
 TEST(TextFormatsTools, TheRealEurocTruthScoresTheRealTumEstimate) {
