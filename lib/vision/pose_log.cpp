@@ -6,6 +6,7 @@
 
 #include "core/error.hpp"
 #include "io/csv_reader.hpp"
+#include "io/limits.hpp"
 #include "vision/input_text.hpp"
 
 namespace tsp::vision {
@@ -69,6 +70,11 @@ BodyPose read_row(const CsvReader& csv, const std::array<int, kFields>& index) {
   BodyPose row;
   row.t = v[t];
   row.position = {v[pe], v[pn], v[pu]};
+  for (Field f : {pe, pn, pu})
+    if (!(std::abs(v[f]) <= kMaxMetres))
+      csv.fail(std::size_t(index[f]) + 1,
+               kNames[f][0] + " " + std::string(csv.cell(std::size_t(index[f]))) +
+                   " is beyond 1e9 m; expected metres in the world frame");
   if (index[qw] >= 0) {
     const Eigen::Quaterniond q(v[qw], v[qx], v[qy], v[qz]);
     // A norm far from 1 is a mix-up of columns, not rounding.
