@@ -12,6 +12,7 @@ endif()
 
 option(TSP_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(TSP_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+option(TSP_FUZZ "Build only the libFuzzer targets and the libraries they read with (clang)" OFF)
 
 # Every dependency comes from a Debian package (scripts/setup installs them).
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
@@ -36,6 +37,11 @@ add_library(tsp_warnings INTERFACE)
 target_compile_options(tsp_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow
                                               -Wnon-virtual-dtor -Wconversion-null)
 
+if(TSP_FUZZ)
+  # tests/fuzz adds lib itself, under the sanitizers; no apps, no tests.
+  add_subdirectory(tests/fuzz)
+  return()
+endif()
 add_subdirectory(lib)
 add_subdirectory(apps)
 if(TSP_BUILD_TESTS)

@@ -140,6 +140,10 @@ PositionLog EurocFormat::parse(std::string_view text, const std::string& name,
   static constexpr const char* kWanted[] = {"#timestamp", "p_RS_R_x", "p_RS_R_y", "p_RS_R_z"};
   std::size_t header_line = 0, header_end = 0;
   const std::string_view header = first_line(text, header_line, header_end);
+  // --format euroc takes any file, an empty one too.
+  if (header.empty())
+    throw InputError(
+        name, 0, 0, "empty: expected the EuRoC header #timestamp [ns], p_RS_R_x [m], ... and rows");
   // Without its '#', which would make the reader skip it as a comment.
   CsvReader names(header.substr(1), name, ',');
   names.next();

@@ -208,6 +208,17 @@ TEST(Euroc, BadHeadersAndRowsAreOneLineErrors) {
             "double resolves at an epoch of 1.4e9 s)");
 }
 
+// Found by fuzzing (tests/fuzz/corpus/position_log/empty): --format euroc
+// on an empty file threw std::out_of_range from the header's substr.
+TEST(Euroc, AnEmptyFileNamedEurocIsAnInputError) {
+  LogReadOptions euroc;
+  euroc.format = "euroc";
+  for (const char* text : {"", "\n \r\n\t\n", "\xEF\xBB\xBF"})
+    EXPECT_EQ(error_of(text, "gt.csv", euroc),
+              "gt.csv: empty: expected the EuRoC header #timestamp [ns], p_RS_R_x [m], ... and "
+              "rows");
+}
+
 TEST(Euroc, ItsNanosecondsTakeAutoOrNsAndRefuseAnotherScale) {
   EXPECT_EQ(parse_log(euroc_text(2), "gt.csv", with_scale("ns")).rows.size(), 2u);
   EXPECT_EQ(error_of<ConfigError>(euroc_text(2), "gt.csv", with_scale("s")),
