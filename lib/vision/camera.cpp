@@ -2,6 +2,7 @@
 
 #include <Eigen/Geometry>
 #include <cmath>
+#include <cstdint>
 #include <opencv2/calib3d.hpp>
 #include <string>
 
@@ -37,14 +38,24 @@ CameraModel read_calibration(const std::filesystem::path& path) {
     if (n.empty()) throw InputError(file, 0, 0, field_error(name, "missing"));
     return n;
   };
+  // A matrix's rows and cols as written, before OpenCV allocates for them:
+  // a garbled size had a 300-byte file ask for 48 GB.
+  const auto matrix = [&](const char* name, int max_values, const char* expected) {
+    cv::FileNode n = node(name);
+    const cv::FileNode rows = n["rows"], cols = n["cols"];
+    if (!rows.isInt() || !cols.isInt() || int(rows) < 0 || int(cols) < 0 ||
+        std::int64_t(int(rows)) * int(cols) > max_values)
+      throw InputError(file, 0, 0, field_error(name, expected));
+    return n;
+  };
   try {
     cv::Mat K, d;
-    node("camera_matrix") >> K;
+    matrix("camera_matrix", 9, "expected a 3x3 matrix") >> K;
     if (K.rows != 3 || K.cols != 3)
       throw InputError(file, 0, 0, field_error("camera_matrix", "expected a 3x3 matrix"));
     K.convertTo(K, CV_64F);
     cam.K = cv::Matx33d(K);
-    node("distortion_coefficients") >> d;
+    matrix("distortion_coefficients", 14, "expected 4, 5, 8, 12 or 14 values") >> d;
     const int n = int(d.total());
     if (!(n == 0 || n == 4 || n == 5 || n == 8 || n == 12 || n == 14))
       throw InputError(file, 0, 0,

@@ -199,3 +199,48 @@ TEST(CameraModel, CovarianceCarriesTheCameraPoseAndPlaneHeightUncertainty) {
   EXPECT_NEAR(sized->P(1, 1), 0.09 + std::pow(60 * 0.2 * deg, 2), 1e-6);
   EXPECT_NEAR(sized->P(2, 2), 0.09 + std::pow(60 * 0.2 * deg, 2), 1e-6);
 }
+
+// Found by fuzzing (tests/fuzz/corpus/calibration/garbled_size.yaml): a
+// matrix size OpenCV misreads had it allocate 48 GB for the 3x3 camera
+// matrix. Sizes are checked as written, before anything is allocated.
+TEST(Calibration, AMatrixSizeIsCheckedBeforeItIsRead) {
+  TempDir dir;
+  const auto error_of = [&](const std::string& text) -> std::string {
+    spit(dir.path / "c.yaml", text);
+    try {
+      tsp::vision::read_calibration(dir.path / "c.yaml");
+    } catch (const tsp::InputError& e) {
+      return e.what();
+    }
+    return "";
+  };
+  const std::string file = (dir.path / "c.yaml").string();
+  const auto yaml = [](const std::string& k_size, const std::string& d_size) {
+    return "%YAML:1.0\n---\nimage_width: 640\nimage_height: 480\n"
+           "camera_matrix: !!opencv-matrix\n" +
+           k_size +
+           "   dt: d\n   data: [ 600., 0., 319.5, 0., 600., 239.5, 0., 0., 1. ]\n"
+           "distortion_coefficients: !!opencv-matrix\n" +
+           d_size + "   dt: d\n   data: [ -0.1, 0.01, 0.001, -0.002, 0. ]\n";
+  };
+  const std::string k33 = "   rows: 3\n   cols: 3\n", d15 = "   rows: 1\n   cols: 5\n";
+  EXPECT_EQ(error_of(yaml(k33, d15)), "");
+  // The fuzzer's file: "cols:$3", which OpenCV reads as a size it then allocates.
+  EXPECT_EQ(error_of(yaml("   rows: 3\n   cols:$3\n", d15)),
+            file + ": calibration field camera_matrix: expected a 3x3 matrix");
+  EXPECT_EQ(error_of(yaml("   rows: 3\n   cols: 1000000000\n", d15)),
+            file + ": calibration field camera_matrix: expected a 3x3 matrix");
+  EXPECT_EQ(error_of(yaml("   rows: -3\n   cols: 3\n", d15)),
+            file + ": calibration field camera_matrix: expected a 3x3 matrix");
+  EXPECT_EQ(
+      error_of(yaml(k33, "   rows: 100000\n   cols: 100000\n")),
+      file + ": calibration field distortion_coefficients: expected 4, 5, 8, 12 or 14 values");
+  // XML writes its sizes as numbers too.
+  EXPECT_EQ(error_of("<?xml version=\"1.0\"?>\n<opencv_storage>\n<image_width>640</image_width>\n"
+                     "<image_height>480</image_height>\n<camera_matrix type_id=\"opencv-matrix\">"
+                     "<rows>3</rows><cols>3</cols><dt>d</dt>\n<data>600. 0. 319.5 0. 600. 239.5 0. "
+                     "0. 1.</data></camera_matrix>\n<distortion_coefficients "
+                     "type_id=\"opencv-matrix\"><rows>1</rows><cols>4</cols><dt>d</dt>\n<data>0. "
+                     "0. 0. 0.</data></distortion_coefficients>\n</opencv_storage>\n"),
+            "");
+}
