@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdint>
 #include <opencv2/calib3d.hpp>
+#include <stdexcept>
 #include <string>
 
 #include "core/error.hpp"
@@ -30,6 +31,9 @@ CameraModel read_calibration(const std::filesystem::path& path) {
     if (!fs.open(file, cv::FileStorage::READ))
       throw InputError(file, 0, 0, "not a FileStorage file (YAML, XML or JSON)");
   } catch (const cv::Exception&) {
+    throw InputError(file, 0, 0, "not a FileStorage file (YAML, XML or JSON)");
+  } catch (const std::logic_error&) {
+    // OpenCV's parser lets std::string's length_error out on some garbled headers.
     throw InputError(file, 0, 0, "not a FileStorage file (YAML, XML or JSON)");
   }
   CameraModel cam;

@@ -244,3 +244,34 @@ TEST(Calibration, AMatrixSizeIsCheckedBeforeItIsRead) {
                      "0. 0. 0.</data></distortion_coefficients>\n</opencv_storage>\n"),
             "");
 }
+
+// Found by fuzzing (tests/fuzz/corpus/calibration/garbled_header.yaml):
+// OpenCV's YAML parser threw std::length_error on this file's garbled
+// header, which no tool caught as bad input.
+TEST(Calibration, AHeaderOpenCVCannotParseIsNotAFileStorageFile) {
+  TempDir dir;
+  const fs::path path = dir.path / "c.yaml";
+  spit(path, std::string("%YAML:1.nts: !!open_width: 640\n"
+                         "image_height: 480\n"
+                         "camera_matrix: !!opencv-matrix\n"
+                         "   rows: 3\n"
+                         "   cols: 3\n"
+                         "   dt: d\n"
+                         "   data: [ 600., 0., 319.5, 0., 600., 239.5, 0., 0., 1. ]\n"
+                         "dist\xf5"
+                         "ortion_coefficients: !!opencv-matrix\n"
+                         "   rows: 1\n"
+                         "   cols: 5\n"
+                         "   dt: d\n"
+                         "   : 3\n"
+                         "   cols: 3\n"
+                         "   dt: d\n"
+                         "   data: , 0. ]\n"));
+  try {
+    tsp::vision::read_calibration(path);
+    FAIL() << "no error";
+  } catch (const tsp::InputError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              path.string() + ": not a FileStorage file (YAML, XML or JSON)");
+  }
+}
