@@ -32,7 +32,10 @@ std::vector<PredictionRow> parse_predictions_csv(std::string_view text, const st
     if (!rows.empty() && r.t < rows.back().t) csv.fail(t, "time goes back");
     r.horizon = csv.required_number(h);
     r.x = {csv.required_number(pe), csv.required_number(pn)};
-    r.P << csv.number(pee), csv.number(pen), csv.number(pen), csv.number(pnn);
+    // Read before the comma initializer: a bad cell throwing inside it would
+    // leave it short, which Eigen asserts on while the exception unwinds.
+    const double p_ee = csv.number(pee), p_en = csv.number(pen), p_nn = csv.number(pnn);
+    r.P << p_ee, p_en, p_en, p_nn;
     if (source != detail::RunTable::kAbsent) {
       const auto k = parse_predictor(csv.text(source));
       if (!k || *k == PredictorKind::Auto)

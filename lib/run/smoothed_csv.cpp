@@ -32,7 +32,10 @@ std::vector<SmoothedPoint> parse_smoothed_csv(std::string_view text, const std::
     p.t = csv.required_number(t);
     if (!rows.empty() && p.t <= rows.back().t) csv.fail(t, "time does not increase");
     p.x = {csv.number(pe), csv.number(pn)};
-    p.P << csv.number(pee), csv.number(pen), csv.number(pen), csv.number(pnn);
+    // Read before the comma initializer: a bad cell throwing inside it would
+    // leave it short, which Eigen asserts on while the exception unwinds.
+    const double p_ee = csv.number(pee), p_en = csv.number(pen), p_nn = csv.number(pnn);
+    p.P << p_ee, p_en, p_en, p_nn;
     rows.push_back(p);
   }
   if (rows.empty()) throw InputError(name, 0, 0, "a header without rows");

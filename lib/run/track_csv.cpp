@@ -82,7 +82,10 @@ std::vector<TrackRow> parse_track_csv(std::string_view text, const std::string& 
                           " or empty), found '" + std::string(csv.text(reset)) + "'");
     r.reset = *c;
     r.x = {csv.number(pe), csv.number(pn)};
-    r.P << csv.number(pee), csv.number(pen), csv.number(pen), csv.number(pnn);
+    // Read before the comma initializer: a bad cell throwing inside it would
+    // leave it short, which Eigen asserts on while the exception unwinds.
+    const double p_ee = csv.number(pee), p_en = csv.number(pen), p_nn = csv.number(pnn);
+    r.P << p_ee, p_en, p_en, p_nn;
     r.innovation = {csv.number(ie), csv.number(in)};
     r.nis = csv.number(nis);
     r.gate_ratio = csv.number(gate_ratio);

@@ -140,6 +140,34 @@ TEST(RunFolder, PredictionsReadBackAsWritten) {
   EXPECT_EQ(old[0].source, PredictorKind::Paper);
 }
 
+// Found by fuzzing (tests/fuzz/corpus/run_folder/bad_covariance_cell.run): a
+// bad covariance cell threw inside Eigen's comma initializer, whose
+// destructor then asserted "too few coefficients" while the exception
+// unwound (an abort in any build with assertions); now the cells are read
+// first and the one line is all that is left.
+TEST(RunFolder, ABadCovarianceCellIsItsOneLineError) {
+  const auto error = [](auto&& read) {
+    try {
+      read();
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  const std::string track =
+      std::string(kTrackColumns) + "\n0,1,2,0.1,x,0.1,updated,,,,,,,,,,,,,,\n";
+  EXPECT_EQ(error([&] { parse_track_csv(track, "track.csv"); }),
+            "track.csv:2:5: expected a number for p_en, got 'x'");
+  EXPECT_EQ(error([] {
+              parse_predictions_csv("t,horizon,pe,pn,p_ee,p_en,p_nn\n1,0.5,2,3,0.1,0,0.1e\n",
+                                    "p.csv");
+            }),
+            "p.csv:2:7: expected a number for p_nn, got '0.1e'");
+  EXPECT_EQ(
+      error([] { parse_smoothed_csv("t,pe,pn,p_ee,p_en,p_nn\n1,2,3,inf?,0,0.1\n", "s.csv"); }),
+      "s.csv:2:4: expected a number for p_ee, got 'inf?'");
+}
+
 TEST(RunFolder, FilesThatAreNotARunsSayWhy) {
   const auto error = [](auto&& read) {
     try {
