@@ -8,6 +8,7 @@
 #include <string>
 
 #include "core/error.hpp"
+#include "vision/input_text.hpp"
 
 namespace tsp::vision {
 
@@ -26,6 +27,12 @@ std::string field_error(const std::string& name, const std::string& what) {
 CameraModel read_calibration(const std::filesystem::path& path) {
   const std::string file = path.string();
   if (!std::filesystem::is_regular_file(path)) throw InputError(file, 0, 0, "cannot be read");
+  // YAML, XML and JSON are text; OpenCV's parsers read lines as C strings
+  // and crashed (a null pointer) on a NUL byte in an XML declaration.
+  if (const std::size_t nul = read_input_text(path).find('\0'); nul != std::string::npos)
+    throw InputError(file, 0, 0,
+                     "not a FileStorage file (YAML, XML or JSON): a NUL byte at byte " +
+                         std::to_string(nul + 1));
   cv::FileStorage fs;
   try {
     if (!fs.open(file, cv::FileStorage::READ))

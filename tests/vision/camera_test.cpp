@@ -275,3 +275,21 @@ TEST(Calibration, AHeaderOpenCVCannotParseIsNotAFileStorageFile) {
               path.string() + ": not a FileStorage file (YAML, XML or JSON)");
   }
 }
+
+// Found by fuzzing (tests/fuzz/corpus/calibration/nul_in_xml_declaration.xml):
+// OpenCV's XML parser dereferenced a null pointer on NUL bytes in the XML
+// declaration, so tsp-ingest crashed; a text format with a NUL byte is now
+// refused before OpenCV sees it.
+TEST(Calibration, ANulByteIsRefusedBeforeOpenCVParsesTheFile) {
+  TempDir dir;
+  const fs::path path = dir.path / "c.xml";
+  spit(path, "<?xml version=" + std::string(27, '\0') + "\"1.0\"?>\n<ope%YAMLncv_sto:r");
+  try {
+    tsp::vision::read_calibration(path);
+    FAIL() << "no error";
+  } catch (const tsp::InputError& e) {
+    EXPECT_EQ(
+        std::string(e.what()),
+        path.string() + ": not a FileStorage file (YAML, XML or JSON): a NUL byte at byte 15");
+  }
+}
