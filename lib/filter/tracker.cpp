@@ -54,6 +54,20 @@ CircleFitSettings fit_settings(const FilterSettings& s, const SampleSpan& span_s
     warnings.emplace_back(what);
     return fit_settings(s, span, baseline, dt, rows, span_key, baseline_key, warnings);
   }
+  // A baseline longer than half the log would stretch the span past it
+  // (below): taken as the widest the log allows, so that memory stays the log's.
+  const double widest = std::floor((longest - 2) / 2);
+  if (samples_in(baseline_s, dt) > widest) {
+    const SampleSpan baseline{widest, false};
+    char what[256];
+    std::snprintf(what, sizeof what,
+                  "%s %s is %.3g samples at the log's median interval %.3g s, more than half its "
+                  "%zu rows: taken as %d samples",
+                  baseline_key, baseline_s.str().c_str(), samples_in(baseline_s, dt), dt, rows,
+                  baseline.samples(dt));
+    warnings.emplace_back(what);
+    return fit_settings(s, span_s, baseline, dt, rows, span_key, baseline_key, warnings);
+  }
   f.baseline = baseline_s.samples(dt);
   int span = span_s.samples(dt);
   // A span in seconds on a low-rate log (1 Hz GPS) is stretched to two pairs

@@ -1,8 +1,11 @@
 #pragma once
-// Outputs are written whole or not at all: each file goes to a temporary in
-// its destination folder and is renamed into place only when every file of
-// the set has been written; a rename that fails puts the old files back.
-// Inputs are never written to.
+// Outputs are written whole or not at all, also when the process is killed:
+// a folder of outputs is staged beside the folder and swapped in by one
+// rename; files named by their own paths are renamed in one by one under a
+// journal that the next run into their folder completes. Inputs are never
+// written to.
+
+#include <sys/types.h>
 
 #include <cstdio>
 #include <filesystem>
@@ -17,10 +20,10 @@ namespace tsp {
 ///   OutputSet out("run1", {log_path});
 ///   out.stage("track.csv", track_text);     // written to a temporary
 ///   out.stage("summary.json", summary);
-///   out.commit();                            // all renamed into place
+///   out.commit();                            // all in place at once
 ///
 /// If commit() is never reached (an exception, an early return) the
-/// destructor removes the temporaries, and the folder too if it created it.
+/// destructor removes the temporaries, and the folders it made too.
 ///
 /// A file that another library writes itself (cv::VideoWriter) is reserved:
 ///
@@ -29,8 +32,20 @@ namespace tsp {
 ///   video.release();                         // before commit
 ///   out.commit();
 ///
-/// Temporaries and the backups of replaced files are hidden (".name...") and
-/// live beside their final file, so that each rename stays in one file system.
+/// A set made on a folder stages its files in a hidden folder beside it
+/// (".NAME.tmp-HOST-PID-N/"), and commit() moves that folder into place by
+/// one rename: when the folder is missing, a rename; when it exists and
+/// holds only files, the old files the set does not replace are hard-linked
+/// into the staged folder and the two are exchanged (renameat2
+/// RENAME_EXCHANGE). A process killed at any instant leaves the folder as it
+/// was or as the set made it, never a mix. Where that cannot be done (the
+/// folder holds folders, is a mount point or the working folder, or its
+/// parent is not writable; a file system without RENAME_EXCHANGE) the files
+/// are renamed in one by one under a journal (".tsp-commit-HOST-PID-N" in
+/// their folder); a kill during those renames leaves a mix until the next
+/// set made on that folder completes the journal. Every set also removes
+/// the temporaries that killed processes of this host left in its folder
+/// and beside it.
 class OutputSet {
  public:
   /// `dir` is created if missing. Throws OutputError when it cannot be
@@ -61,10 +76,11 @@ class OutputSet {
   /// ends with `name`'s extension (writers pick the format from it). Throws
   /// OutputError for a name that would replace an input or is already taken.
   std::filesystem::path reserve(const std::string& name);
-  /// Renames every staged and reserved file into place, all or none: files
-  /// they replace are moved aside first and put back if any rename fails.
-  /// Throws OutputError naming the file, also for a reserved file that was
-  /// never written.
+  /// Puts every staged and reserved file in place, all or none: by one
+  /// rename of the staged folder where it can (see above), else file by file
+  /// under a journal, the files they replace moved aside first and put back
+  /// if any rename fails. Throws OutputError naming the file, also for a
+  /// reserved file that was never written.
   void commit();
 
  private:
@@ -73,15 +89,20 @@ class OutputSet {
     std::filesystem::path temp, final;
     std::FILE* file = nullptr;     ///< open while chunks may still come
     bool reserved = false;         ///< written by the caller, not through this set
-    std::filesystem::path backup;  ///< the replaced file, during commit()
+    std::filesystem::path aside;   ///< where the replaced file goes, during commit()
+    std::filesystem::path backup;  ///< the replaced file, once moved aside
     bool installed = false;        ///< renamed into place, during commit()
   };
   struct AnyFolder {};
   OutputSet(AnyFolder, std::vector<std::filesystem::path> inputs) : inputs_(std::move(inputs)) {}
   void make_folder(const std::filesystem::path& dir);
+  void set_up_staging();
+  void tidy_folder(const std::filesystem::path& dir);
   Staged& open(const std::string& name);
   Staged& add(const std::string& name, bool reserved);
   static void close(Staged& s);
+  bool swap_folder_in();
+  void commit_file_by_file();
   void install_all();
   std::string undo();
   void discard() noexcept;
@@ -89,6 +110,11 @@ class OutputSet {
   std::vector<std::filesystem::path> inputs_;
   std::vector<Staged> staged_;
   std::vector<std::filesystem::path> created_dirs_;  ///< folders it made
+  std::vector<std::filesystem::path> tidied_;        ///< folders cleared of stale temporaries
+  /// The hidden folder the files of a folder set are written to; empty for
+  /// a set from in_existing_folders.
+  std::filesystem::path staging_;
+  bool staging_beside_ = false;  ///< staging_ is beside dir_ (so it can be swapped in)
   bool committed_ = false;
 };
 

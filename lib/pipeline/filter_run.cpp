@@ -167,7 +167,9 @@ FilterRun run_filter(const PositionLog& log, const FilterSettings& settings, Run
           ModelPrediction& m = b.predictions.emplace_back();
           b.ok.push_back(fix && ready && lap->predict(s.horizons[k], m));
         }
-        if (b.points.size() >= kBatchRows) rest.hand_over();
+        // Bounded by the predictions too: many horizons, many a row.
+        if (b.points.size() >= kBatchRows || b.predictions.size() >= 4 * kBatchRows)
+          rest.hand_over();
         if (progress && (i & 0xFFFF) == 0) progress(i, n);
       }
       run.stats = tracker.stats();

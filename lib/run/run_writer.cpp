@@ -42,6 +42,10 @@ void RunCsvWriter::track(const TrackPoint<double>& p) {
 
 void RunCsvWriter::prediction(const Prediction& p) {
   filling_.predictions.push_back(p);
+  // Many horizons make many predictions a row: the batch is bounded by them
+  // too, so that memory follows the rows, not the horizons (1000 horizons
+  // held 8192 rows' 8 M predictions, 2 GB).
+  if (filling_.predictions.size() >= 4 * kBatch) hand_over(false);
 }
 
 void RunCsvWriter::hand_over(bool last) {

@@ -40,3 +40,8 @@ add_dependencies(batch_tool_test tsp-filter tsp-report)
 # cmake --install: the tools, their manual pages and bash completion.
 add_test(NAME InstallPutsToolsPagesAndCompletion
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${PROJECT_BINARY_DIR})
+
+# Outputs that survive a kill: every tool SIGKILLed part way, its folder
+# checked for the previous or the next output, never a mix.
+tsp_add_test(kill_tool_test SOURCES kill_test.cpp)
+add_dependencies(kill_tool_test tsp-filter tsp-tune tsp-report tsp-ingest tsp-simulate)

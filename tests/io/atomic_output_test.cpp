@@ -4,6 +4,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <sys/stat.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -66,7 +67,8 @@ TEST_F(AtomicOutput, CommitMakesEveryFileAppearAtOnce) {
   const fs::path dir = root_ / "run1";
   {
     OutputSet out(dir);
-    EXPECT_TRUE(fs::is_directory(dir));
+    // The folder itself appears with its files, not before.
+    EXPECT_FALSE(fs::exists(dir));
     out.stage("track.csv", "t,pe\n0,1\n");
     out.stage("summary.json", "{}");
     // Staged files are temporaries: nothing under the final names yet.
@@ -285,10 +287,11 @@ TEST_F(AtomicOutput, ReservedFileAppearsAtCommitAndGoesWithoutIt) {
   {
     OutputSet out(dir);
     const fs::path temp = out.reserve("overlay.avi");
-    EXPECT_EQ(temp.parent_path(), dir);
+    // In the hidden folder staged beside the output folder.
+    EXPECT_EQ(temp.parent_path().parent_path(), root_);
+    EXPECT_THAT(temp.parent_path().filename().string(), StartsWith(".run.tmp-"));
     EXPECT_EQ(temp.extension(), ".avi");  // writers pick the container from it
-    EXPECT_THAT(temp.filename().string(), StartsWith(".overlay.avi."));
-    EXPECT_FALSE(fs::exists(temp));  // the writer makes it
+    EXPECT_FALSE(fs::exists(temp));       // the writer makes it
     put(temp, "frames");
     out.stage("track.csv", "t,pe\n");
     EXPECT_FALSE(fs::exists(dir / "overlay.avi"));
@@ -499,6 +502,181 @@ TEST_F(AtomicOutput, StagingAFileTwiceIsRefused) {
   OutputSet out(root_ / "run");
   out.stage("a.csv", "1");
   EXPECT_THROW(out.append("a.csv", "2"), OutputError);
+}
+
+ino_t inode_of(const fs::path& p) {
+  struct stat st {};
+  return ::lstat(p.c_str(), &st) == 0 ? st.st_ino : 0;
+}
+
+std::string this_host() {
+  char h[256] = {};
+  ::gethostname(h, sizeof h - 1);
+  return h;
+}
+
+// The id of a process that has ended (waited for), as a killed run's.
+pid_t a_dead_process() {
+  const pid_t pid = ::fork();
+  if (pid == 0) ::_exit(0);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  return pid;
+}
+
+// An existing folder of files is replaced by one rename (a new folder in
+// its place): the files the set does not write stay, as the same files.
+TEST_F(AtomicOutput, AnExistingFolderOfFilesIsSwappedWholeKeepingTheOthers) {
+  const fs::path dir = root_ / "run";
+  fs::create_directories(dir);
+  put(dir / "track.csv", "old track");
+  put(dir / "notes.txt", "the user's");
+  fs::create_symlink("notes.txt", dir / "link.txt");
+  ::chmod(dir.c_str(), 0750);
+  const ino_t folder_before = inode_of(dir), notes_before = inode_of(dir / "notes.txt");
+  {
+    OutputSet out(dir);
+    out.stage("track.csv", "new track");
+    out.stage("summary.json", "{}");
+    EXPECT_EQ(get(dir / "track.csv"), "old track");
+    out.commit();
+  }
+  EXPECT_NE(inode_of(dir), folder_before);  // swapped in, not filled file by file
+  EXPECT_EQ(get(dir / "track.csv"), "new track");
+  EXPECT_EQ(get(dir / "summary.json"), "{}");
+  EXPECT_EQ(inode_of(dir / "notes.txt"), notes_before);
+  EXPECT_EQ(get(dir / "notes.txt"), "the user's");
+  EXPECT_TRUE(fs::is_symlink(dir / "link.txt"));
+  EXPECT_EQ(get(dir / "link.txt"), "the user's");
+  struct stat st {};
+  ASSERT_EQ(::stat(dir.c_str(), &st), 0);
+  EXPECT_EQ(st.st_mode & 07777, 0750u);  // the folder's permissions stay
+  EXPECT_EQ(names_in(dir), (Names{"link.txt", "notes.txt", "summary.json", "track.csv"}));
+  EXPECT_EQ(names_in(root_), (Names{"run"}));  // nothing staged or old left beside it
+}
+
+// A folder inside cannot be carried across by a link: the files go in one
+// by one, into the same folder, and leave no journal.
+TEST_F(AtomicOutput, AFolderHoldingAFolderIsFilledFileByFile) {
+  const fs::path dir = root_ / "run";
+  fs::create_directories(dir / "report");
+  put(dir / "report" / "report.html", "kept");
+  put(dir / "track.csv", "old track");
+  const ino_t folder_before = inode_of(dir);
+  {
+    OutputSet out(dir);
+    out.stage("track.csv", "new track");
+    out.stage("summary.json", "{}");
+    out.commit();
+  }
+  EXPECT_EQ(inode_of(dir), folder_before);
+  EXPECT_EQ(get(dir / "track.csv"), "new track");
+  EXPECT_EQ(get(dir / "report" / "report.html"), "kept");
+  EXPECT_EQ(names_in(dir), (Names{"report", "summary.json", "track.csv"}));
+  EXPECT_EQ(names_in(root_), (Names{"run"}));
+}
+
+// What a killed run left (its staged folder beside the output, temporaries
+// and backups in it) goes with the next set on that folder; a live
+// process's temporaries stay.
+TEST_F(AtomicOutput, TemporariesOfAKilledRunGoWithTheNextSet) {
+  const fs::path dir = root_ / "run";
+  fs::create_directories(dir);
+  put(dir / "track.csv", "old track");
+  const std::string dead = "-" + this_host() + "-" + std::to_string(a_dead_process());
+  const std::string live = "-" + this_host() + "-1";  // init never ends
+  fs::create_directories(root_ / (".run.tmp" + dead + "-7"));
+  put(root_ / (".run.tmp" + dead + "-7") / "track.csv", "half");
+  put(dir / (".track.csv.tmp" + dead + "-8"), "half");
+  put(dir / (".track.csv.old" + dead + "-9"), "old");
+  put(dir / (".overlay.avi.tmp" + dead + "-10.avi"), "half");
+  put(dir / (".track.csv.tmp" + live + "-11"), "being written");
+  put(dir / (".track.csv.tmp-otherhost" + dead.substr(this_host().size() + 1) + "-12"), "theirs");
+  {
+    OutputSet out(dir);
+    out.stage("track.csv", "new track");
+    out.commit();
+  }
+  EXPECT_EQ(get(dir / "track.csv"), "new track");
+  EXPECT_EQ(names_in(root_), (Names{"run"}));
+  Names left{".track.csv.tmp" + live + "-11",
+             ".track.csv.tmp-otherhost" + dead.substr(this_host().size() + 1) + "-12", "track.csv"};
+  std::sort(left.begin(), left.end());
+  EXPECT_EQ(names_in(dir), left);
+}
+
+// A run killed between two renames of a file-by-file commit leaves its
+// journal; the next set on the folder completes that commit before its own
+// work, also when it then fails.
+TEST_F(AtomicOutput, AnInterruptedCommitIsCompletedByTheNextSet) {
+  const fs::path dir = root_ / "run";
+  fs::create_directories(dir / "report");
+  const std::string dead = "-" + this_host() + "-" + std::to_string(a_dead_process());
+  // Written as the killed run left it: a.csv already new, b.csv still old,
+  // its new content in the staged folder; c.csv moved aside, not yet back.
+  const fs::path staged = root_ / (".run.tmp" + dead + "-1");
+  fs::create_directories(staged);
+  put(dir / "a.csv", "new a");
+  put(dir / "b.csv", "old b");
+  put(staged / "b.csv", "new b");
+  put(staged / "c.csv", "new c");
+  put(dir / (".c.csv.old" + dead + "-4"), "old c");
+  const auto line = [](const std::vector<fs::path>& f) {
+    std::string s = "move";
+    for (const fs::path& p : f)
+      s.append("\t").append(p.string());
+    return s + "\n";
+  };
+  const fs::path journal = dir / (".tsp-commit" + dead + "-9");
+  put(journal, "journal\t" + journal.string() + "\n" +
+                   line({staged / "a.csv", dir / "a.csv", dir / (".a.csv.old" + dead + "-2")}) +
+                   line({staged / "b.csv", dir / "b.csv", dir / (".b.csv.old" + dead + "-3")}) +
+                   line({staged / "c.csv", dir / "c.csv", dir / (".c.csv.old" + dead + "-4")}) +
+                   "end\n");
+  try {
+    OutputSet out(dir);
+    out.stage("a.csv", "this run's");
+    throw std::runtime_error("this run fails");
+  } catch (const std::runtime_error&) {
+  }
+  EXPECT_EQ(get(dir / "a.csv"), "new a");
+  EXPECT_EQ(get(dir / "b.csv"), "new b");
+  EXPECT_EQ(get(dir / "c.csv"), "new c");
+  EXPECT_EQ(names_in(dir), (Names{"a.csv", "b.csv", "c.csv", "report"}));
+  EXPECT_EQ(names_in(root_), (Names{"run"}));
+}
+
+// A journal cut short (killed while writing it) was never acted on: the old
+// files stay, the new ones go.
+TEST_F(AtomicOutput, AJournalCutShortLeavesTheOldFiles) {
+  const fs::path dir = root_ / "run";
+  fs::create_directories(dir / "report");
+  const std::string dead = "-" + this_host() + "-" + std::to_string(a_dead_process());
+  put(dir / "a.csv", "old a");
+  put(dir / (".a.csv.tmp" + dead + "-1"), "new a");
+  put(dir / (".tsp-commit" + dead + "-2"),
+      "move\t" + (dir / (".a.csv.tmp" + dead + "-1")).string() + "\t" + (dir / "a.csv").string() +
+          "\t" + (dir / (".a.csv.old" + dead + "-3")).string() + "\n");  // no "end"
+  { OutputSet out(dir); }
+  EXPECT_EQ(get(dir / "a.csv"), "old a");
+  EXPECT_EQ(names_in(dir), (Names{"a.csv", "report"}));
+}
+
+// Files named by their own paths are renamed in one by one: the journal is
+// written in each of their folders and gone after the commit.
+TEST_F(AtomicOutput, FilesInSeveralFoldersLeaveNoJournal) {
+  fs::create_directories(root_ / "a");
+  fs::create_directories(root_ / "b");
+  put(root_ / "a" / "x.toml", "old");
+  {
+    OutputSet out = OutputSet::in_existing_folders();
+    out.stage((root_ / "a" / "x.toml").string(), "new x");
+    out.stage((root_ / "b" / "y.csv").string(), "new y");
+    out.commit();
+  }
+  EXPECT_EQ(get(root_ / "a" / "x.toml"), "new x");
+  EXPECT_EQ(names_in(root_ / "a"), (Names{"x.toml"}));
+  EXPECT_EQ(names_in(root_ / "b"), (Names{"y.csv"}));
 }
 
 }  // namespace
