@@ -45,3 +45,8 @@ add_test(NAME InstallPutsToolsPagesAndCompletion
 # checked for the previous or the next output, never a mix.
 tsp_add_test(kill_tool_test SOURCES kill_test.cpp)
 add_dependencies(kill_tool_test tsp-filter tsp-tune tsp-report tsp-ingest tsp-simulate)
+
+# Bounded memory: tsp-filter's peak resident memory on a million rows and
+# with settings that resolve to huge counts, against the README's figure.
+tsp_add_test(memory_tool_test SOURCES memory_test.cpp)
+add_dependencies(memory_tool_test tsp-filter tsp-simulate)
