@@ -252,7 +252,7 @@ class KillTest : public ::testing::Test {
 
     const fs::path out = work_ / "out";
     run_whole(c, c.previous, "out");
-    ASSERT_EQ(visible_files(out), previous);
+    ASSERT_TRUE(visible_files(out) == previous) << differences(visible_files(out), previous);
     std::size_t landed_next = 0;
     for (const double at : {0.05, 0.3, 0.6, 0.9}) {
       Child child(c.tool, with_output(c.next, "out"), work_, false);
@@ -304,14 +304,15 @@ class KillTest : public ::testing::Test {
         std::this_thread::sleep_for(std::chrono::duration<double>(at * seconds));
         child.kill();
         if (fs::exists(work_ / "fresh")) {
-          EXPECT_EQ(visible_files(work_ / "fresh"), next)
+          EXPECT_TRUE(visible_files(work_ / "fresh") == next)
               << "fresh:" << differences(visible_files(work_ / "fresh"), next);
           fs::remove_all(work_ / "fresh");
         }
       }
       // A run into a fresh folder cleans what the killed ones left beside it.
       run_whole(c, c.next, "fresh");
-      EXPECT_EQ(visible_files(work_ / "fresh"), next);
+      EXPECT_TRUE(visible_files(work_ / "fresh") == next)
+          << differences(visible_files(work_ / "fresh"), next);
       fs::remove_all(work_ / "fresh");
     }
 
@@ -349,13 +350,13 @@ class KillTest : public ::testing::Test {
       EXPECT_TRUE(journal || got == next_here) << "killed between renames without a journal";
       Child failing(c.tool, with_output(c.failing, "out"), work_, false);
       EXPECT_NE(failing.wait(), 0);
-      EXPECT_EQ(visible_files(out), next_here) << differences(visible_files(out), next_here);
+      EXPECT_TRUE(visible_files(out) == next_here) << differences(visible_files(out), next_here);
       fs::remove_all(out / "notes");
     }
 
     phase("journal done");
     run_whole(c, c.next, "out");
-    EXPECT_EQ(visible_files(out), next) << differences(visible_files(out), next);
+    EXPECT_TRUE(visible_files(out) == next) << differences(visible_files(out), next);
     // No temporary, backup or journal, in the folder or beside it.
     EXPECT_EQ(hidden_in(out), std::vector<std::string>{});
     EXPECT_EQ(hidden_in(work_), std::vector<std::string>{});
