@@ -250,7 +250,9 @@ void OutputSet::set_up_staging() {
   if (beside) {
     if (fs::exists(parent, ec) && !fs::is_directory(parent, ec))
       throw OutputError(dir_.string() + ": cannot create output folder: " + std::strerror(ENOTDIR));
-    make_folder(parent);  // the levels above, removed again without a commit
+    // The levels above, removed again without a commit; errors name the
+    // folder asked for.
+    if (!fs::exists(parent, ec)) make_folder(parent, dir_);
     struct stat d {
     }, p{};
     if (::access(parent.c_str(), W_OK | X_OK) != 0) beside = false;
@@ -311,7 +313,8 @@ void OutputSet::make_folder_of(const std::string& name) {
   if (staging_.empty()) tidy_folder(folder.empty() ? fs::path(".") : folder);
 }
 
-void OutputSet::make_folder(const fs::path& dir) {
+void OutputSet::make_folder(const fs::path& dir, fs::path named) {
+  if (named.empty()) named = dir;
   std::error_code ec;
   if (fs::exists(dir, ec) && !fs::is_directory(dir, ec)) {
     for (const auto& in : inputs_)
@@ -335,13 +338,13 @@ void OutputSet::make_folder(const fs::path& dir) {
     fs::create_directories(dir, ec);
     if (ec) {
       undo();  // a partial create leaves some levels behind
-      throw OutputError(dir.string() + ": cannot create output folder: " + ec.message());
+      throw OutputError(named.string() + ": cannot create output folder: " + ec.message());
     }
   }
   if (::access(dir.c_str(), W_OK | X_OK) != 0) {
     const std::string why = std::strerror(errno);
     undo();
-    throw OutputError(dir.string() + ": output folder is not writable: " + why);
+    throw OutputError(named.string() + ": output folder is not writable: " + why);
   }
   created_dirs_.insert(created_dirs_.end(), made.begin(), made.end());
 }

@@ -95,7 +95,7 @@ class OutputSet {
   };
   struct AnyFolder {};
   OutputSet(AnyFolder, std::vector<std::filesystem::path> inputs) : inputs_(std::move(inputs)) {}
-  void make_folder(const std::filesystem::path& dir);
+  void make_folder(const std::filesystem::path& dir, std::filesystem::path named = {});
   void set_up_staging();
   void tidy_folder(const std::filesystem::path& dir);
   Staged& open(const std::string& name);
