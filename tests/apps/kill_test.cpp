@@ -263,7 +263,10 @@ class KillTest : public ::testing::Test {
                   held.c_str());
       if (held == "next") {
         ++landed_next;
-        run_whole(c, c.previous, "out");  // the previous output again, for the next kill
+        // The previous output again, for the next kill (into an empty folder:
+        // a run keeps the files it does not write, as overlay.avi).
+        fs::remove_all(out);
+        run_whole(c, c.previous, "out");
       }
     }
 
@@ -295,6 +298,8 @@ class KillTest : public ::testing::Test {
         child.kill();
         EXPECT_TRUE(swapped) << "the folder was never swapped";
         EXPECT_EQ(which(out, previous, next), "next");
+        run_whole(c, c.next, "out");  // removes the old folder left beside it
+        fs::remove_all(out);
         run_whole(c, c.previous, "out");
       }
       phase("killed after the swap");
