@@ -13,6 +13,21 @@ endif()
 option(TSP_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(TSP_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 
+# Sanitizers for every tsp target (scripts/sanitize): a -fsanitize= list such
+# as address,undefined, empty for none. Undefined behaviour aborts instead of
+# printing and going on, so a test that meets it fails. Debian's libraries
+# are not instrumented; a sanitized build is for tests, so no benchmarks.
+set(TSP_SANITIZE "" CACHE STRING "Sanitizers for every tsp target, e.g. address,undefined (empty: none)")
+if(TSP_SANITIZE)
+  add_compile_options(-fsanitize=${TSP_SANITIZE} -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=${TSP_SANITIZE})
+  if(TSP_BUILD_BENCHMARKS)
+    message(STATUS "TSP_SANITIZE=${TSP_SANITIZE}: benchmarks off")
+    set(TSP_BUILD_BENCHMARKS OFF CACHE BOOL "Build the Google Benchmark programs" FORCE)
+  endif()
+endif()
+
 # Every dependency comes from a Debian package (scripts/setup installs them).
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(CLI11 REQUIRED)
