@@ -14,13 +14,14 @@ option(TSP_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(TSP_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 
 # Sanitizers for every tsp target (scripts/sanitize): a -fsanitize= list such
-# as address,undefined, empty for none. Undefined behaviour aborts instead of
-# printing and going on, so a test that meets it fails. Debian's libraries
+# as address,undefined, empty for none. Every finding aborts instead of
+# printing and going on (recover=all: GCC's "undefined" leaves out
+# float-cast-overflow), so a test that meets one fails. Debian's libraries
 # are not instrumented; a sanitized build is for tests, so no benchmarks.
 set(TSP_SANITIZE "" CACHE STRING "Sanitizers for every tsp target, e.g. address,undefined (empty: none)")
 if(TSP_SANITIZE)
   add_compile_options(-fsanitize=${TSP_SANITIZE} -fno-omit-frame-pointer
-                      -fno-sanitize-recover=undefined)
+                      -fno-sanitize-recover=all)
   add_link_options(-fsanitize=${TSP_SANITIZE})
   if(TSP_BUILD_BENCHMARKS)
     message(STATUS "TSP_SANITIZE=${TSP_SANITIZE}: benchmarks off")
