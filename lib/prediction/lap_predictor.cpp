@@ -51,9 +51,20 @@ std::int64_t LapPredictor::cell_key(std::int64_t ix, std::int64_t iy) {
   return (ix << 32) ^ (iy & 0xffffffff);
 }
 
+namespace {
+// The grid cell of one coordinate, clamped so that the cast is defined and a
+// neighbour's index +-1 cannot overflow (a log 1e20 m out did both, found by
+// scripts/sanitize). Cells that far out share keys; search() checks the true
+// distance of every point it finds.
+std::int64_t cell_index(double v, double radius) {
+  constexpr double kMax = 4e18;  // below 2^62
+  const double c = std::floor(v / radius);
+  return static_cast<std::int64_t>(c > kMax ? kMax : c >= -kMax ? c : -kMax);  // NaN: -kMax
+}
+}  // namespace
+
 std::int64_t LapPredictor::cell_of(const Vec2& x) const {
-  return cell_key(static_cast<std::int64_t>(std::floor(x.x() / s_.lap.radius)),
-                  static_cast<std::int64_t>(std::floor(x.y() / s_.lap.radius)));
+  return cell_key(cell_index(x.x(), s_.lap.radius), cell_index(x.y(), s_.lap.radius));
 }
 
 void LapPredictor::observe(const TrackSample& s) {
@@ -293,8 +304,8 @@ void LapPredictor::follow() {
 
 void LapPredictor::search() {
   const Point& now = now_;
-  const auto ix = static_cast<std::int64_t>(std::floor(now.x.x() / s_.lap.radius));
-  const auto iy = static_cast<std::int64_t>(std::floor(now.x.y() / s_.lap.radius));
+  const std::int64_t ix = cell_index(now.x.x(), s_.lap.radius);
+  const std::int64_t iy = cell_index(now.x.y(), s_.lap.radius);
   std::vector<std::size_t>& found = found_;
   found.clear();
   for (std::int64_t dx = -1; dx <= 1; ++dx)

@@ -67,6 +67,22 @@ TEST(LapPredictor, NoiselessRepeatedPathIsPredictedExactly) {
   EXPECT_GT(checked, 1000u);
 }
 
+// Found by scripts/sanitize (tsp-filter --predictor lap on a log 1e20 m
+// out): the grid cell's index was 5e19 cast to int64 (undefined) and its
+// neighbour's INT64_MIN - 1 overflowed. Under the sanitizer either aborts.
+TEST(LapPredictor, TrackFarFromTheOriginIsFollowedWithoutOverflow) {
+  for (double far : {1e20, -1e20, 1e300}) {
+    LapPredictor lap_predictor(PredictorSettings{}, nullptr);
+    for (int k = 0; k < 200; ++k)
+      lap_predictor.observe(sample(k * 0.05, Vec2(far + k * 1e5, far)));
+    ModelPrediction m;
+    if (lap_predictor.ready() && lap_predictor.predict(1.0, m)) {
+      EXPECT_TRUE(m.x.allFinite()) << far;
+    }
+    EXPECT_EQ(lap_predictor.memory_points(), 200u) << far;
+  }
+}
+
 TEST(LapPredictor, FasterLapIsMatchedInArcLengthAndItsSpeedRatio) {
   // Two laps at 4.5 m/s, then a lap at 6 m/s: the lap is the same path, only
   // quicker. Matched by place, predicted by the phase rate (6 / 4.5). The
