@@ -4,16 +4,18 @@ include(GoogleTest)
 # tests that need it skip when the folder is absent.
 set(TSP_REAL_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data/real")
 
-# tsp_add_test(NAME SOURCES ... LIBS ...): one GoogleTest program per module.
+# tsp_add_test(NAME SOURCES ... LIBS ... [LABELS ...]): one GoogleTest program
+# per module; LABELS let a run leave some out (scripts/sanitize: ctest -LE).
 function(tsp_add_test name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS;LABELS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest_main tsp_warnings)
-  target_compile_definitions(${name} PRIVATE
-    TSP_REAL_DATA_DIR="${TSP_REAL_DATA_DIR}"
-    TSP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-    TSP_BINARY_DIR="${PROJECT_BINARY_DIR}")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+  # No paths compiled in: tests/support/test_paths.hpp finds them at run time.
+  if(ARG_LABELS)
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${ARG_LABELS}")
+  else()
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+  endif()
 endfunction()
 
 add_subdirectory(core)

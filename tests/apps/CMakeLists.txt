@@ -55,5 +55,6 @@ add_dependencies(kill_tool_test tsp-filter tsp-tune tsp-report tsp-ingest tsp-si
 
 # Bounded memory: tsp-filter's peak resident memory on a million rows and
 # with settings that resolve to huge counts, against the README's figure.
-tsp_add_test(memory_tool_test SOURCES memory_test.cpp)
+# Labelled rss: a sanitizer's shadow memory makes its figures meaningless.
+tsp_add_test(memory_tool_test SOURCES memory_test.cpp LABELS rss)
 add_dependencies(memory_tool_test tsp-filter tsp-simulate)

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "../support/csv_table.hpp"
+#include "../support/test_paths.hpp"
 #include "../support/tool_runner.hpp"
 
 namespace fs = std::filesystem;

@@ -42,6 +42,7 @@
 #include <string>
 #include <vector>
 
+#include "../support/test_paths.hpp"
 #include "../support/tool_runner.hpp"
 
 namespace fs = std::filesystem;

@@ -21,6 +21,7 @@
 #include <thread>
 #include <vector>
 
+#include "../support/test_paths.hpp"
 #include "../support/tool_runner.hpp"
 
 namespace fs = std::filesystem;

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "../support/test_paths.hpp"
 #include "../support/tool_runner.hpp"
 
 namespace {

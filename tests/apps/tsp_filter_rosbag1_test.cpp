@@ -12,6 +12,7 @@
 #include <string>
 
 #include "../support/csv_table.hpp"
+#include "../support/test_paths.hpp"
 #include "../support/tool_runner.hpp"
 
 namespace {

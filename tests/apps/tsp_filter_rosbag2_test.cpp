@@ -9,6 +9,7 @@
 
 #include "../support/csv_table.hpp"
 #include "../support/ros2_bag.hpp"
+#include "../support/test_paths.hpp"
 #include "../support/tool_runner.hpp"
 
 namespace {

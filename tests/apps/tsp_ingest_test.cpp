@@ -19,6 +19,7 @@
 
 #include <opencv2/videoio.hpp>
 
+#include "../support/test_paths.hpp"
 #include "../support/tool_runner.hpp"
 #include "vision/camera.hpp"
 #include "vision/pose_log.hpp"

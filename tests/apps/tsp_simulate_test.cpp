@@ -15,6 +15,7 @@
 #include <utility>
 #include <vector>
 
+#include "../support/test_paths.hpp"
 #include "../support/tool_runner.hpp"
 
 namespace fs = std::filesystem;

@@ -19,6 +19,7 @@
 #include <nlohmann/json.hpp>
 
 #include "../support/csv_table.hpp"
+#include "../support/test_paths.hpp"
 #include "../support/tool_runner.hpp"
 
 namespace fs = std::filesystem;

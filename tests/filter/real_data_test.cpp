@@ -9,6 +9,7 @@
 #include <random>
 #include <sstream>
 
+#include "../support/test_paths.hpp"
 #include "filter/tracker.hpp"
 #include "io/position_log_reader.hpp"
 

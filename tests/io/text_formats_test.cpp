@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "../support/test_paths.hpp"
 #include "core/error.hpp"
 #include "io/csv_reader.hpp"
 #include "io/log_formats.hpp"

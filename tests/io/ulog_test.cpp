@@ -16,6 +16,7 @@
 #include <tuple>
 #include <vector>
 
+#include "../support/test_paths.hpp"
 #include "core/error.hpp"
 #include "io/log_formats.hpp"
 #include "io/read_file.hpp"

@@ -15,6 +15,7 @@
 #include <random>
 
 #include "../filter/test_logs.hpp"
+#include "../support/test_paths.hpp"
 #include "core/error.hpp"
 #include "filter/measurement_noise.hpp"
 #include "filter/model_bank.hpp"

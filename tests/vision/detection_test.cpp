@@ -15,6 +15,7 @@
 #include <sstream>
 #include <vector>
 
+#include "../support/test_paths.hpp"
 #include "core/error.hpp"
 #include "vision/detection.hpp"
 #include "vision/ingest.hpp"
