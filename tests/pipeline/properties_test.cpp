@@ -26,20 +26,6 @@ using testing::rmse;
 const FilterModel kModels[] = {FilterModel::Circle, FilterModel::Cv, FilterModel::Ctrv,
                                FilterModel::Imm};
 
-std::string name_of(FilterModel m) {
-  switch (m) {
-    case FilterModel::Circle:
-      return "circle";
-    case FilterModel::Cv:
-      return "cv";
-    case FilterModel::Ctrv:
-      return "ctrv";
-    case FilterModel::Imm:
-      return "imm";
-  }
-  return "?";
-}
-
 // Runs every model over `log` with the defaults and checks every row.
 void expect_sound(const PositionLog& log, const std::string& what,
                   FilterSettings settings = FilterSettings{}) {
@@ -47,12 +33,12 @@ void expect_sound(const PositionLog& log, const std::string& what,
     settings.model = model;
     CheckedRows rows;
     const FilterRun run = run_filter(log, settings, &rows, {}, RunThreads::One);
-    EXPECT_EQ(rows.tracks, log.rows.size()) << what << ", " << name_of(model);
-    EXPECT_GT(rows.predictions, 0u) << what << ", " << name_of(model);
+    EXPECT_EQ(rows.tracks, log.rows.size()) << what << ", " << to_string(model);
+    EXPECT_GT(rows.predictions, 0u) << what << ", " << to_string(model);
     for (const std::string& f : rows.faults)
-      ADD_FAILURE() << what << ", " << name_of(model) << ": " << f;
+      ADD_FAILURE() << what << ", " << to_string(model) << ": " << f;
     if (run.has_truth) {
-      EXPECT_TRUE(std::isfinite(run.truth.filtered_rmse)) << what << ", " << name_of(model);
+      EXPECT_TRUE(std::isfinite(run.truth.filtered_rmse)) << what << ", " << to_string(model);
     }
   }
 }
@@ -193,7 +179,7 @@ TEST(RunProperties, GnssSizedCoordinatesTrackAsWellAsLocalOnes) {
       const FilterRun b = run_filter(far, s, nullptr, {}, RunThreads::One);
       // Coordinates of 4.5e6 m carry about 1e-9 m of rounding: the two runs
       // agree to 1e-4 of the noise (0.5 m).
-      EXPECT_NEAR(b.truth.filtered_rmse, a.truth.filtered_rmse, 5e-5) << name_of(model);
+      EXPECT_NEAR(b.truth.filtered_rmse, a.truth.filtered_rmse, 5e-5) << to_string(model);
       // auto weighs its members by their records and skips one that weighed
       // nothing until its record is due: a threshold that rounding can tip,
       // so its error may move by a little, never by cancellation's
@@ -202,7 +188,7 @@ TEST(RunProperties, GnssSizedCoordinatesTrackAsWellAsLocalOnes) {
       for (std::size_t h = 0; h < a.truth.prediction_rmse.size(); ++h)
         EXPECT_NEAR(b.truth.prediction_rmse[h], a.truth.prediction_rmse[h],
                     chooses ? 0.02 * a.truth.prediction_rmse[h] : 5e-4)
-            << name_of(model) << ", " << predictor << ", horizon " << h;
+            << to_string(model) << ", " << predictor << ", horizon " << h;
     }
   }
 }
@@ -237,21 +223,22 @@ TEST(RunProperties, AMillionSecondGapRestartsTheTrack) {
     FilterSettings s;
     s.model = model;
     const FilterRun gapped = run_filter(late, s, nullptr, {}, RunThreads::One);
-    EXPECT_EQ(gapped.stats.resets_first, 1u) << name_of(model);
-    EXPECT_EQ(gapped.stats.resets_gap, static_cast<std::size_t>(pieces - 1)) << name_of(model);
-    EXPECT_EQ(gapped.time_gaps, static_cast<std::size_t>(pieces - 1)) << name_of(model);
+    EXPECT_EQ(gapped.stats.resets_first, 1u) << to_string(model);
+    EXPECT_EQ(gapped.stats.resets_gap, static_cast<std::size_t>(pieces - 1)) << to_string(model);
+    EXPECT_EQ(gapped.time_gaps, static_cast<std::size_t>(pieces - 1)) << to_string(model);
     EXPECT_NEAR(gapped.longest_gap, 1e6 - (piece.rows.back().t - piece.rows.front().t), 1e-3);
     // At 1e9 s a double resolves 1.2e-7 s, against steps of 0.05 s: the same
     // flights from t = 0 give the same errors.
     const FilterRun from_zero = run_filter(early, s, nullptr, {}, RunThreads::One);
-    EXPECT_NEAR(gapped.truth.filtered_rmse, from_zero.truth.filtered_rmse, 1e-5) << name_of(model);
+    EXPECT_NEAR(gapped.truth.filtered_rmse, from_zero.truth.filtered_rmse, 1e-5)
+        << to_string(model);
     // With the noise given (not estimated from the whole log), each flight
     // after a gap is filtered as if it were alone: the restart forgets.
     s.noise_from_log = s.process_noise_from_log = false;
     s.R = Mat2::Identity() * 0.04;
     const FilterRun fixed = run_filter(late, s, nullptr, {}, RunThreads::One);
     const FilterRun alone = run_filter(piece, s, nullptr, {}, RunThreads::One);
-    EXPECT_NEAR(fixed.truth.filtered_rmse, alone.truth.filtered_rmse, 1e-6) << name_of(model);
+    EXPECT_NEAR(fixed.truth.filtered_rmse, alone.truth.filtered_rmse, 1e-6) << to_string(model);
   }
 }
 
