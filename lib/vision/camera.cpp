@@ -38,10 +38,22 @@ CameraModel read_calibration(const std::filesystem::path& path) {
   if (!std::filesystem::is_regular_file(path)) throw InputError(file, 0, 0, "cannot be read");
   // YAML, XML and JSON are text; OpenCV's parsers read lines as C strings
   // and crashed (a null pointer) on a NUL byte in an XML declaration.
-  if (const std::size_t nul = read_input_text(path).find('\0'); nul != std::string::npos)
+  const std::string text = read_input_text(path);
+  if (const std::size_t nul = text.find('\0'); nul != std::string::npos)
     throw InputError(file, 0, 0,
                      "not a FileStorage file (YAML, XML or JSON): a NUL byte at byte " +
                          std::to_string(nul + 1));
+  // A calibration is one document, its %YAML directive first; OpenCV 4.6's
+  // YAML parser loops for ever on a directive after a "---" (found by
+  // fuzzing: "%YAML:1.0\n---%YAML:1.0\n--\n-\n", and "---%YA;L:1.0").
+  if (const std::size_t again = text.find("%YAML", 1); again != std::string::npos)
+    throw InputError(file, 0, 0,
+                     "not a FileStorage file: a second %YAML directive at byte " +
+                         std::to_string(again + 1) + " (one document expected)");
+  if (const std::size_t directive = text.find("---%"); directive != std::string::npos)
+    throw InputError(file, 0, 0,
+                     "not a FileStorage file: a directive after \"---\" at byte " +
+                         std::to_string(directive + 4) + " (one document expected)");
   cv::FileStorage fs;
   try {
     if (!fs.open(file, cv::FileStorage::READ))

@@ -293,3 +293,31 @@ TEST(Calibration, ANulByteIsRefusedBeforeOpenCVParsesTheFile) {
         path.string() + ": not a FileStorage file (YAML, XML or JSON): a NUL byte at byte 15");
   }
 }
+
+// OpenCV 4.6's YAML parser never returns from this 41-byte file (found by
+// fuzzing; tests/fuzz/corpus/calibration/second_yaml_directive.yaml): the
+// reader refuses it before OpenCV sees it, and still reads a calibration.
+TEST(Calibration, ASecondYamlDirectiveIsRefusedBeforeOpenCVLoopsOnIt) {
+  TempDir dir;
+  const fs::path path = dir.path / "c.yaml";
+  spit(path, "%YAML:1.0\n---%YAML:1.0\n--\n-\nimage_wimage_");
+  try {
+    tsp::vision::read_calibration(path);
+    FAIL() << "no error";
+  } catch (const tsp::InputError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              path.string() +
+                  ": not a FileStorage file: a second %YAML directive at byte 14 (one document "
+                  "expected)");
+  }
+  spit(path, "%YAML:1.0\n---%YA;L:1.0\n--\n-\n");  // the fuzzer's second
+  try {
+    tsp::vision::read_calibration(path);
+    FAIL() << "no error";
+  } catch (const tsp::InputError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              path.string() +
+                  ": not a FileStorage file: a directive after \"---\" at byte 14 (one document "
+                  "expected)");
+  }
+}
