@@ -50,10 +50,17 @@ CameraModel read_calibration(const std::filesystem::path& path) {
     throw InputError(file, 0, 0,
                      "not a FileStorage file: a second %YAML directive at byte " +
                          std::to_string(again + 1) + " (one document expected)");
-  if (const std::size_t directive = text.find("---%"); directive != std::string::npos)
-    throw InputError(file, 0, 0,
-                     "not a FileStorage file: a directive after \"---\" at byte " +
-                         std::to_string(directive + 4) + " (one document expected)");
+  // ... and on other text after a "---" marker ("---)YAML:1.0"): a marker
+  // that starts a line must end it.
+  for (std::size_t at = text.find("---"); at != std::string::npos; at = text.find("---", at + 3)) {
+    if (at > 0 && text[at - 1] != '\n') continue;
+    const std::size_t end = text.find('\n', at);
+    const std::string rest = text.substr(at + 3, end == std::string::npos ? end : end - at - 3);
+    if (rest.find_first_not_of(" \t\r") != std::string::npos)
+      throw InputError(file, 0, 0,
+                       "not a FileStorage file: text after the document marker \"---\" at byte " +
+                           std::to_string(at + 4) + " (one document expected)");
+  }
   cv::FileStorage fs;
   try {
     if (!fs.open(file, cv::FileStorage::READ))

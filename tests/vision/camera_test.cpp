@@ -315,9 +315,10 @@ TEST(Calibration, ASecondYamlDirectiveIsRefusedBeforeOpenCVLoopsOnIt) {
     tsp::vision::read_calibration(path);
     FAIL() << "no error";
   } catch (const tsp::InputError& e) {
-    EXPECT_EQ(std::string(e.what()),
-              path.string() +
-                  ": not a FileStorage file: a directive after \"---\" at byte 14 (one document "
-                  "expected)");
+    EXPECT_EQ(
+        std::string(e.what()),
+        path.string() +
+            ": not a FileStorage file: text after the document marker \"---\" at byte 14 (one "
+            "document expected)");
   }
 }
