@@ -28,6 +28,17 @@ TrackPoint<double> point(double t, TrackStatus status, ResetCause reset = ResetC
   return p;
 }
 
+/// What `read` throws as an InputError, or "" when it reads.
+template <typename Read>
+std::string error(Read&& read) {
+  try {
+    read();
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
 TEST(RunFolder, TrackRowsReadBackAsWritten) {
   std::string text;
   RunCsvWriter files([&](std::string_view t) { text += t; }, [](std::string_view) {});
@@ -146,14 +157,6 @@ TEST(RunFolder, PredictionsReadBackAsWritten) {
 // unwound (an abort in any build with assertions); now the cells are read
 // first and the one line is all that is left.
 TEST(RunFolder, ABadCovarianceCellIsItsOneLineError) {
-  const auto error = [](auto&& read) {
-    try {
-      read();
-    } catch (const InputError& e) {
-      return std::string(e.what());
-    }
-    return std::string();
-  };
   const std::string track =
       std::string(kTrackColumns) + "\n0,1,2,0.1,x,0.1,updated,,,,,,,,,,,,,,\n";
   EXPECT_EQ(error([&] { parse_track_csv(track, "track.csv"); }),
@@ -169,14 +172,6 @@ TEST(RunFolder, ABadCovarianceCellIsItsOneLineError) {
 }
 
 TEST(RunFolder, FilesThatAreNotARunsSayWhy) {
-  const auto error = [](auto&& read) {
-    try {
-      read();
-    } catch (const InputError& e) {
-      return std::string(e.what());
-    }
-    return std::string();
-  };
   EXPECT_EQ(error([] { parse_track_csv("t,pe,pn\n0,1,2\n", "track.csv"); }),
             "track.csv:1: no column 'p_ee' (not a tsp-filter output?)");
   const std::string header = std::string(kTrackColumns) + "\n";

@@ -37,6 +37,18 @@ void spit(const fs::path& p, const std::string& text) {
   std::ofstream(p) << text;
 }
 
+/// Writes `text` to `path` and reads it as a calibration: the InputError's
+/// message, or "" when it reads.
+std::string calibration_error(const fs::path& path, const std::string& text) {
+  spit(path, text);
+  try {
+    tsp::vision::read_calibration(path);
+  } catch (const tsp::InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
 }  // namespace
 
 TEST(CameraPose, AxesFollowYawPitchRoll) {
@@ -205,14 +217,8 @@ TEST(CameraModel, CovarianceCarriesTheCameraPoseAndPlaneHeightUncertainty) {
 // matrix. Sizes are checked as written, before anything is allocated.
 TEST(Calibration, AMatrixSizeIsCheckedBeforeItIsRead) {
   TempDir dir;
-  const auto error_of = [&](const std::string& text) -> std::string {
-    spit(dir.path / "c.yaml", text);
-    try {
-      tsp::vision::read_calibration(dir.path / "c.yaml");
-    } catch (const tsp::InputError& e) {
-      return e.what();
-    }
-    return "";
+  const auto error_of = [&](const std::string& text) {
+    return calibration_error(dir.path / "c.yaml", text);
   };
   const std::string file = (dir.path / "c.yaml").string();
   const auto yaml = [](const std::string& k_size, const std::string& d_size) {
@@ -251,29 +257,25 @@ TEST(Calibration, AMatrixSizeIsCheckedBeforeItIsRead) {
 TEST(Calibration, AHeaderOpenCVCannotParseIsNotAFileStorageFile) {
   TempDir dir;
   const fs::path path = dir.path / "c.yaml";
-  spit(path, std::string("%YAML:1.nts: !!open_width: 640\n"
-                         "image_height: 480\n"
-                         "camera_matrix: !!opencv-matrix\n"
-                         "   rows: 3\n"
-                         "   cols: 3\n"
-                         "   dt: d\n"
-                         "   data: [ 600., 0., 319.5, 0., 600., 239.5, 0., 0., 1. ]\n"
-                         "dist\xf5"
-                         "ortion_coefficients: !!opencv-matrix\n"
-                         "   rows: 1\n"
-                         "   cols: 5\n"
-                         "   dt: d\n"
-                         "   : 3\n"
-                         "   cols: 3\n"
-                         "   dt: d\n"
-                         "   data: , 0. ]\n"));
-  try {
-    tsp::vision::read_calibration(path);
-    FAIL() << "no error";
-  } catch (const tsp::InputError& e) {
-    EXPECT_EQ(std::string(e.what()),
-              path.string() + ": not a FileStorage file (YAML, XML or JSON)");
-  }
+  const std::string garbled(
+      "%YAML:1.nts: !!open_width: 640\n"
+      "image_height: 480\n"
+      "camera_matrix: !!opencv-matrix\n"
+      "   rows: 3\n"
+      "   cols: 3\n"
+      "   dt: d\n"
+      "   data: [ 600., 0., 319.5, 0., 600., 239.5, 0., 0., 1. ]\n"
+      "dist\xf5"
+      "ortion_coefficients: !!opencv-matrix\n"
+      "   rows: 1\n"
+      "   cols: 5\n"
+      "   dt: d\n"
+      "   : 3\n"
+      "   cols: 3\n"
+      "   dt: d\n"
+      "   data: , 0. ]\n");
+  EXPECT_EQ(calibration_error(path, garbled),
+            path.string() + ": not a FileStorage file (YAML, XML or JSON)");
 }
 
 // Found by fuzzing (tests/fuzz/corpus/calibration/nul_in_xml_declaration.xml):
@@ -283,15 +285,9 @@ TEST(Calibration, AHeaderOpenCVCannotParseIsNotAFileStorageFile) {
 TEST(Calibration, ANulByteIsRefusedBeforeOpenCVParsesTheFile) {
   TempDir dir;
   const fs::path path = dir.path / "c.xml";
-  spit(path, "<?xml version=" + std::string(27, '\0') + "\"1.0\"?>\n<ope%YAMLncv_sto:r");
-  try {
-    tsp::vision::read_calibration(path);
-    FAIL() << "no error";
-  } catch (const tsp::InputError& e) {
-    EXPECT_EQ(
-        std::string(e.what()),
-        path.string() + ": not a FileStorage file (YAML, XML or JSON): a NUL byte at byte 15");
-  }
+  EXPECT_EQ(calibration_error(
+                path, "<?xml version=" + std::string(27, '\0') + "\"1.0\"?>\n<ope%YAMLncv_sto:r"),
+            path.string() + ": not a FileStorage file (YAML, XML or JSON): a NUL byte at byte 15");
 }
 
 // OpenCV 4.6's YAML parser never returns from this 41-byte file (found by
@@ -300,25 +296,17 @@ TEST(Calibration, ANulByteIsRefusedBeforeOpenCVParsesTheFile) {
 TEST(Calibration, ASecondYamlDirectiveIsRefusedBeforeOpenCVLoopsOnIt) {
   TempDir dir;
   const fs::path path = dir.path / "c.yaml";
-  spit(path, "%YAML:1.0\n---%YAML:1.0\n--\n-\nimage_wimage_");
-  try {
-    tsp::vision::read_calibration(path);
-    FAIL() << "no error";
-  } catch (const tsp::InputError& e) {
-    EXPECT_EQ(std::string(e.what()),
-              path.string() +
-                  ": not a FileStorage file: a second %YAML directive at byte 14 (one document "
-                  "expected)");
-  }
-  spit(path, "%YAML:1.0\n---%YA;L:1.0\n--\n-\n");  // the fuzzer's second
-  try {
-    tsp::vision::read_calibration(path);
-    FAIL() << "no error";
-  } catch (const tsp::InputError& e) {
-    EXPECT_EQ(
-        std::string(e.what()),
-        path.string() +
-            ": not a FileStorage file: text after the document marker \"---\" at byte 14 (one "
-            "document expected)");
-  }
+  EXPECT_EQ(calibration_error(path, "%YAML:1.0\n---%YAML:1.0\n--\n-\nimage_wimage_"),
+            path.string() +
+                ": not a FileStorage file: a second %YAML directive at byte 14 (one document "
+                "expected)");
+  // The fuzzer's second.
+  EXPECT_EQ(calibration_error(path, "%YAML:1.0\n---%YA;L:1.0\n--\n-\n"),
+            path.string() +
+                ": not a FileStorage file: text after the document marker \"---\" at byte 14 "
+                "(one document expected)");
+  // A marker alone on its line, as OpenCV writes it (and with CRLF), still reads.
+  EXPECT_EQ(calibration_error(path, tsp::vision::calibration_yaml(camera())), "");
+  EXPECT_EQ(calibration_error(path, "%YAML:1.0\r\n--- \r\nimage_width: 640\r\n"),
+            path.string() + ": calibration field camera_matrix: missing");
 }
