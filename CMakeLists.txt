@@ -34,6 +34,9 @@ endif()
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
+# Camera calibrations (lib/vision/camera.cpp): YAML and JSON, and XML.
+find_package(yaml-cpp 0.7 REQUIRED)
+find_package(tinyxml2 9 REQUIRED)
 # Only the vision target (tsp-ingest, tsp-simulate --video) links OpenCV.
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc videoio calib3d video)
 find_package(Ceres 2.1 REQUIRED)  # tuning (lib/tuning) and the Jet tests

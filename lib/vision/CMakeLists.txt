@@ -9,5 +9,5 @@ add_library(tsp_vision detection.cpp camera.cpp pose_log.cpp sightings.cpp detec
 target_include_directories(tsp_vision SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(tsp_vision PUBLIC tsp::core tsp::io opencv_core opencv_imgproc opencv_videoio
                                         opencv_calib3d opencv_video
-                             PRIVATE nlohmann_json::nlohmann_json tsp_warnings)
+                             PRIVATE nlohmann_json::nlohmann_json yaml-cpp tinyxml2::tinyxml2 tsp_warnings)
 add_library(tsp::vision ALIAS tsp_vision)

@@ -1,12 +1,20 @@
 #include "vision/camera.hpp"
 
+#include <tinyxml2.h>
+#include <yaml-cpp/yaml.h>
 #include <Eigen/Geometry>
+#include <cctype>
+#include <charconv>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <cstring>
 #include <opencv2/calib3d.hpp>
 #include <stdexcept>
 #include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
 
 #include "core/error.hpp"
 #include "vision/input_text.hpp"
@@ -31,96 +39,225 @@ std::string field_error(const std::string& name, const std::string& what) {
   return "calibration field " + name + ": " + what;
 }
 
+// A calibration is a few hundred bytes; a file of megabytes is not one, and
+// a parser need not build its tree.
+constexpr std::size_t kMaxCalibrationBytes = 1 << 20;
+
+std::string quoted(const std::string& s) {
+  return "'" + (s.size() > 40 ? s.substr(0, 40) + "..." : s) + "'";
+}
+
+/// An error at `n`'s place in the file (yaml-cpp counts from 0).
+InputError error_at(const std::string& file, const YAML::Node& n, const std::string& what) {
+  const YAML::Mark m = n.Mark();
+  if (m.is_null()) return InputError(file, 0, 0, what);
+  return InputError(file, std::size_t(m.line + 1), std::size_t(m.column + 1), what);
+}
+
+/// Field `name`'s scalar `n` as a T, else its error at its place.
+template <typename T>
+T scalar_as(const std::string& file, const YAML::Node& n, const char* name, const char* expected) {
+  T v{};
+  if (!n.IsScalar() || !YAML::convert<T>::decode(n, v))
+    throw error_at(file, n,
+                   field_error(name, std::string(expected) +
+                                         (n.IsScalar() ? ", got " + quoted(n.Scalar()) : "")));
+  return v;
+}
+
+/// A matrix of `rows` x `cols` as written (rows = 0: one row or column of
+/// at most `cols` values, a distortion), checked before anything is read.
+bool size_fits(int r, int c, int rows, int cols) {
+  return rows > 0 ? r == rows && c == cols
+                  : r >= 0 && c >= 0 && (r <= 1 || c <= 1) && r * c <= cols;
+}
+
+/// Field `name` of `root`, an opencv-matrix or a camera_info matrix:
+/// {rows, cols, [dt], data: [...]}, its values row by row. The size is
+/// checked as written, before anything is allocated for it.
+std::vector<double> yaml_matrix(const std::string& file, const YAML::Node& root, const char* name,
+                                int rows, int cols, const char* expected) {
+  const YAML::Node n = root[name];
+  if (!n) throw InputError(file, 0, 0, field_error(name, "missing"));
+  if (!n.IsMap() || !n["rows"] || !n["cols"] || !n["data"])
+    throw error_at(file, n, field_error(name, expected));
+  const int r = scalar_as<int>(file, n["rows"], name, expected);
+  const int c = scalar_as<int>(file, n["cols"], name, expected);
+  if (!size_fits(r, c, rows, cols)) throw error_at(file, n, field_error(name, expected));
+  const YAML::Node data = n["data"];
+  if (!data.IsSequence() || data.size() != std::size_t(r) * std::size_t(c))
+    throw error_at(
+        file, data,
+        field_error(name, "expected rows x cols = " + std::to_string(r * c) + " numbers in data"));
+  std::vector<double> values;
+  for (const YAML::Node& v : data)
+    values.push_back(scalar_as<double>(file, v, name, "expected a number"));
+  return values;
+}
+
+/// YAML (OpenCV's and ROS camera_info's) and JSON (which is YAML too),
+/// through yaml-cpp. OpenCV 4.6's own YAML parser never returns on a
+/// family of garbled files (found by fuzzing: "%YAML:1.0\n---%YAML:1.0\n",
+/// "---)YAML:1.0" and more), so it reads only XML here. OpenCV's
+/// "%YAML:1.0" first line is an unknown directive to yaml-cpp, and ignored.
+CameraModel read_yaml_calibration(const std::string& file, const std::string& text) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    throw InputError(file, std::size_t(e.mark.line + 1), std::size_t(e.mark.column + 1),
+                     "not a calibration (YAML, JSON or XML): " + e.msg);
+  }
+  if (!root.IsMap())
+    throw InputError(file, 0, 0,
+                     "not a calibration: expected a map of camera_matrix, "
+                     "distortion_coefficients, image_width and image_height");
+  CameraModel cam;
+  const std::vector<double> k =
+      yaml_matrix(file, root, "camera_matrix", 3, 3, "expected a 3x3 matrix");
+  for (int i = 0; i < 9; ++i)
+    cam.K(i / 3, i % 3) = k[std::size_t(i)];
+  cam.distortion = yaml_matrix(file, root, "distortion_coefficients", 0, 14,
+                               "expected 4, 5, 8, 12 or 14 values");
+  const auto integer = [&](const char* name) {
+    const YAML::Node n = root[name];
+    if (!n) throw InputError(file, 0, 0, field_error(name, "missing"));
+    return scalar_as<int>(file, n, name, "expected a positive integer");
+  };
+  cam.size = {integer("image_width"), integer("image_height")};
+  return cam;
+}
+
+/// An element's text as an int, else the field's error at the element's line.
+int xml_int(const std::string& file, const tinyxml2::XMLElement* e, const char* name,
+            const char* expected) {
+  const char* text = e ? e->GetText() : nullptr;
+  const std::string_view t = text ? std::string_view(text) : std::string_view();
+  const std::size_t b = t.find_first_not_of(" \t\r\n"), end = t.find_last_not_of(" \t\r\n");
+  int v = 0;
+  if (b != std::string_view::npos) {
+    const auto [ptr, ec] = std::from_chars(t.data() + b, t.data() + end + 1, v);
+    if (ec == std::errc() && ptr == t.data() + end + 1) return v;
+  }
+  throw InputError(
+      file, e ? std::size_t(e->GetLineNum()) : 0, 0,
+      field_error(name, std::string(expected) +
+                            (b != std::string_view::npos
+                                 ? ", got " + quoted(std::string(t.substr(b, end - b + 1)))
+                                 : "")));
+}
+
+/// <name type_id="opencv-matrix"><rows/><cols/><dt/><data>v v ...</data></name>.
+std::vector<double> xml_matrix(const std::string& file, const tinyxml2::XMLElement* root,
+                               const char* name, int rows, int cols, const char* expected) {
+  const tinyxml2::XMLElement* n = root->FirstChildElement(name);
+  if (!n) throw InputError(file, 0, 0, field_error(name, "missing"));
+  const std::size_t line = std::size_t(n->GetLineNum());
+  const tinyxml2::XMLElement *r_e = n->FirstChildElement("rows"),
+                             *c_e = n->FirstChildElement("cols"),
+                             *data = n->FirstChildElement("data");
+  if (!r_e || !c_e || !data) throw InputError(file, line, 0, field_error(name, expected));
+  const int r = xml_int(file, r_e, name, expected), c = xml_int(file, c_e, name, expected);
+  if (!size_fits(r, c, rows, cols)) throw InputError(file, line, 0, field_error(name, expected));
+  std::vector<double> values;
+  const char* text = data->GetText();
+  for (const char *p = text ? text : "", *end = p + std::strlen(p);;) {
+    while (p < end && std::isspace(static_cast<unsigned char>(*p)))
+      ++p;
+    if (p == end) break;
+    const char* word_end = p;
+    while (word_end < end && !std::isspace(static_cast<unsigned char>(*word_end)))
+      ++word_end;
+    double v = 0;
+    const auto [ptr, ec] = std::from_chars(p, word_end, v);
+    if (ec != std::errc() || ptr != word_end)
+      throw InputError(
+          file, std::size_t(data->GetLineNum()), 0,
+          field_error(name, "expected a number, got " + quoted(std::string(p, word_end))));
+    values.push_back(v);
+    // One more than the size says is enough for the count's error below.
+    if (values.size() > std::size_t(r) * std::size_t(c)) break;
+    p = word_end;
+  }
+  if (values.size() != std::size_t(r) * std::size_t(c))
+    throw InputError(
+        file, std::size_t(data->GetLineNum()), 0,
+        field_error(name, "expected rows x cols = " + std::to_string(r * c) + " numbers in data"));
+  return values;
+}
+
+/// "XML_ERROR_PARSING_ELEMENT" as "XML error parsing element".
+std::string xml_error(tinyxml2::XMLError id) {
+  std::string name = tinyxml2::XMLDocument::ErrorIDToName(id);
+  if (name.rfind("XML_ERROR_", 0) == 0) name = "XML error " + name.substr(10);
+  for (std::size_t i = 4; i < name.size(); ++i)
+    name[i] = name[i] == '_' ? ' ' : char(std::tolower(static_cast<unsigned char>(name[i])));
+  return name;
+}
+
+/// XML as OpenCV writes it (<opencv_storage>), through tinyxml2: OpenCV's
+/// own XML parser crashed (a null pointer) on NUL bytes and on a garbled
+/// declaration (found by fuzzing), so it is not used for reading.
+CameraModel read_xml_calibration(const std::string& file, const std::string& text) {
+  tinyxml2::XMLDocument doc;
+  if (doc.Parse(text.data(), text.size()) != tinyxml2::XML_SUCCESS)
+    throw InputError(file, std::size_t(std::max(doc.ErrorLineNum(), 0)), 0,
+                     "not a calibration (YAML, JSON or XML): " + xml_error(doc.ErrorID()));
+  const tinyxml2::XMLElement* root = doc.RootElement();
+  if (!root || std::string_view(root->Name()) != "opencv_storage")
+    throw InputError(file, root ? std::size_t(root->GetLineNum()) : 0, 0,
+                     "not a calibration: expected <opencv_storage> holding camera_matrix, "
+                     "distortion_coefficients, image_width and image_height");
+  CameraModel cam;
+  const std::vector<double> k =
+      xml_matrix(file, root, "camera_matrix", 3, 3, "expected a 3x3 matrix");
+  for (int i = 0; i < 9; ++i)
+    cam.K(i / 3, i % 3) = k[std::size_t(i)];
+  cam.distortion =
+      xml_matrix(file, root, "distortion_coefficients", 0, 14, "expected 4, 5, 8, 12 or 14 values");
+  const auto integer = [&](const char* name) {
+    const tinyxml2::XMLElement* e = root->FirstChildElement(name);
+    if (!e) throw InputError(file, 0, 0, field_error(name, "missing"));
+    return xml_int(file, e, name, "expected a positive integer");
+  };
+  cam.size = {integer("image_width"), integer("image_height")};
+  return cam;
+}
+
 }  // namespace
 
 CameraModel read_calibration(const std::filesystem::path& path) {
   const std::string file = path.string();
   if (!std::filesystem::is_regular_file(path)) throw InputError(file, 0, 0, "cannot be read");
-  // YAML, XML and JSON are text; OpenCV's parsers read lines as C strings
-  // and crashed (a null pointer) on a NUL byte in an XML declaration.
+  if (const auto bytes = std::filesystem::file_size(path); bytes > kMaxCalibrationBytes)
+    throw InputError(file, 0, 0,
+                     "a calibration of " + std::to_string(bytes) +
+                         " bytes; expected a YAML, JSON or XML file under 1 MiB");
+  // YAML, XML and JSON are text; OpenCV's XML parser reads lines as C
+  // strings and crashed (a null pointer) on a NUL byte in its declaration.
   const std::string text = read_input_text(path);
   if (const std::size_t nul = text.find('\0'); nul != std::string::npos)
+    throw InputError(
+        file, 0, 0,
+        "not a calibration (YAML, JSON or XML): a NUL byte at byte " + std::to_string(nul + 1));
+  std::size_t first = text.rfind("\xEF\xBB\xBF", 0) == 0 ? 3 : 0;
+  first = text.find_first_not_of(" \t\r\n", first);
+  CameraModel cam = first != std::string::npos && text[first] == '<'
+                        ? read_xml_calibration(file, text)
+                        : read_yaml_calibration(file, text);
+  const int n = int(cam.distortion.size());
+  if (!(n == 0 || n == 4 || n == 5 || n == 8 || n == 12 || n == 14))
     throw InputError(file, 0, 0,
-                     "not a FileStorage file (YAML, XML or JSON): a NUL byte at byte " +
-                         std::to_string(nul + 1));
-  // A calibration is one document, its %YAML directive first; OpenCV 4.6's
-  // YAML parser loops for ever on a directive after a "---" (found by
-  // fuzzing: "%YAML:1.0\n---%YAML:1.0\n--\n-\n", and "---%YA;L:1.0").
-  if (const std::size_t again = text.find("%YAML", 1); again != std::string::npos)
-    throw InputError(file, 0, 0,
-                     "not a FileStorage file: a second %YAML directive at byte " +
-                         std::to_string(again + 1) + " (one document expected)");
-  // ... and on other text after a "---" marker ("---)YAML:1.0"): a marker
-  // that starts a line must end it.
-  for (std::size_t at = text.find("---"); at != std::string::npos; at = text.find("---", at + 3)) {
-    if (at > 0 && text[at - 1] != '\n') continue;
-    const std::size_t end = text.find('\n', at);
-    const std::string rest = text.substr(at + 3, end == std::string::npos ? end : end - at - 3);
-    if (rest.find_first_not_of(" \t\r") != std::string::npos)
+                     field_error("distortion_coefficients", "expected 4, 5, 8, 12 or 14 values"));
+  // OpenCV's fits give coefficients of order 1 (rational models some
+  // hundreds); 1e308 is a broken file, and undistorting by it gives NaN.
+  for (double k : cam.distortion)
+    if (!(std::abs(k) <= kMaxDistortion))
       throw InputError(file, 0, 0,
-                       "not a FileStorage file: text after the document marker \"---\" at byte " +
-                           std::to_string(at + 4) + " (one document expected)");
-  }
-  cv::FileStorage fs;
-  try {
-    if (!fs.open(file, cv::FileStorage::READ))
-      throw InputError(file, 0, 0, "not a FileStorage file (YAML, XML or JSON)");
-  } catch (const cv::Exception&) {
-    throw InputError(file, 0, 0, "not a FileStorage file (YAML, XML or JSON)");
-  } catch (const std::logic_error&) {
-    // OpenCV's parser lets std::string's length_error out on some garbled headers.
-    throw InputError(file, 0, 0, "not a FileStorage file (YAML, XML or JSON)");
-  }
-  CameraModel cam;
-  auto node = [&](const char* name) {
-    cv::FileNode n = fs[name];
-    if (n.empty()) throw InputError(file, 0, 0, field_error(name, "missing"));
-    return n;
-  };
-  // A matrix's rows and cols as written, before OpenCV allocates for them:
-  // a garbled size had a 300-byte file ask for 48 GB.
-  const auto matrix = [&](const char* name, int max_values, const char* expected) {
-    cv::FileNode n = node(name);
-    const cv::FileNode rows = n["rows"], cols = n["cols"];
-    if (!rows.isInt() || !cols.isInt() || int(rows) < 0 || int(cols) < 0 ||
-        std::int64_t(int(rows)) * int(cols) > max_values)
-      throw InputError(file, 0, 0, field_error(name, expected));
-    return n;
-  };
-  try {
-    cv::Mat K, d;
-    matrix("camera_matrix", 9, "expected a 3x3 matrix") >> K;
-    if (K.rows != 3 || K.cols != 3)
-      throw InputError(file, 0, 0, field_error("camera_matrix", "expected a 3x3 matrix"));
-    K.convertTo(K, CV_64F);
-    cam.K = cv::Matx33d(K);
-    matrix("distortion_coefficients", 14, "expected 4, 5, 8, 12 or 14 values") >> d;
-    const int n = int(d.total());
-    if (!(n == 0 || n == 4 || n == 5 || n == 8 || n == 12 || n == 14))
-      throw InputError(file, 0, 0,
-                       field_error("distortion_coefficients", "expected 4, 5, 8, 12 or 14 values"));
-    d.convertTo(d, CV_64F);
-    cam.distortion.assign(d.begin<double>(), d.end<double>());
-    // OpenCV's fits give coefficients of order 1 (rational models some
-    // hundreds); 1e308 is a broken file, and undistorting by it gives NaN.
-    for (double k : cam.distortion)
-      if (!(std::abs(k) <= kMaxDistortion))
-        throw InputError(file, 0, 0,
-                         field_error("distortion_coefficients",
-                                     "expected finite values within +-1e6, got " + short_text(k)));
-    int w = 0, h = 0;
-    node("image_width") >> w;
-    node("image_height") >> h;
-    if (w <= 0 || h <= 0)
-      throw InputError(file, 0, 0, field_error("image_width/image_height", "must be positive"));
-    cam.size = {w, h};
-  } catch (const cv::Exception& e) {
-    throw InputError(file, 0, 0,
-                     "malformed calibration: expected camera_matrix and distortion_coefficients "
-                     "as opencv-matrix of plain numbers, image_width and image_height as integers "
-                     "(OpenCV: " +
-                         e.err + ")");
-  }
+                       field_error("distortion_coefficients",
+                                   "expected finite values within +-1e6, got " + short_text(k)));
+  if (cam.size.width <= 0 || cam.size.height <= 0)
+    throw InputError(file, 0, 0, field_error("image_width/image_height", "must be positive"));
   const bool finite = std::isfinite(cam.K(0, 0)) && std::isfinite(cam.K(1, 1)) &&
                       std::isfinite(cam.K(0, 2)) && std::isfinite(cam.K(1, 2));
   if (!finite || cam.K(0, 0) <= 0 || cam.K(1, 1) <= 0 || cam.K(2, 2) != 1.0)

@@ -32,7 +32,7 @@ tsp_add_fuzzer(fuzz_position_log LIBS tsp::io)
 tsp_add_fuzzer(fuzz_ulog LIBS tsp::io)
 tsp_add_fuzzer(fuzz_config LIBS tsp::io SOURCES run/config_toml.cpp filter/settings.cpp
                                                 filter/gate.cpp)
-set(tsp_fuzz_opencv opencv_core opencv_imgproc opencv_calib3d)
+set(tsp_fuzz_opencv opencv_core opencv_imgproc opencv_calib3d yaml-cpp tinyxml2::tinyxml2)
 tsp_add_fuzzer(fuzz_calibration LIBS tsp::io ${tsp_fuzz_opencv} SOURCES vision/camera.cpp)
 tsp_add_fuzzer(fuzz_pose_log LIBS tsp::io ${tsp_fuzz_opencv} SOURCES vision/pose_log.cpp
                                                                    vision/camera.cpp)

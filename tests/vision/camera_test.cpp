@@ -231,16 +231,24 @@ TEST(Calibration, AMatrixSizeIsCheckedBeforeItIsRead) {
   };
   const std::string k33 = "   rows: 3\n   cols: 3\n", d15 = "   rows: 1\n   cols: 5\n";
   EXPECT_EQ(error_of(yaml(k33, d15)), "");
-  // The fuzzer's file: "cols:$3", which OpenCV reads as a size it then allocates.
+  // The fuzzer's file: "cols:$3", which OpenCV read as a size it then
+  // allocated; to YAML it is a key without a value, and "dt" on line 8
+  // (column 6, its colon) cannot follow it.
   EXPECT_EQ(error_of(yaml("   rows: 3\n   cols:$3\n", d15)),
-            file + ": calibration field camera_matrix: expected a 3x3 matrix");
+            file + ":8:6: not a calibration (YAML, JSON or XML): illegal map value");
+  // The errors point at the matrix: line 5, column 16, where its tag starts.
   EXPECT_EQ(error_of(yaml("   rows: 3\n   cols: 1000000000\n", d15)),
-            file + ": calibration field camera_matrix: expected a 3x3 matrix");
+            file + ":5:16: calibration field camera_matrix: expected a 3x3 matrix");
   EXPECT_EQ(error_of(yaml("   rows: -3\n   cols: 3\n", d15)),
-            file + ": calibration field camera_matrix: expected a 3x3 matrix");
+            file + ":5:16: calibration field camera_matrix: expected a 3x3 matrix");
+  EXPECT_EQ(error_of(yaml("   rows: 3\n   cols: 99999999999999999999\n", d15)),
+            file +
+                ":7:10: calibration field camera_matrix: expected a 3x3 matrix, got "
+                "'99999999999999999999'");
   EXPECT_EQ(
       error_of(yaml(k33, "   rows: 100000\n   cols: 100000\n")),
-      file + ": calibration field distortion_coefficients: expected 4, 5, 8, 12 or 14 values");
+      file +
+          ":10:26: calibration field distortion_coefficients: expected 4, 5, 8, 12 or 14 values");
   // XML writes its sizes as numbers too.
   EXPECT_EQ(error_of("<?xml version=\"1.0\"?>\n<opencv_storage>\n<image_width>640</image_width>\n"
                      "<image_height>480</image_height>\n<camera_matrix type_id=\"opencv-matrix\">"
@@ -253,8 +261,9 @@ TEST(Calibration, AMatrixSizeIsCheckedBeforeItIsRead) {
 
 // Found by fuzzing (tests/fuzz/corpus/calibration/garbled_header.yaml):
 // OpenCV's YAML parser threw std::length_error on this file's garbled
-// header, which no tool caught as bad input.
-TEST(Calibration, AHeaderOpenCVCannotParseIsNotAFileStorageFile) {
+// header, which no tool caught as bad input. yaml-cpp, which reads YAML
+// now, says where it stopped: line 15 ("   dt: d" after a second "cols").
+TEST(Calibration, AGarbledHeaderIsNotACalibration) {
   TempDir dir;
   const fs::path path = dir.path / "c.yaml";
   const std::string garbled(
@@ -275,7 +284,7 @@ TEST(Calibration, AHeaderOpenCVCannotParseIsNotAFileStorageFile) {
       "   dt: d\n"
       "   data: , 0. ]\n");
   EXPECT_EQ(calibration_error(path, garbled),
-            path.string() + ": not a FileStorage file (YAML, XML or JSON)");
+            path.string() + ":15:10: not a calibration (YAML, JSON or XML): end of map not found");
 }
 
 // Found by fuzzing (tests/fuzz/corpus/calibration/nul_in_xml_declaration.xml):
@@ -287,26 +296,124 @@ TEST(Calibration, ANulByteIsRefusedBeforeOpenCVParsesTheFile) {
   const fs::path path = dir.path / "c.xml";
   EXPECT_EQ(calibration_error(
                 path, "<?xml version=" + std::string(27, '\0') + "\"1.0\"?>\n<ope%YAMLncv_sto:r"),
-            path.string() + ": not a FileStorage file (YAML, XML or JSON): a NUL byte at byte 15");
+            path.string() + ": not a calibration (YAML, JSON or XML): a NUL byte at byte 15");
 }
 
-// OpenCV 4.6's YAML parser never returns from this 41-byte file (found by
-// fuzzing; tests/fuzz/corpus/calibration/second_yaml_directive.yaml): the
-// reader refuses it before OpenCV sees it, and still reads a calibration.
-TEST(Calibration, ASecondYamlDirectiveIsRefusedBeforeOpenCVLoopsOnIt) {
+// OpenCV 4.6's YAML parser never returned from these files (found by
+// fuzzing; tests/fuzz/corpus/calibration/second_yaml_directive.yaml and
+// neighbours), so tsp-ingest --calib hung on them. YAML is read by yaml-cpp
+// now: each is a clear error, and returns (ctest's timeout would fail it).
+TEST(Calibration, FilesThatHungOpenCVsYamlParserAreClearErrors) {
   TempDir dir;
   const fs::path path = dir.path / "c.yaml";
+  const std::string not_a_map =
+      ": not a calibration: expected a map of camera_matrix, distortion_coefficients, "
+      "image_width and image_height";
   EXPECT_EQ(calibration_error(path, "%YAML:1.0\n---%YAML:1.0\n--\n-\nimage_wimage_"),
-            path.string() +
-                ": not a FileStorage file: a second %YAML directive at byte 14 (one document "
-                "expected)");
-  // The fuzzer's second.
-  EXPECT_EQ(calibration_error(path, "%YAML:1.0\n---%YA;L:1.0\n--\n-\n"),
-            path.string() +
-                ": not a FileStorage file: text after the document marker \"---\" at byte 14 "
-                "(one document expected)");
-  // A marker alone on its line, as OpenCV writes it (and with CRLF), still reads.
+            path.string() + not_a_map);
+  EXPECT_EQ(calibration_error(path, "%YAML:1.0\n---%YA;L:1.0\n--\n-\n"), path.string() + not_a_map);
+  EXPECT_EQ(calibration_error(path, "%YAML:1.0\n---)YAML:1.0\n"), path.string() + not_a_map);
+  // A marker as OpenCV writes it (and with CRLF) still reads.
   EXPECT_EQ(calibration_error(path, tsp::vision::calibration_yaml(camera())), "");
   EXPECT_EQ(calibration_error(path, "%YAML:1.0\r\n--- \r\nimage_width: 640\r\n"),
             path.string() + ": calibration field camera_matrix: missing");
+}
+
+// Found by fuzzing (tests/fuzz/corpus/calibration/garbled_xml_declaration.xml):
+// OpenCV's XML parser dereferenced a null pointer on this 37-byte garbled
+// declaration. XML is read by tinyxml2 now, which says where it stopped.
+TEST(Calibration, AGarbledXmlDeclarationIsAClearError) {
+  TempDir dir;
+  const fs::path path = dir.path / "c.xml";
+  const std::string text = "<?xml von=   " + std::string(14, '\r') + "\"#.\xe2\"?><ope";
+  EXPECT_EQ(calibration_error(path, text),
+            path.string() + ":1: not a calibration (YAML, JSON or XML): XML error parsing element");
+}
+
+// OpenCV's XML as its calibration sample writes it, read value by value;
+// errors name the element's line.
+TEST(Calibration, ReadsOpenCvXmlAndNamesTheLineOfABadValue) {
+  TempDir dir;
+  const fs::path path = dir.path / "c.xml";
+  const auto xml = [](const std::string& k_data, const std::string& width) {
+    return "<?xml version=\"1.0\"?>\n<opencv_storage>\n<image_width>" + width +
+           "</image_width>\n<image_height>480</image_height>\n"
+           "<camera_matrix type_id=\"opencv-matrix\">\n  <rows>3</rows>\n  <cols>3</cols>\n"
+           "  <dt>d</dt>\n  <data>\n    " +
+           k_data +
+           "</data></camera_matrix>\n<distortion_coefficients type_id=\"opencv-matrix\">\n"
+           "  <rows>5</rows>\n  <cols>1</cols>\n  <dt>d</dt>\n  <data>\n"
+           "    -0.25 0.125 1e-3 -2e-3 0.</data></distortion_coefficients>\n</opencv_storage>\n";
+  };
+  spit(path, xml("6.0e+02 0. 319.5 0. 601. 239.5\n    0. 0. 1.", "640"));
+  const CameraModel cam = tsp::vision::read_calibration(path);
+  EXPECT_EQ(cam.K(0, 0), 600.0);
+  EXPECT_EQ(cam.K(1, 1), 601.0);
+  EXPECT_EQ(cam.K(0, 2), 319.5);
+  EXPECT_EQ(cam.K(1, 2), 239.5);
+  EXPECT_EQ(cam.distortion, (std::vector<double>{-0.25, 0.125, 1e-3, -2e-3, 0.0}));
+  EXPECT_EQ(cam.size, cv::Size(640, 480));
+  // <data> starts on line 9.
+  EXPECT_EQ(calibration_error(path, xml("600 0 319.5 0 600 abc 0 0 1", "640")),
+            path.string() + ":9: calibration field camera_matrix: expected a number, got 'abc'");
+  EXPECT_EQ(calibration_error(path, xml("600 0 319.5 0 600 239.5 0 0 1 7", "640")),
+            path.string() +
+                ":9: calibration field camera_matrix: expected rows x cols = 9 numbers in data");
+  EXPECT_EQ(
+      calibration_error(path, xml("600 0 319.5 0 600 239.5 0 0 1", " 64O ")),
+      path.string() + ":3: calibration field image_width: expected a positive integer, got '64O'");
+  EXPECT_EQ(calibration_error(path, "<?xml version=\"1.0\"?>\n<storage/>\n"),
+            path.string() +
+                ":2: not a calibration: expected <opencv_storage> holding camera_matrix, "
+                "distortion_coefficients, image_width and image_height");
+}
+
+// ROS's camera_calibration writes camera_info YAML: the same fields, no
+// tags, and its own extras (camera_name, distortion_model, rectification
+// and projection matrices), which are ignored.
+TEST(Calibration, ReadsRosCameraInfoYaml) {
+  TempDir dir;
+  const fs::path path = dir.path / "ost.yaml";
+  spit(path,
+       "image_width: 752\nimage_height: 480\ncamera_name: narrow_stereo\n"
+       "camera_matrix:\n  rows: 3\n  cols: 3\n"
+       "  data: [458.654, 0, 367.215, 0, 457.296, 248.375, 0, 0, 1]\n"
+       "distortion_model: plumb_bob\n"
+       "distortion_coefficients:\n  rows: 1\n  cols: 5\n"
+       "  data: [-0.28340811, 0.07395907, 0.00019359, 1.76187114e-05, 0.0]\n"
+       "rectification_matrix:\n  rows: 3\n  cols: 3\n  data: [1, 0, 0, 0, 1, 0, 0, 0, 1]\n");
+  const CameraModel cam = tsp::vision::read_calibration(path);
+  EXPECT_EQ(cam.size, cv::Size(752, 480));
+  EXPECT_EQ(cam.K(0, 0), 458.654);
+  EXPECT_EQ(cam.K(1, 1), 457.296);
+  EXPECT_EQ(cam.K(0, 2), 367.215);
+  EXPECT_EQ(cam.K(1, 2), 248.375);
+  EXPECT_EQ(cam.K(2, 2), 1.0);
+  EXPECT_EQ(cam.distortion,
+            (std::vector<double>{-0.28340811, 0.07395907, 0.00019359, 1.76187114e-05, 0.0}));
+}
+
+// Errors name the line and column of the value at fault.
+TEST(Calibration, AnErrorNamesTheLineAndColumnOfTheValue) {
+  TempDir dir;
+  const fs::path path = dir.path / "c.yaml";
+  const std::string head =
+      "image_width: 640\nimage_height: 480\ncamera_matrix:\n  rows: 3\n  cols: 3\n";
+  const std::string dist = "distortion_coefficients: {rows: 1, cols: 4, data: [0, 0, 0, 0]}\n";
+  //                         line 6: "  data: [600, 0, x, ..." puts x at column 18.
+  EXPECT_EQ(calibration_error(path, head + "  data: [600, 0, x, 0, 600, 240, 0, 0, 1]\n" + dist),
+            path.string() + ":6:18: calibration field camera_matrix: expected a number, got 'x'");
+  EXPECT_EQ(calibration_error(path, head + "  data: [600, 0, 320, 0, 600, 240, 0, 0]\n" + dist),
+            path.string() +
+                ":6:9: calibration field camera_matrix: expected rows x cols = 9 numbers in data");
+  const std::string k =
+      "camera_matrix: {rows: 3, cols: 3, data: [600, 0, 320, 0, 600, 240, 0, 0, 1]}\n";
+  EXPECT_EQ(calibration_error(path, k + dist + "image_width: 640.5\n"),
+            path.string() +
+                ":3:14: calibration field image_width: expected a positive integer, got "
+                "'640.5'");
+  // A file of megabytes is not a calibration, and is not parsed.
+  EXPECT_EQ(calibration_error(path, head + std::string(1 << 20, '#')),
+            path.string() + ": a calibration of " + std::to_string(head.size() + (1 << 20)) +
+                " bytes; expected a YAML, JSON or XML file under 1 MiB");
 }
