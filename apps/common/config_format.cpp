@@ -6,8 +6,10 @@
 
 #include "core/error.hpp"
 #include "core/printable.hpp"
+#include "io/atomic_output.hpp"
 #include "io/config_reader.hpp"
 #include "io/csv_reader.hpp"
+#include "io/read_file.hpp"
 #include "run/config_toml.hpp"
 
 namespace tsp::cli {
@@ -21,10 +23,15 @@ class TspConfig : public CLI::ConfigTOML {
       : app_(app), filter_settings_(filter_settings) {}
 
   std::vector<CLI::ConfigItem> from_config(std::istream& in) const override {
-    const std::string text{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+    const std::string streamed{std::istreambuf_iterator<char>(in),
+                               std::istreambuf_iterator<char>()};
     // CLI11 hands over a stream only; the file's name is the --config value.
     const CLI::Option* opt = app_.get_config_ptr();
     const std::string name = opt && opt->count() > 0 ? opt->results().back() : "config";
+    // The stream was opened before a commit a killed tsp-tune left half
+    // done could be completed; once it is, the file is read again.
+    std::string text = streamed;
+    if (opt && opt->count() > 0 && complete_interrupted_commits(name)) text = read_file(name);
     std::vector<CLI::ConfigItem> out;
     try {
       for (const ConfigEntry& e : parse_config(text, name)) {

@@ -13,7 +13,9 @@
 #include <cstdlib>
 #include <cstring>
 #include <functional>
+#include <mutex>
 #include <random>
+#include <set>
 #include <thread>
 
 #include "core/error.hpp"
@@ -660,6 +662,26 @@ void check_output_paths(const std::vector<fs::path>& files, const std::vector<fs
     if (fs::is_directory(f, ec))
       throw OutputError(f.string() + ": is a folder; expected a file path");
   }
+}
+
+bool complete_interrupted_commits(const fs::path& input) {
+  std::error_code ec;
+  const fs::path folder =
+      fs::is_directory(input, ec) ? input : (input.has_parent_path() ? input.parent_path() : ".");
+  const fs::path d = folder_itself(folder);
+  // Readers run on several threads in a batch; a folder is tidied once.
+  static std::mutex mutex;
+  static std::set<fs::path> looked_at;
+  const std::lock_guard lock(mutex);
+  if (!looked_at.insert(d).second) return false;
+  std::vector<fs::path> journals;
+  for (const auto& e : fs::directory_iterator(d, ec)) {
+    const std::string n = e.path().filename().string();
+    if (n.rfind(kJournal, 0) == 0 && left_by_a_dead_process(n)) journals.push_back(e.path());
+  }
+  for (const fs::path& j : journals)
+    complete_journal(j);
+  return !journals.empty();
 }
 
 }  // namespace tsp

@@ -130,6 +130,14 @@ void write_file_atomically(const std::filesystem::path& path, std::string_view c
 void check_output_paths(const std::vector<std::filesystem::path>& files,
                         const std::vector<std::filesystem::path>& inputs);
 
+/// Completes the commits that killed tsp processes of this host left under
+/// a journal in the folder of `input` (in `input` itself, a folder), so that
+/// no reader sees half of one: tsp-tune's config and table, tsp-simulate's
+/// files. Each folder is looked at once a process; true when a commit was
+/// completed. Every reader of a file calls it (read_file, MappedFile, the
+/// --config reader).
+bool complete_interrupted_commits(const std::filesystem::path& input);
+
 /// True when a and b name the same file (existing or not).
 bool same_file(const std::filesystem::path& a, const std::filesystem::path& b);
 

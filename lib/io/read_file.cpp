@@ -10,12 +10,14 @@
 #include <unistd.h>
 
 #include "core/error.hpp"
+#include "io/atomic_output.hpp"
 
 namespace fs = std::filesystem;
 
 namespace tsp {
 
 std::string read_file(const fs::path& path) {
+  complete_interrupted_commits(path);
   std::error_code ec;
   if (!fs::exists(path, ec)) throw InputError(path.string(), 0, 0, "no such file");
   if (fs::is_directory(path, ec))
@@ -36,6 +38,7 @@ std::string read_file(const fs::path& path) {
 }
 
 MappedFile::MappedFile(const fs::path& path) {
+  complete_interrupted_commits(path);
   const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
   struct stat st {};
   if (fd < 0 || ::fstat(fd, &st) != 0 || S_ISDIR(st.st_mode)) {

@@ -13,10 +13,12 @@
 #include <string>
 
 #include "core/error.hpp"
+#include "io/atomic_output.hpp"
 
 namespace tsp::vision {
 
 inline std::string read_input_text(const std::filesystem::path& path) {
+  complete_interrupted_commits(path);
   std::ifstream in(path, std::ios::binary);
   if (!std::filesystem::is_regular_file(path) || !in)
     throw InputError(path.string(), 0, 0, "cannot be read");

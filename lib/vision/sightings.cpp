@@ -8,6 +8,7 @@
 #include <limits>
 
 #include "core/error.hpp"
+#include "io/atomic_output.hpp"
 #include "io/csv_reader.hpp"
 #include "vision/input_text.hpp"
 
@@ -20,6 +21,7 @@ constexpr double kMaxContainerTime = 1e6;  // s
 
 cv::VideoCapture open_video(const std::filesystem::path& video) {
   const std::string name = video.string();
+  complete_interrupted_commits(video);  // a killed tsp-simulate's video, made whole
   if (!std::filesystem::is_regular_file(video)) throw InputError(name, 0, 0, "cannot be read");
   // FFmpeg logs damaged frames to stderr itself ("[mjpeg @ 0x...] overread
   // 8"): quiet it, so that a tool's stderr is its own one line (an

@@ -195,6 +195,11 @@ struct Case {
   Args failing;
   /// The outputs are files named by their own paths (tsp-tune), in OUT.
   bool files_by_path = false;
+  /// A tool and its arguments that read an output (tsp-filter --config
+  /// OUT/tuned.toml): after a kill between two renames it sees the next
+  /// output whole, before any writer ran again.
+  std::string reader;
+  Args reading;
 };
 
 Args with_output(const Args& args, const std::string& out) {
@@ -354,6 +359,12 @@ class KillTest : public ::testing::Test {
       std::printf("[ killed between two renames: %s, journal %s ]\n",
                   got == next_here ? "the next output" : "a mix", journal ? "left" : "none");
       EXPECT_TRUE(journal || got == next_here) << "killed between renames without a journal";
+      if (!c.reader.empty()) {
+        Child reader(c.reader, with_output(c.reading, "out"), work_, false);
+        EXPECT_EQ(reader.wait(), 0);
+        EXPECT_TRUE(visible_files(out) == next_here)
+            << "after a reader:" << differences(visible_files(out), next_here);
+      }
       Child failing(c.tool, with_output(c.failing, "out"), work_, false);
       EXPECT_NE(failing.wait(), 0);
       EXPECT_TRUE(visible_files(out) == next_here) << differences(visible_files(out), next_here);
@@ -411,7 +422,7 @@ TEST_F(KillTest, TspTuneLeavesThePreviousOutputOrTheNew) {
   };
   check({kTune, with({"log.csv"}, files),
          with(with({"log.csv"}, files), {"--objective", "truth-rmse"}), with({"bad.csv"}, files),
-         true});
+         true, kFilter, Args{"log.csv", "--config", "OUT/tuned.toml", "-o", "filtered", "-q"}});
 }
 
 }  // namespace

@@ -646,6 +646,38 @@ TEST_F(AtomicOutput, AnInterruptedCommitIsCompletedByTheNextSet) {
   EXPECT_EQ(names_in(root_), (Names{"run"}));
 }
 
+// tsp-tune killed between renaming its config and its table leaves both
+// folders' journals; a reader of either file completes the commit before it
+// reads, so it sees the new config, never the old one beside a new table.
+TEST_F(AtomicOutput, AReaderCompletesAnInterruptedCommitFirst) {
+  const fs::path tuned = root_ / "tuned", tables = root_ / "tables";
+  fs::create_directories(tuned);
+  fs::create_directories(tables);
+  const std::string dead = "-" + this_host() + "-" + std::to_string(a_dead_process());
+  // The table is in place; the config is still the old one, its new
+  // content staged beside it.
+  const fs::path config_temp = tuned / (".tuned.toml.tmp" + dead + "-1");
+  put(tuned / "tuned.toml", "old config");
+  put(config_temp, "new config");
+  put(tables / "tuning.csv", "new table");
+  const fs::path j1 = tuned / (".tsp-commit" + dead + "-3"),
+                 j2 = tables / (".tsp-commit" + dead + "-3");
+  const std::string journal = "journal\t" + j1.string() + "\njournal\t" + j2.string() + "\n" +
+                              "move\t" + (tables / (".tuning.csv.tmp" + dead + "-2")).string() +
+                              "\t" + (tables / "tuning.csv").string() + "\t" +
+                              (tables / (".tuning.csv.old" + dead + "-4")).string() + "\n" +
+                              "move\t" + config_temp.string() + "\t" +
+                              (tuned / "tuned.toml").string() + "\t" +
+                              (tuned / (".tuned.toml.old" + dead + "-5")).string() + "\nend\n";
+  put(j1, journal);
+  put(j2, journal);
+  EXPECT_EQ(tsp::read_file(tuned / "tuned.toml"), "new config");
+  EXPECT_EQ(names_in(tuned), (Names{"tuned.toml"}));
+  EXPECT_EQ(names_in(tables), (Names{"tuning.csv"}));
+  // A folder is looked at once a process: a second read finds nothing to do.
+  EXPECT_FALSE(tsp::complete_interrupted_commits(tuned / "tuned.toml"));
+}
+
 // A journal cut short (killed while writing it) was never acted on: the old
 // files stay, the new ones go.
 TEST_F(AtomicOutput, AJournalCutShortLeavesTheOldFiles) {
