@@ -50,7 +50,7 @@ add_dependencies(hostile_test tsp-filter tsp-tune tsp-report tsp-ingest tsp-simu
 
 # Outputs that survive a kill: every tool SIGKILLed part way, its folder
 # checked for the previous or the next output, never a mix.
-tsp_add_test(kill_tool_test SOURCES kill_test.cpp)
+tsp_add_test(kill_tool_test SOURCES kill_test.cpp LABELS kill)
 add_dependencies(kill_tool_test tsp-filter tsp-tune tsp-report tsp-ingest tsp-simulate)
 
 # Bounded memory: tsp-filter's peak resident memory on a million rows and
