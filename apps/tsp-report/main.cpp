@@ -197,8 +197,8 @@ int main(int argc, char** argv) {
       plot_inputs.emplace_back("paths.csv", tsp::eval::paths_csv(reports));
       plot_inputs.emplace_back("report.json",
                                tsp::eval::report_json(reports, sources, cmd.settings));
-      for (tsp::eval::NamedFile& f :
-           tsp::eval::draw_plots(plot_inputs, {TSP_PLOT_PYTHON, TSP_PLOT_SCRIPT}))
+      for (tsp::eval::NamedFile& f : tsp::eval::draw_plots(
+               plot_inputs, {TSP_PLOT_PYTHON, TSP_PLOT_SCRIPT, cmd.no_js ? "" : TSP_CHART_JS}))
         files.push_back(std::move(f));
     }
     std::vector<std::string> outputs;

@@ -46,6 +46,10 @@ void add_report_options(CLI::App& app, ReportCommand& o) {
       ->group("Output");
   app.add_flag("--no-plots", o.no_plots, "write the tables only (no PNGs, no report.html)")
       ->group("Output");
+  app.add_flag("--no-js", o.no_js,
+               "report.html with the PNG plots only, no script (default: interactive plots, "
+               "Chart.js inlined)")
+      ->group("Output");
   app.add_flag("-q,--quiet", o.quiet, "print nothing but errors")->group("Output");
   app.add_flag("--json", o.json,
                "print report.json on stdout instead of the summary, with the runs that failed")

@@ -23,8 +23,9 @@ struct ReportCommand {
   std::string truth_path;             ///< --truth; empty: the logs' truth columns
   LogReadOptions truth_reading;       ///< --truth-format, --truth-delimiter, --truth-time-scale
   bool quiet = false, no_plots = false;
-  bool json = false;  ///< --json: report.json on stdout instead of the console summary
-  unsigned jobs = 1;  ///< -j: runs evaluated at once
+  bool no_js = false;  ///< --no-js: report.html with the PNGs only, no Chart.js
+  bool json = false;   ///< --json: report.json on stdout instead of the console summary
+  unsigned jobs = 1;   ///< -j: runs evaluated at once
   eval::ReportSettings settings;
   double from_t = 0;                        ///< --from-t, when given
   std::string interceptor;                  ///< --interceptor "E,N"

@@ -51,8 +51,12 @@ void run_plot_script(const fs::path& dir, const PlotScript& script) {
       ::dup2(fd, STDOUT_FILENO);
     }
     const std::string d = dir.string();
-    ::execl(script.python.c_str(), script.python.c_str(), script.script.c_str(), d.c_str(),
-            static_cast<char*>(nullptr));
+    if (script.chart_js.empty())
+      ::execl(script.python.c_str(), script.python.c_str(), script.script.c_str(), d.c_str(),
+              "--no-js", static_cast<char*>(nullptr));
+    else
+      ::execl(script.python.c_str(), script.python.c_str(), script.script.c_str(), d.c_str(),
+              "--chart-js", script.chart_js.c_str(), static_cast<char*>(nullptr));
     std::fprintf(stderr, "cannot run %s\n", script.python.c_str());
     ::_exit(127);
   }

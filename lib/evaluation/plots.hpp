@@ -12,9 +12,10 @@ namespace tsp::eval {
 /// A file by name and content.
 using NamedFile = std::pair<std::string, std::string>;
 
-/// The interpreter and the script (the build compiles their paths in).
+/// The interpreter and the script (the build compiles their paths in), and
+/// Chart.js for the page's interactive plots (empty: the PNGs only).
 struct PlotScript {
-  std::string python, script;
+  std::string python, script, chart_js;
 };
 
 /// The PNGs the script draws, in the order report.json lists them.

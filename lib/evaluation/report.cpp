@@ -698,7 +698,9 @@ std::string console_summary(const std::vector<RunReport>& runs) {
 
 std::string paths_csv(const std::vector<RunReport>& runs) {
   CsvWriter w;
-  w.header("run,t,horizon,pe,pn");
+  // The covariance draws each prediction's 95% ellipse on the page (empty
+  // for an old predictions.csv without one).
+  w.header("run,t,horizon,pe,pn,p_ee,p_en,p_nn,source");
   for (const RunReport& r : runs)
     for (const PredictionRow& p : r.paths) {
       w.text(r.name);
@@ -706,6 +708,10 @@ std::string paths_csv(const std::vector<RunReport>& runs) {
       w.exact(p.horizon);
       w.fixed(p.x.x(), 6);
       w.fixed(p.x.y(), 6);
+      w.fixed(p.P(0, 0), 6);
+      w.fixed(p.P(0, 1), 6);
+      w.fixed(p.P(1, 1), 6);
+      w.text(to_string(p.source));
       w.end_row();
     }
   return w.str();
