@@ -58,3 +58,11 @@ add_dependencies(kill_tool_test tsp-filter tsp-tune tsp-report tsp-ingest tsp-si
 # Labelled rss: a sanitizer's shadow memory makes its figures meaningless.
 tsp_add_test(memory_tool_test SOURCES memory_test.cpp LABELS rss)
 add_dependencies(memory_tool_test tsp-filter tsp-simulate)
+
+# report.html in headless Chromium (Debian's chromium; skipped without it):
+# no script errors, every chart drawn, nothing past 1280 px, the verdict
+# cards' numbers as summary.csv's; the page's offline and --no-js forms.
+tsp_add_test(report_page_test
+  SOURCES tsp_report_page_test.cpp
+  LIBS nlohmann_json::nlohmann_json)
+add_dependencies(report_page_test tsp-report tsp-filter tsp-simulate)
