@@ -182,6 +182,13 @@ TEST_F(ReportPage, ThreeRunsInChromiumCardsMatchTheSummaryAndTheBestIsMarked) {
   ASSERT_FALSE(c.empty());
   expect_clean_and_fitting(c);
   expect_series_drawn(c, {kCharts.begin(), kCharts.end()});
+  // A drag zooms in (the x span shrinks), a double-click resets.
+  ASSERT_TRUE(c.contains("zoom"));
+  const auto span = [&](const char* k) {
+    return c["zoom"][k][1].get<double>() - c["zoom"][k][0].get<double>();
+  };
+  EXPECT_LT(span("zoomed"), 0.5 * span("before")) << c["zoom"].dump();
+  EXPECT_NEAR(span("reset"), span("before"), 1e-9 * span("before")) << c["zoom"].dump();
 
   const Csv summary = parse_csv(slurp(work_ / "rep/summary.csv"));
   ASSERT_EQ(summary.rows.size(), 3u);

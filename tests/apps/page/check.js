@@ -30,6 +30,22 @@
       r.charts.push({id: fig.dataset.chart, width: c.clientWidth, height: c.clientHeight,
                      right: c.getBoundingClientRect().right, drawn: drawn, coloured: coloured});
     }
+    // Drag across the middle of the first chart: the x range narrows; a
+    // double-click brings it back.
+    const first = document.querySelector('figure.chart canvas');
+    if (first && window.Chart) {
+      const chart = Chart.getChart(first), x = chart.scales.x;
+      const before = [x.min, x.max], box = first.getBoundingClientRect();
+      const at = (type, fx, fy) => new MouseEvent(type, {
+        bubbles: true, button: 0, clientX: box.left + fx * box.width,
+        clientY: box.top + fy * box.height});
+      first.dispatchEvent(at('mousedown', 0.4, 0.3));
+      window.dispatchEvent(at('mousemove', 0.6, 0.6));
+      window.dispatchEvent(at('mouseup', 0.6, 0.6));
+      const zoomed = [chart.scales.x.min, chart.scales.x.max];
+      first.dispatchEvent(new MouseEvent('dblclick', {bubbles: true}));
+      r.zoom = {before: before, zoomed: zoomed, reset: [chart.scales.x.min, chart.scales.x.max]};
+    }
     for (const card of document.querySelectorAll('.card')) {
       const verdict = card.querySelector('.ok, .bad');
       r.cards.push({
