@@ -233,8 +233,8 @@ CameraModel read_calibration(const std::filesystem::path& path) {
     throw InputError(file, 0, 0,
                      "a calibration of " + std::to_string(bytes) +
                          " bytes; expected a YAML, JSON or XML file under 1 MiB");
-  // YAML, XML and JSON are text; OpenCV's XML parser reads lines as C
-  // strings and crashed (a null pointer) on a NUL byte in its declaration.
+  // YAML, XML and JSON are text: a NUL byte is a broken or binary file
+  // (OpenCV's XML parser, once used here, crashed on one).
   const std::string text = read_input_text(path);
   if (const std::size_t nul = text.find('\0'); nul != std::string::npos)
     throw InputError(

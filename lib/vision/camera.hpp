@@ -30,9 +30,10 @@ struct CameraModel {
   cv::Size size;                       ///< image_width, image_height
 };
 
-/// Reads a FileStorage file (YAML, XML or JSON) as OpenCV's calibration
-/// writes it: camera_matrix, distortion_coefficients, image_width,
-/// image_height. Throws InputError naming the file and the missing or bad field.
+/// Reads a calibration as OpenCV writes it (YAML, JSON or XML) or as ROS's
+/// camera_info YAML: camera_matrix, distortion_coefficients, image_width,
+/// image_height. Throws InputError naming the file, the line and column
+/// where known, and the missing or bad field.
 CameraModel read_calibration(const std::filesystem::path& path);
 
 /// `cam` as YAML text in the same format (for tsp-simulate's videos).

@@ -290,8 +290,8 @@ TEST(Calibration, AGarbledHeaderIsNotACalibration) {
 // Found by fuzzing (tests/fuzz/corpus/calibration/nul_in_xml_declaration.xml):
 // OpenCV's XML parser dereferenced a null pointer on NUL bytes in the XML
 // declaration, so tsp-ingest crashed; a text format with a NUL byte is now
-// refused before OpenCV sees it.
-TEST(Calibration, ANulByteIsRefusedBeforeOpenCVParsesTheFile) {
+// refused before any parser sees it.
+TEST(Calibration, ANulByteIsRefusedBeforeTheFileIsParsed) {
   TempDir dir;
   const fs::path path = dir.path / "c.xml";
   EXPECT_EQ(calibration_error(
