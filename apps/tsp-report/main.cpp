@@ -1,6 +1,8 @@
 // tsp-report: how good a track and its predictions are, from tsp-filter
 // output folders and truth, as CSV tables, PNG plots and one HTML page.
+#include <malloc.h>
 #include <CLI/CLI.hpp>
+
 #include <cmath>
 #include <cstdio>
 #include <exception>
@@ -67,6 +69,11 @@ std::string comparison_table(const std::vector<tsp::eval::RunReport>& reports) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // The scores' vectors (8-16 MB each at 1 M rows, a few dozen of them in
+  // turn) reused from the heap, not each mapped afresh and faulted in page by
+  // page: that was a third of tsp-report's time, most of it in the kernel.
+  mallopt(M_MMAP_THRESHOLD, 32 << 20);
+  mallopt(M_TRIM_THRESHOLD, 1 << 30);
   CLI::App app("", "tsp-report");
   tsp::cli::ReportCommand cmd;
   tsp::cli::add_report_options(app, cmd);
@@ -179,26 +186,25 @@ int main(int argc, char** argv) {
     sources = std::move(scored_sources);
     if (reports.empty()) throw std::runtime_error("every run failed; nothing written");
 
-    std::vector<tsp::eval::NamedFile> files = {
-        {"summary.csv", tsp::eval::summary_csv(reports)},
-        {"horizons.csv", tsp::eval::horizons_csv(reports)},
-        {"errors.csv", tsp::eval::errors_csv(reports)},
-        {"consistency.csv", tsp::eval::consistency_csv(reports)},
-        {"autocorrelation.csv", tsp::eval::autocorrelation_csv(reports)},
-        {"horizons_by_source.csv", tsp::eval::horizons_by_source_csv(reports)},
-    };
+    // Moved in, not copied from a list: errors.csv is 140 MB at 1 M rows.
+    std::vector<tsp::eval::NamedFile> files;
+    files.emplace_back("summary.csv", tsp::eval::summary_csv(reports));
+    files.emplace_back("horizons.csv", tsp::eval::horizons_csv(reports));
+    files.emplace_back("errors.csv", tsp::eval::errors_csv(reports));
+    files.emplace_back("consistency.csv", tsp::eval::consistency_csv(reports));
+    files.emplace_back("autocorrelation.csv", tsp::eval::autocorrelation_csv(reports));
+    files.emplace_back("horizons_by_source.csv", tsp::eval::horizons_by_source_csv(reports));
     if (cmd.settings.interceptor) {
       files.emplace_back("interception.csv", tsp::eval::interception_csv(reports));
       files.emplace_back("interception_by_source.csv",
                          tsp::eval::interception_by_source_csv(reports));
     }
     if (!cmd.no_plots) {
-      std::vector<tsp::eval::NamedFile> plot_inputs = files;
-      plot_inputs.emplace_back("paths.csv", tsp::eval::paths_csv(reports));
-      plot_inputs.emplace_back("report.json",
-                               tsp::eval::report_json(reports, sources, cmd.settings));
+      std::vector<tsp::eval::NamedFile> more;
+      more.emplace_back("paths.csv", tsp::eval::paths_csv(reports));
+      more.emplace_back("report.json", tsp::eval::report_json(reports, sources, cmd.settings));
       for (tsp::eval::NamedFile& f :
-           tsp::eval::draw_plots(plot_inputs, {TSP_PLOT_PYTHON, TSP_PLOT_SCRIPT}))
+           tsp::eval::draw_plots(files, more, {TSP_PLOT_PYTHON, TSP_PLOT_SCRIPT}))
         files.push_back(std::move(f));
     }
     std::vector<std::string> outputs;

@@ -29,4 +29,15 @@ inline void prepare_to_fill(void* p, std::size_t bytes) {
 #endif
 }
 
+/// Asks for huge pages over [p, p + bytes), faulting nothing in: for room
+/// reserved from a guess (a table's rows from its size in bytes), where
+/// what is never filled must stay untouched. A hint only, as above.
+inline void prefer_huge_pages(void* p, std::size_t bytes) {
+  constexpr std::size_t kPage = 4096, kWorthIt = 4u << 20;
+  if (!p || bytes < kWorthIt) return;
+  const auto begin = (reinterpret_cast<std::uintptr_t>(p) + kPage - 1) & ~(kPage - 1);
+  const auto end = (reinterpret_cast<std::uintptr_t>(p) + bytes) & ~(kPage - 1);
+  ::madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
+}
+
 }  // namespace tsp

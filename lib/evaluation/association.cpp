@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <numeric>
 
 #include "core/error.hpp"
@@ -151,10 +152,35 @@ Association associate(const std::vector<double>& times, const TimedPath& truth,
   std::vector<double> shifted(n);
   for (std::size_t i = 0; i < n; ++i)
     shifted[i] = tt(i);
+  a.index.reserve(times.size());
+  a.truth.reserve(times.size());
+  a.direction.reserve(times.size());
+  // Where the last query's search ended: queries come in time order nearly
+  // always, and a search onward from there (doubling its step) stays in the
+  // cache, where a binary search of the whole truth for each of a million
+  // queries missed it at every step. Every sample before it is at or before
+  // the last key, so the answer is the same.
+  std::size_t from = 0;
+  double last_key = -std::numeric_limits<double>::infinity();
   for (std::size_t q = 0; q < times.size(); ++q) {
     const double t = times[q];
+    const double key = t + kSameTime;
     // First truth sample after t, then step back to the one at or before it.
-    const auto it = std::upper_bound(shifted.begin(), shifted.end(), t + kSameTime);
+    auto it = shifted.begin();
+    if (key >= last_key) {
+      std::size_t lo = from, hi = from, step = 1;
+      while (hi < n && shifted[hi] <= key) {
+        lo = hi + 1;
+        hi += step;
+        step *= 2;
+      }
+      it = std::upper_bound(shifted.begin() + static_cast<std::ptrdiff_t>(lo),
+                            shifted.begin() + static_cast<std::ptrdiff_t>(std::min(hi, n)), key);
+    } else {
+      it = std::upper_bound(shifted.begin(), shifted.end(), key);
+    }
+    from = static_cast<std::size_t>(it - shifted.begin());
+    last_key = key;
     if (it == shifted.begin()) {
       ++a.unmatched;
       continue;

@@ -23,16 +23,27 @@ void require_same_size(std::size_t a, std::size_t b, const char* what) {
   if (a != b) throw std::invalid_argument(std::string(what) + ": inputs differ in length");
 }
 
+// Percentile q of `values` as a sort would give it, but by selection (the
+// order of `values` is changed): the rank below by nth_element, the one above
+// as the least of what lies past it. Linear, where a sort of a million
+// errors for each statistic was the larger part of tsp-report's time.
+double select_percentile(std::vector<double>& values, double q) {
+  const double rank = q / 100.0 * static_cast<double>(values.size() - 1);
+  const std::size_t below = static_cast<std::size_t>(std::floor(rank));
+  const std::size_t above = std::min(below + 1, values.size() - 1);
+  const auto at = values.begin() + static_cast<std::ptrdiff_t>(below);
+  std::nth_element(values.begin(), at, values.end());
+  const double low = *at;
+  const double high = above == below ? low : *std::min_element(at + 1, values.end());
+  const double f = rank - static_cast<double>(below);
+  return low + f * (high - low);
+}
+
 }  // namespace
 
 double percentile(std::vector<double> values, double q) {
   require_values(values.size(), "percentile");
-  std::sort(values.begin(), values.end());
-  const double rank = q / 100.0 * static_cast<double>(values.size() - 1);
-  const std::size_t below = static_cast<std::size_t>(std::floor(rank));
-  const std::size_t above = std::min(below + 1, values.size() - 1);
-  const double f = rank - static_cast<double>(below);
-  return values[below] + f * (values[above] - values[below]);
+  return select_percentile(values, q);
 }
 
 ErrorStats error_stats(const std::vector<double>& magnitudes) {
@@ -48,11 +59,11 @@ ErrorStats error_stats(const std::vector<double>& magnitudes) {
   const double n = static_cast<double>(s.count);
   s.mean = sum / n;
   s.rmse = std::sqrt(sum_sq / n);
-  std::vector<double> sorted = magnitudes;
-  std::sort(sorted.begin(), sorted.end());
-  s.median = percentile(sorted, 50);
-  s.p5 = percentile(sorted, 5);
-  s.p95 = percentile(sorted, 95);
+  // One copy for the three percentiles, each a selection in it.
+  std::vector<double> scratch = magnitudes;
+  s.median = select_percentile(scratch, 50);
+  s.p5 = select_percentile(scratch, 5);
+  s.p95 = select_percentile(scratch, 95);
   return s;
 }
 
@@ -60,6 +71,9 @@ PositionErrors position_errors(const std::vector<Vec2>& estimate, const std::vec
   require_same_size(estimate.size(), truth.size(), "position_errors");
   require_values(estimate.size(), "position_errors");
   std::vector<double> east, north, norm;
+  east.reserve(estimate.size());
+  north.reserve(estimate.size());
+  norm.reserve(estimate.size());
   PositionErrors e;
   for (std::size_t i = 0; i < estimate.size(); ++i) {
     const Vec2 d = estimate[i] - truth[i];
@@ -89,6 +103,9 @@ HorizonErrors horizon_errors(double horizon, const std::vector<Vec2>& predicted,
   HorizonErrors h;
   h.horizon = horizon;
   std::vector<double> norm, along, cross;
+  norm.reserve(predicted.size());
+  along.reserve(predicted.size());
+  cross.reserve(predicted.size());
   double along_sum = 0;
   for (std::size_t i = 0; i < predicted.size(); ++i) {
     const Vec2 e = predicted[i] - truth[i];

@@ -76,10 +76,12 @@ const std::vector<std::string>& plot_names() {
   return names;
 }
 
-std::vector<NamedFile> draw_plots(const std::vector<NamedFile>& inputs, const PlotScript& script) {
+std::vector<NamedFile> draw_plots(const std::vector<NamedFile>& tables,
+                                  const std::vector<NamedFile>& more, const PlotScript& script) {
   ScratchDir scratch;
-  for (const auto& [name, text] : inputs)
-    write_file_atomically(scratch.path() / name, text);
+  for (const std::vector<NamedFile>* files : {&tables, &more})
+    for (const auto& [name, text] : *files)
+      write_file_atomically(scratch.path() / name, text);
   run_plot_script(scratch.path(), script);
   std::vector<NamedFile> out;
   for (const std::string& name : plot_names())

@@ -20,9 +20,10 @@ struct PlotScript {
 /// The PNGs the script draws, in the order report.json lists them.
 const std::vector<std::string>& plot_names();
 
-/// Runs `script` on `inputs` (the tables, paths.csv, report.json) and
-/// returns the plots (plot_names()) and report.html. Throws OutputError with
-/// the script's last line of stderr when it fails.
-std::vector<NamedFile> draw_plots(const std::vector<NamedFile>& inputs, const PlotScript& script);
+/// Runs `script` on `tables` and `more` (paths.csv, report.json: two lists,
+/// so that the tables need no copy to add them) and returns the plots (plot_names()) and
+/// report.html. Throws OutputError with the script's last line of stderr when it fails.
+std::vector<NamedFile> draw_plots(const std::vector<NamedFile>& tables,
+                                  const std::vector<NamedFile>& more, const PlotScript& script);
 
 }  // namespace tsp::eval

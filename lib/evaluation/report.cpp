@@ -176,6 +176,7 @@ std::optional<HorizonScore> score_horizon(double h, const std::vector<const Pred
                                           const Reference& ref,
                                           const AssociationSettings& association) {
   std::vector<double> times;
+  times.reserve(rows.size());
   for (const PredictionRow* p : rows)
     times.push_back(p->t + h);
   const Association a = associate(times, ref.path, association);
@@ -183,6 +184,8 @@ std::optional<HorizonScore> score_horizon(double h, const std::vector<const Pred
   HorizonScore score;
   std::vector<Vec2> predicted;
   std::vector<double> nees_values;
+  predicted.reserve(a.matched());
+  nees_values.reserve(a.matched());
   for (std::size_t k = 0; k < a.matched(); ++k) {
     const PredictionRow& p = *rows[a.index[k]];
     predicted.push_back(p.x);
@@ -205,6 +208,18 @@ void evaluate_predictions(const RunInput& in, const ReportSettings& settings, Ru
   r.horizons_against_truth = ref.truth;
   std::map<double, std::vector<const PredictionRow*>> by_horizon;
   std::map<std::pair<PredictorKind, double>, std::vector<const PredictionRow*>> by_source;
+  // Counted first, then filled: 4 M rows grown by doubling were copied and
+  // held twice over.
+  std::map<double, std::size_t> horizon_count;
+  std::map<std::pair<PredictorKind, double>, std::size_t> source_count;
+  for (const PredictionRow& p : in.files.predictions) {
+    ++horizon_count[p.horizon];
+    ++source_count[{p.source, p.horizon}];
+  }
+  for (const auto& [h, n] : horizon_count)
+    by_horizon[h].reserve(n);
+  for (const auto& [key, n] : source_count)
+    by_source[key].reserve(n);
   for (const PredictionRow& p : in.files.predictions) {
     by_horizon[p.horizon].push_back(&p);
     by_source[{p.source, p.horizon}].push_back(&p);
@@ -560,7 +575,12 @@ std::string interception_by_source_csv(const std::vector<RunReport>& runs) {
 }
 
 std::string errors_csv(const std::vector<RunReport>& runs) {
-  CsvWriter w;
+  // Room for the rows up front (~140 bytes each): grown by doubling, the
+  // text was copied and zeroed again at every step.
+  std::size_t bytes = 256;
+  for (const RunReport& r : runs)
+    bytes += r.steps.size() * (150 + r.name.size());
+  CsvWriter w(bytes);
   w.header("run,t,status,pe,pn,truth_pe,truth_pn,err_e,err_n,err,raw_pe,raw_pn,raw_err,nees,nis");
   for (const RunReport& r : runs)
     for (const StepError& s : r.steps) {

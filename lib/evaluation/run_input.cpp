@@ -1,5 +1,7 @@
 #include "evaluation/run_input.hpp"
 
+#include <utility>
+
 #include "core/error.hpp"
 #include "evaluation/truth_file.hpp"
 #include "io/log_formats.hpp"
@@ -19,9 +21,9 @@ RunInput load_run(const fs::path& dir, const std::string& log_path,
                      "the log named by " + (dir / kSummaryFile).string() +
                          " is not there (run tsp-report from where tsp-filter ran)");
   const FilterConfig config = read_run_config(dir);
-  const PositionLog log = read_log(log_path, config.read_options());
+  PositionLog log = read_log(log_path, config.read_options());
   in.name = name;
-  in.measurements = log.rows;
+  in.measurements = std::move(log.rows);  // not copied: 72 bytes a row
   for (Measurement& m : in.measurements)
     if (!m.has_noise) m.R = config.settings.R;
   if (truth_file && truth_file->geodetic) {
@@ -40,9 +42,11 @@ RunInput load_run(const fs::path& dir, const std::string& log_path,
     in.truth = *truth_file;
     truth_source = truth_path;
   } else if (log.has_truth()) {
-    for (std::size_t i = 0; i < log.rows.size(); ++i)
+    in.truth.t.reserve(log.truth.size());
+    in.truth.p.reserve(log.truth.size());
+    for (std::size_t i = 0; i < in.measurements.size(); ++i)
       if (log.truth[i].allFinite()) {
-        in.truth.t.push_back(log.rows[i].t);
+        in.truth.t.push_back(in.measurements[i].t);
         in.truth.p.push_back(log.truth[i]);
       }
     truth_source = log_path + " (truth_pe, truth_pn)";

@@ -8,6 +8,8 @@
 #include <iterator>
 #include <limits>
 
+#include "core/memory.hpp"
+
 namespace tsp {
 
 namespace {
@@ -63,8 +65,19 @@ std::size_t write_exact(char* out, double value) {
 }
 }  // namespace
 
+CsvWriter::CsvWriter(std::size_t bytes) {
+  grow(bytes);
+}
+
 void CsvWriter::grow(std::size_t bytes) {
-  buf_.resize(std::max(2 * buf_.size(), used_ + bytes + 2 * kRoom));
+  const std::size_t old = buf_.size();
+  const std::size_t size = std::max(2 * old, used_ + bytes + 2 * kRoom);
+  // The new room faulted in at once, on huge pages where the kernel allows
+  // (core/memory.hpp), before resize() writes its zeros: page by page, a
+  // 140 MB table took 35,000 faults.
+  buf_.reserve(size);
+  prepare_to_fill(buf_.data() + old, size - old);
+  buf_.resize(size);
 }
 
 void CsvWriter::comment(std::string_view text) {

@@ -16,7 +16,7 @@ namespace tsp {
 class CsvWriter {
  public:
   /// Reserve room for about `bytes` of text up front.
-  explicit CsvWriter(std::size_t bytes = 0) { buf_.resize(bytes + kRoom); }
+  explicit CsvWriter(std::size_t bytes = 0);
 
   /// `# text` on a line of its own (metadata; readers skip it).
   void comment(std::string_view text);

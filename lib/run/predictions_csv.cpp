@@ -1,5 +1,6 @@
 #include "run/predictions_csv.hpp"
 
+#include "core/memory.hpp"
 #include "run/run_table.hpp"
 
 namespace tsp {
@@ -18,14 +19,17 @@ void write_prediction_row(CsvWriter& w, const PredictionRow& p) {
   w.end_row();
 }
 
-std::vector<PredictionRow> parse_predictions_csv(std::string_view text, const std::string& name) {
-  detail::RunTable csv(text, name);
+namespace {
+
+std::vector<PredictionRow> parse_rows(detail::RunTable& csv) {
   const std::size_t t = csv.column("t"), h = csv.column("horizon");
   const std::size_t pe = csv.column("pe"), pn = csv.column("pn");
   // A run from before covariances and sources: NaN, and the paper's predictor.
   const std::size_t pee = csv.column("p_ee", false), pen = csv.column("p_en", false),
                     pnn = csv.column("p_nn", false), source = csv.column("source", false);
   std::vector<PredictionRow> rows;
+  rows.reserve(csv.rows_hint());
+  prefer_huge_pages(rows.data(), rows.capacity() * sizeof(rows[0]));
   while (csv.next()) {
     PredictionRow r;
     r.t = csv.required_number(t);
@@ -46,6 +50,18 @@ std::vector<PredictionRow> parse_predictions_csv(std::string_view text, const st
     rows.push_back(r);
   }
   return rows;  // a run too short to predict has none: not an error
+}
+
+}  // namespace
+
+std::vector<PredictionRow> parse_predictions_csv(std::string_view text, const std::string& name) {
+  detail::RunTable csv(text, name);
+  return parse_rows(csv);
+}
+
+std::vector<PredictionRow> read_predictions_csv(const std::filesystem::path& file) {
+  detail::RunTable csv(file);
+  return parse_rows(csv);
 }
 
 }  // namespace tsp

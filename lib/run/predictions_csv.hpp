@@ -4,6 +4,7 @@
 // position predicted for t + horizon, its covariance (calibrated) and the
 // predictor that made it (README, "tsp-filter").
 
+#include <filesystem>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -31,5 +32,7 @@ void write_prediction_row(CsvWriter& w, const PredictionRow& p);
 /// no rows: not an error.
 /// Throws InputError "name:line:col: ...".
 std::vector<PredictionRow> parse_predictions_csv(std::string_view text, const std::string& name);
+/// The same, read from `file` a chunk at a time (its text never held whole).
+std::vector<PredictionRow> read_predictions_csv(const std::filesystem::path& file);
 
 }  // namespace tsp

@@ -36,8 +36,7 @@ std::size_t data_row_line(const std::string& text, std::size_t n) {
 // Each prediction is made at a row of the track (both files print the same
 // time the same way): one at another time is from another run or edited, and
 // would be scored from a state the track does not have.
-void check_prediction_times(const RunTables& run, const std::string& text,
-                            const std::string& name) {
+void check_prediction_times(const RunTables& run, const fs::path& file) {
   std::size_t k = 0;
   for (std::size_t i = 0; i < run.predictions.size(); ++i) {
     const double t = run.predictions[i].t;
@@ -46,7 +45,8 @@ void check_prediction_times(const RunTables& run, const std::string& text,
     if (k == run.track.size() || run.track[k].t != t) {
       char when[32];
       std::snprintf(when, sizeof when, "%.6f", t);
-      throw InputError(name, data_row_line(text, i), 1,
+      // Its line from the text, read again: only on this error.
+      throw InputError(file.string(), data_row_line(read_file(file), i), 1,
                        std::string("time ") + when +
                            " is no row of track.csv; expected predictions made at the track's "
                            "times (files of two runs in one folder?)");
@@ -70,12 +70,11 @@ RunTables read_run_tables(const fs::path& dir) {
   RunTables run;
   run.dir = dir;
   const fs::path track = dir / kTrackFile, predictions = dir / kPredictionsFile;
-  run.track = parse_track_csv(read_file(track), track.string());
-  const std::string predictions_text = read_file(predictions);
-  run.predictions = parse_predictions_csv(predictions_text, predictions.string());
-  check_prediction_times(run, predictions_text, predictions.string());
+  run.track = read_track_csv(track);
+  run.predictions = read_predictions_csv(predictions);
+  check_prediction_times(run, predictions);
   if (const fs::path smoothed = dir / kSmoothedFile; fs::exists(smoothed))
-    run.smoothed = parse_smoothed_csv(read_file(smoothed), smoothed.string());
+    run.smoothed = read_smoothed_csv(smoothed);
   return run;
 }
 

@@ -1,6 +1,7 @@
 #include "run/smoothed_csv.hpp"
 
 #include "core/error.hpp"
+#include "core/memory.hpp"
 #include "run/run_table.hpp"
 
 namespace tsp {
@@ -22,11 +23,14 @@ std::string smoothed_csv(const std::vector<SmoothedPoint>& points) {
   return w.str();
 }
 
-std::vector<SmoothedPoint> parse_smoothed_csv(std::string_view text, const std::string& name) {
-  detail::RunTable csv(text, name);
+namespace {
+
+std::vector<SmoothedPoint> parse_rows(detail::RunTable& csv, const std::string& name) {
   const std::size_t t = csv.column("t"), pe = csv.column("pe"), pn = csv.column("pn");
   const std::size_t pee = csv.column("p_ee"), pen = csv.column("p_en"), pnn = csv.column("p_nn");
   std::vector<SmoothedPoint> rows;
+  rows.reserve(csv.rows_hint());
+  prefer_huge_pages(rows.data(), rows.capacity() * sizeof(rows[0]));
   while (csv.next()) {
     SmoothedPoint p;
     p.t = csv.required_number(t);
@@ -40,6 +44,18 @@ std::vector<SmoothedPoint> parse_smoothed_csv(std::string_view text, const std::
   }
   if (rows.empty()) throw InputError(name, 0, 0, "a header without rows");
   return rows;
+}
+
+}  // namespace
+
+std::vector<SmoothedPoint> parse_smoothed_csv(std::string_view text, const std::string& name) {
+  detail::RunTable csv(text, name);
+  return parse_rows(csv, name);
+}
+
+std::vector<SmoothedPoint> read_smoothed_csv(const std::filesystem::path& file) {
+  detail::RunTable csv(file);
+  return parse_rows(csv, file.string());
 }
 
 }  // namespace tsp

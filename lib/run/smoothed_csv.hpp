@@ -10,6 +10,7 @@
 //   for (const SmoothedPoint& p : smooth_track(log, settings)) write_smoothed_row(w, p);
 //   const std::vector<SmoothedPoint> rows = parse_smoothed_csv(w.str(), "smoothed.csv");
 
+#include <filesystem>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -28,5 +29,7 @@ std::string smoothed_csv(const std::vector<SmoothedPoint>& points);
 /// kSmoothedColumns, times strictly increasing. Throws InputError
 /// "name:line:col: ...".
 std::vector<SmoothedPoint> parse_smoothed_csv(std::string_view text, const std::string& name);
+/// The same, read from `file` a chunk at a time (its text never held whole).
+std::vector<SmoothedPoint> read_smoothed_csv(const std::filesystem::path& file);
 
 }  // namespace tsp

@@ -3,6 +3,7 @@
 #include <limits>
 
 #include "core/error.hpp"
+#include "core/memory.hpp"
 #include "run/run_table.hpp"
 
 namespace tsp {
@@ -57,8 +58,9 @@ void write_track_row(CsvWriter& w, const TrackPoint<double>& p) {
   w.end_row();
 }
 
-std::vector<TrackRow> parse_track_csv(std::string_view text, const std::string& name) {
-  detail::RunTable csv(text, name);
+namespace {
+
+std::vector<TrackRow> parse_rows(detail::RunTable& csv, const std::string& name) {
   const std::size_t t = csv.column("t"), pe = csv.column("pe"), pn = csv.column("pn");
   const std::size_t pee = csv.column("p_ee"), pen = csv.column("p_en"), pnn = csv.column("p_nn");
   const std::size_t status = csv.column("status"), reset = csv.column("reset", false);
@@ -67,6 +69,8 @@ std::vector<TrackRow> parse_track_csv(std::string_view text, const std::string& 
   const std::size_t gate_ratio = csv.column("gate_ratio", false), gate = csv.column("gate", false);
   const std::size_t mode_cv = csv.column("mode_cv", false), mode_ct = csv.column("mode_ct", false);
   std::vector<TrackRow> rows;
+  rows.reserve(csv.rows_hint());
+  prefer_huge_pages(rows.data(), rows.capacity() * sizeof(rows[0]));
   while (csv.next()) {
     TrackRow r;
     r.t = csv.required_number(t);
@@ -99,6 +103,18 @@ std::vector<TrackRow> parse_track_csv(std::string_view text, const std::string& 
   }
   if (rows.empty()) throw InputError(name, 0, 0, "a header without rows");
   return rows;
+}
+
+}  // namespace
+
+std::vector<TrackRow> parse_track_csv(std::string_view text, const std::string& name) {
+  detail::RunTable csv(text, name);
+  return parse_rows(csv, name);
+}
+
+std::vector<TrackRow> read_track_csv(const std::filesystem::path& file) {
+  detail::RunTable csv(file);
+  return parse_rows(csv, file.string());
 }
 
 }  // namespace tsp

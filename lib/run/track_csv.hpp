@@ -16,6 +16,7 @@
 // far below any position noise); the covariance is written exactly (shortest
 // round-trip form), as NEES needs it. A lost row has empty cells.
 
+#include <filesystem>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -59,5 +60,7 @@ struct TrackRow {
 /// increasing, known status, reset and gate names, numbers in the
 /// one grammar of CsvReader. Throws InputError "name:line:col: ...".
 std::vector<TrackRow> parse_track_csv(std::string_view text, const std::string& name);
+/// The same, read from `file` a chunk at a time (its text never held whole).
+std::vector<TrackRow> read_track_csv(const std::filesystem::path& file);
 
 }  // namespace tsp

@@ -37,6 +37,27 @@ TEST(Associate, InterpolatesTruthBetweenSamples) {
   expect_vec(a.direction[2], {1, 0});
 }
 
+// The search goes on from where the last query's ended (queries are in time
+// order nearly always); one that goes back, repeats, or leaps far along a
+// long truth finds the same samples as if asked alone.
+TEST(Associate, QueriesOutOfOrderFindTheSameTruthAsInOrder) {
+  std::vector<double> t;
+  std::vector<Vec2> p;
+  for (int i = 0; i <= 1000; ++i) {
+    t.push_back(i);
+    p.emplace_back(2.0 * i, 0);  // x = 2 t along the whole path
+  }
+  const TimedPath truth = path(t, p);
+  const Association a =
+      associate({999.5, 0.25, 0.25, 500.0, 3.75, 1000.0, 1000.5, 2.5, 999.0}, truth, {0.0, 1.0});
+  EXPECT_THAT(a.index, ElementsAre(0, 1, 2, 3, 4, 5, 7, 8));
+  EXPECT_EQ(a.unmatched, 1u);  // 1000.5, past the end
+  for (std::size_t k = 0; k < a.matched(); ++k) {
+    const double q[] = {999.5, 0.25, 0.25, 500.0, 3.75, 1000.0, 1000.5, 2.5, 999.0};
+    expect_vec(a.truth[k], {2.0 * q[a.index[k]], 0});
+  }
+}
+
 TEST(Associate, OffsetShiftsTruthTimes) {
   // Truth clock + 0.5 = estimate clock: estimate time 1.0 is truth time 0.5.
   const Association a = associate({1.0, 0.2}, kTruth, {0.5, 1.0});

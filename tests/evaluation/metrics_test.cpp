@@ -19,6 +19,23 @@ TEST(Percentile, InterpolatesBetweenClosestRanks) {
   EXPECT_THROW(percentile({}, 50), std::invalid_argument);
 }
 
+// By selection, not a sort: repeated values, and a rank whose neighbour
+// above is not the next value written.
+TEST(Percentile, BySelectionAsBySort) {
+  EXPECT_DOUBLE_EQ(percentile({5, 1, 4, 1, 3}, 30), 1.4);  // 1 1 3 4 5: rank 1.2, 1 + 0.2 * 2
+  EXPECT_DOUBLE_EQ(percentile({2, 2, 2}, 60), 2);
+  EXPECT_DOUBLE_EQ(percentile({10, 0, 30, 20}, 25), 7.5);  // rank 0.75 between 0 and 10
+}
+
+TEST(ErrorStats, OfTenValuesInNoOrder) {
+  const ErrorStats s = error_stats({9, 1, 8, 2, 7, 3, 6, 4, 5, 10});
+  EXPECT_DOUBLE_EQ(s.median, 5.5);  // rank 4.5
+  EXPECT_DOUBLE_EQ(s.p5, 1.45);     // rank 0.45
+  EXPECT_DOUBLE_EQ(s.p95, 9.55);    // rank 8.55
+  EXPECT_DOUBLE_EQ(s.mean, 5.5);
+  EXPECT_DOUBLE_EQ(s.max, 10);
+}
+
 TEST(ErrorStats, OfTwoValues) {
   const ErrorStats s = error_stats({3, 4});
   EXPECT_EQ(s.count, 2u);

@@ -9,6 +9,7 @@
 #include <fstream>
 
 #include "core/error.hpp"
+#include "run/run_table.hpp"
 #include "run/run_writer.hpp"
 
 namespace tsp {
@@ -169,6 +170,62 @@ TEST(RunFolder, ABadCovarianceCellIsItsOneLineError) {
   EXPECT_EQ(
       error([] { parse_smoothed_csv("t,pe,pn,p_ee,p_en,p_nn\n1,2,3,inf?,0,0.1\n", "s.csv"); }),
       "s.csv:2:4: expected a number for p_ee, got 'inf?'");
+}
+
+// Read from a file a chunk at a time: rows across chunk ends, a line longer
+// than a chunk, a byte-order mark, CRLF, comments and blank lines, and
+// errors at their line in the file whatever the chunk.
+TEST(RunFolder, FilesReadInChunksAsWhole) {
+  const fs::path dir = fs::temp_directory_path() / ("tsp-run-chunks-" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const fs::path file = dir / "predictions.csv";
+  const std::string long_source(300, ' ');  // trimmed away: a 300-byte cell
+  std::ofstream(file, std::ios::binary)
+      << "\xEF\xBB\xBFt,horizon,pe,pn,p_ee,p_en,p_nn,source\r\n"
+      << "# a comment\n\n"
+      << "0.5,1,2.25,-3,0.125,0,0.5,cv\r\n"
+      << "0.5,2,4.5,-6," << long_source << "1,0.25,2," << long_source << "ct\n"
+      << "1.75,1,10,20,,,,lap";  // no line end at the end
+  for (std::size_t chunk :
+       {std::size_t{1}, std::size_t{7}, std::size_t{64}, std::size_t{4} << 20}) {
+    SCOPED_TRACE(chunk);
+    detail::RunTable csv(file, chunk);
+    const std::size_t t = csv.column("t"), h = csv.column("horizon"), pe = csv.column("pe"),
+                      pee = csv.column("p_ee"), source = csv.column("source");
+    std::vector<std::vector<double>> rows;
+    std::vector<std::string> sources;
+    while (csv.next()) {
+      rows.push_back(
+          {csv.required_number(t), csv.required_number(h), csv.number(pe), csv.number(pee)});
+      sources.emplace_back(csv.text(source));
+    }
+    ASSERT_EQ(rows.size(), 3u);
+    EXPECT_EQ(rows[0], (std::vector<double>{0.5, 1, 2.25, 0.125}));
+    EXPECT_EQ(rows[1], (std::vector<double>{0.5, 2, 4.5, 1}));
+    EXPECT_EQ(rows[2][0], 1.75);
+    EXPECT_TRUE(std::isnan(rows[2][3]));
+    EXPECT_EQ(sources, (std::vector<std::string>{"cv", "ct", "lap"}));
+  }
+  const std::vector<PredictionRow> read = read_predictions_csv(file);
+  ASSERT_EQ(read.size(), 3u);
+  EXPECT_EQ(read[1].P(0, 1), 0.25);
+  EXPECT_EQ(read[2].source, PredictorKind::Lap);
+
+  // Line 6 of the file, the fifth data row: wherever a chunk ends.
+  std::ofstream(file, std::ios::binary) << "t,horizon,pe,pn\n1,1,0,0\n2,1,0,0\n# note\n3,1,0,0\n"
+                                        << "4,1,0x1,0\n";
+  for (std::size_t chunk : {std::size_t{1}, std::size_t{5}, std::size_t{4} << 20})
+    EXPECT_EQ(error([&] { read_predictions_csv(file); }),
+              file.string() + ":6:3: expected a number for pe, got '0x1'")
+        << chunk;
+  std::ofstream(file, std::ios::binary) << "\n\n# only a comment\n";
+  EXPECT_EQ(error([&] { detail::RunTable(file, 2); }),
+            file.string() + ": empty file; expected a header row");
+  EXPECT_EQ(error([&] { read_track_csv(dir / "none.csv"); }),
+            (dir / "none.csv").string() + ": no such file");
+  EXPECT_EQ(error([&] { read_smoothed_csv(dir); }),
+            dir.string() + ": is a folder; expected a file");
+  fs::remove_all(dir);
 }
 
 TEST(RunFolder, FilesThatAreNotARunsSayWhy) {
