@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <limits>
 #include <map>
+#include <set>
 #include <string_view>
 
 #include "core/error.hpp"
@@ -206,38 +207,47 @@ std::optional<HorizonScore> score_horizon(double h, const std::vector<const Pred
 void evaluate_predictions(const RunInput& in, const ReportSettings& settings, RunReport& r) {
   const Reference ref = prediction_reference(in);
   r.horizons_against_truth = ref.truth;
-  std::map<double, std::vector<const PredictionRow*>> by_horizon;
-  std::map<std::pair<PredictorKind, double>, std::vector<const PredictionRow*>> by_source;
-  // Counted first, then filled: 4 M rows grown by doubling were copied and
-  // held twice over.
-  std::map<double, std::size_t> horizon_count;
-  std::map<std::pair<PredictorKind, double>, std::size_t> source_count;
-  for (const PredictionRow& p : in.files.predictions) {
-    ++horizon_count[p.horizon];
-    ++source_count[{p.source, p.horizon}];
+  // By horizon, then by predictor and horizon: each grouping counted first
+  // and filled to its size, and let go before the next (4 M rows of
+  // pointers grown by doubling were copied and held twice over).
+  std::set<double> horizons;
+  {
+    std::map<double, std::vector<const PredictionRow*>> by_horizon;
+    std::map<double, std::size_t> count;
+    for (const PredictionRow& p : in.files.predictions)
+      ++count[p.horizon];
+    for (const auto& [h, n] : count)
+      by_horizon[h].reserve(n);
+    for (const PredictionRow& p : in.files.predictions)
+      by_horizon[p.horizon].push_back(&p);
+    for (const auto& [h, rows] : by_horizon) {
+      horizons.insert(h);
+      if (auto score = score_horizon(h, rows, ref, settings.association))
+        r.horizons.push_back(std::move(*score));
+    }
   }
-  for (const auto& [h, n] : horizon_count)
-    by_horizon[h].reserve(n);
-  for (const auto& [key, n] : source_count)
-    by_source[key].reserve(n);
-  for (const PredictionRow& p : in.files.predictions) {
-    by_horizon[p.horizon].push_back(&p);
-    by_source[{p.source, p.horizon}].push_back(&p);
+  {
+    using Key = std::pair<PredictorKind, double>;
+    std::map<Key, std::vector<const PredictionRow*>> by_source;
+    std::map<Key, std::size_t> count;
+    for (const PredictionRow& p : in.files.predictions)
+      ++count[{p.source, p.horizon}];
+    for (const auto& [key, n] : count)
+      by_source[key].reserve(n);
+    for (const PredictionRow& p : in.files.predictions)
+      by_source[{p.source, p.horizon}].push_back(&p);
+    for (const auto& [key, rows] : by_source)
+      if (auto score = score_horizon(key.second, rows, ref, settings.association))
+        r.horizons_by_source.push_back({key.first, std::move(*score)});
   }
-  for (const auto& [h, rows] : by_horizon)
-    if (auto score = score_horizon(h, rows, ref, settings.association))
-      r.horizons.push_back(std::move(*score));
-  for (const auto& [key, rows] : by_source)
-    if (auto score = score_horizon(key.second, rows, ref, settings.association))
-      r.horizons_by_source.push_back({key.first, std::move(*score)});
   if (in.files.predictions.empty()) return;
   double want = settings.intercept_horizon;
-  if (std::isnan(want)) want = by_horizon.rbegin()->first;
+  if (std::isnan(want)) want = *horizons.rbegin();
   for (const HorizonScore& h : r.horizons)
     if (std::abs(h.errors.horizon - want) < 1e-9) r.intercept = h.errors;
-  if (!r.intercept && !by_horizon.count(want)) {
+  if (!r.intercept && !horizons.count(want)) {
     std::string have;
-    for (const auto& [h, rows] : by_horizon)
+    for (const double h : horizons)
       have += (have.empty() ? "" : ", ") + seconds(h);
     throw InputError((in.files.dir / "predictions.csv").string(), 0, 0,
                      "no predictions at the interception horizon " + seconds(want) +

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <future>
 
 #include <nlohmann/json.hpp>
 
@@ -70,8 +71,12 @@ RunTables read_run_tables(const fs::path& dir) {
   RunTables run;
   run.dir = dir;
   const fs::path track = dir / kTrackFile, predictions = dir / kPredictionsFile;
+  // The two files side by side, on two threads (reading them was half of
+  // tsp-report's time); the track's error first when both have one, as
+  // when they were read in turn.
+  auto later = std::async(std::launch::async, [&] { return read_predictions_csv(predictions); });
   run.track = read_track_csv(track);
-  run.predictions = read_predictions_csv(predictions);
+  run.predictions = later.get();
   check_prediction_times(run, predictions);
   if (const fs::path smoothed = dir / kSmoothedFile; fs::exists(smoothed))
     run.smoothed = read_smoothed_csv(smoothed);

@@ -10,3 +10,8 @@ add_executable(bench_filter bench_filter.cpp)
 target_link_libraries(bench_filter PRIVATE tsp::filter tsp::prediction tsp::pipeline tsp::run tsp::io
                                            tsp::simulate benchmark::benchmark tsp_warnings)
 target_compile_definitions(bench_filter PRIVATE TSP_BENCH_UZH_FPV_CSV="${TSP_BENCH_UZH_FPV_CSV}")
+
+# The floors beside the tools' throughput in scripts/bench: a plain
+# from_chars loop over a file and a write loop of its bytes.
+add_executable(bench_floors bench_floors.cpp)
+target_link_libraries(bench_floors PRIVATE tsp_warnings)
