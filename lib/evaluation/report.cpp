@@ -138,18 +138,20 @@ void evaluate_track(const RunInput& in, const ReportSettings& settings, RunRepor
 // What predictions are scored against: truth, or without it the later
 // measurements, with the trace of their R.
 struct Reference {
-  TimedPath path;
-  std::vector<double> noise;  // trace(R) per sample, against measurements
+  const TimedPath* truth_path = nullptr;  // the run's truth, not a copy of it
+  TimedPath measured;                     // without truth, the measurements
+  std::vector<double> noise;              // trace(R) per sample, against measurements
   bool truth = true;
+  const TimedPath& path() const { return truth ? *truth_path : measured; }
 };
 
 Reference prediction_reference(const RunInput& in) {
-  Reference ref{in.truth, {}, !in.truth.t.empty()};
+  Reference ref{&in.truth, {}, {}, !in.truth.t.empty()};
   if (!ref.truth)
     for (const Measurement& m : in.measurements)
       if (m.has_position) {
-        ref.path.t.push_back(m.t);
-        ref.path.p.push_back(m.z);
+        ref.measured.t.push_back(m.t);
+        ref.measured.p.push_back(m.z);
         ref.noise.push_back(m.R.trace());
       }
   return ref;
@@ -159,7 +161,7 @@ Reference prediction_reference(const RunInput& in) {
 // between two measurements averages their noise too; trace(R) of the nearer
 // one is a close enough (upper) figure.
 double matched_noise(const Association& a, const std::vector<double>& times, const Reference& ref) {
-  const std::vector<double>& rt = ref.path.t;
+  const std::vector<double>& rt = ref.path().t;
   double noise = 0;
   for (std::size_t i : a.index) {
     const double t = times[i];
@@ -180,7 +182,7 @@ std::optional<HorizonScore> score_horizon(double h, const std::vector<const Pred
   times.reserve(rows.size());
   for (const PredictionRow* p : rows)
     times.push_back(p->t + h);
-  const Association a = associate(times, ref.path, association);
+  Association a = associate(times, ref.path(), association);
   if (a.matched() == 0) return std::nullopt;
   HorizonScore score;
   std::vector<Vec2> predicted;
@@ -193,12 +195,12 @@ std::optional<HorizonScore> score_horizon(double h, const std::vector<const Pred
     if (const double v = nees(p.x - a.truth[k], p.P); ref.truth && std::isfinite(v))
       nees_values.push_back(v);
   }
-  std::vector<Vec2> direction = a.direction;
+  // Against measurements there is no direction of travel: zero, in place.
   if (!ref.truth) {
-    std::fill(direction.begin(), direction.end(), Vec2::Zero());
+    std::fill(a.direction.begin(), a.direction.end(), Vec2::Zero());
     score.noise = matched_noise(a, times, ref);
   }
-  score.errors = horizon_errors(h, predicted, a.truth, direction);
+  score.errors = horizon_errors(h, predicted, a.truth, a.direction);
   score.unmatched = a.unmatched;
   if (!nees_values.empty()) score.coverage = prediction_coverage(nees_values);
   return score;
