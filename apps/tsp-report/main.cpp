@@ -203,8 +203,8 @@ int main(int argc, char** argv) {
       std::vector<tsp::eval::NamedFile> more;
       more.emplace_back("paths.csv", tsp::eval::paths_csv(reports));
       more.emplace_back("report.json", tsp::eval::report_json(reports, sources, cmd.settings));
-      for (tsp::eval::NamedFile& f :
-           tsp::eval::draw_plots(files, more, {TSP_PLOT_PYTHON, TSP_PLOT_SCRIPT}))
+      for (tsp::eval::NamedFile& f : tsp::eval::draw_plots(
+               files, more, {TSP_PLOT_PYTHON, TSP_PLOT_SCRIPT, cmd.no_js ? "" : TSP_CHART_JS}))
         files.push_back(std::move(f));
     }
     std::vector<std::string> outputs;

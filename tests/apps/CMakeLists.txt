@@ -50,7 +50,7 @@ add_dependencies(hostile_test tsp-filter tsp-tune tsp-report tsp-ingest tsp-simu
 
 # Outputs that survive a kill: every tool SIGKILLed part way, its folder
 # checked for the previous or the next output, never a mix.
-tsp_add_test(kill_tool_test SOURCES kill_test.cpp)
+tsp_add_test(kill_tool_test SOURCES kill_test.cpp LABELS kill)
 add_dependencies(kill_tool_test tsp-filter tsp-tune tsp-report tsp-ingest tsp-simulate)
 
 # Bounded memory: tsp-filter's peak resident memory on a million rows and
@@ -58,3 +58,11 @@ add_dependencies(kill_tool_test tsp-filter tsp-tune tsp-report tsp-ingest tsp-si
 # Labelled rss: a sanitizer's shadow memory makes its figures meaningless.
 tsp_add_test(memory_tool_test SOURCES memory_test.cpp LABELS rss)
 add_dependencies(memory_tool_test tsp-filter tsp-simulate)
+
+# report.html in headless Chromium (Debian's chromium; skipped without it):
+# no script errors, every chart drawn, nothing past 1280 px, the verdict
+# cards' numbers as summary.csv's; the page's offline and --no-js forms.
+tsp_add_test(report_page_test
+  SOURCES tsp_report_page_test.cpp
+  LIBS nlohmann_json::nlohmann_json)
+add_dependencies(report_page_test tsp-report tsp-filter tsp-simulate)
