@@ -1,5 +1,7 @@
 #include "run/smoothed_csv.hpp"
 
+#include <utility>
+
 #include "core/error.hpp"
 #include "core/memory.hpp"
 #include "run/run_table.hpp"
@@ -20,7 +22,7 @@ std::string smoothed_csv(const std::vector<SmoothedPoint>& points) {
     w.exact(p.P(1, 1));
     w.end_row();
   }
-  return w.str();
+  return std::move(w.str());
 }
 
 namespace {
