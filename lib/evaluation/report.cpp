@@ -5,7 +5,9 @@
 #include <cstdio>
 #include <limits>
 #include <map>
+#include <set>
 #include <string_view>
+#include <utility>
 
 #include "core/error.hpp"
 #include "io/csv_writer.hpp"
@@ -137,18 +139,20 @@ void evaluate_track(const RunInput& in, const ReportSettings& settings, RunRepor
 // What predictions are scored against: truth, or without it the later
 // measurements, with the trace of their R.
 struct Reference {
-  TimedPath path;
-  std::vector<double> noise;  // trace(R) per sample, against measurements
+  const TimedPath* truth_path = nullptr;  // the run's truth, not a copy of it
+  TimedPath measured;                     // without truth, the measurements
+  std::vector<double> noise;              // trace(R) per sample, against measurements
   bool truth = true;
+  const TimedPath& path() const { return truth ? *truth_path : measured; }
 };
 
 Reference prediction_reference(const RunInput& in) {
-  Reference ref{in.truth, {}, !in.truth.t.empty()};
+  Reference ref{&in.truth, {}, {}, !in.truth.t.empty()};
   if (!ref.truth)
     for (const Measurement& m : in.measurements)
       if (m.has_position) {
-        ref.path.t.push_back(m.t);
-        ref.path.p.push_back(m.z);
+        ref.measured.t.push_back(m.t);
+        ref.measured.p.push_back(m.z);
         ref.noise.push_back(m.R.trace());
       }
   return ref;
@@ -158,7 +162,7 @@ Reference prediction_reference(const RunInput& in) {
 // between two measurements averages their noise too; trace(R) of the nearer
 // one is a close enough (upper) figure.
 double matched_noise(const Association& a, const std::vector<double>& times, const Reference& ref) {
-  const std::vector<double>& rt = ref.path.t;
+  const std::vector<double>& rt = ref.path().t;
   double noise = 0;
   for (std::size_t i : a.index) {
     const double t = times[i];
@@ -176,25 +180,28 @@ std::optional<HorizonScore> score_horizon(double h, const std::vector<const Pred
                                           const Reference& ref,
                                           const AssociationSettings& association) {
   std::vector<double> times;
+  times.reserve(rows.size());
   for (const PredictionRow* p : rows)
     times.push_back(p->t + h);
-  const Association a = associate(times, ref.path, association);
+  Association a = associate(times, ref.path(), association);
   if (a.matched() == 0) return std::nullopt;
   HorizonScore score;
   std::vector<Vec2> predicted;
   std::vector<double> nees_values;
+  predicted.reserve(a.matched());
+  nees_values.reserve(a.matched());
   for (std::size_t k = 0; k < a.matched(); ++k) {
     const PredictionRow& p = *rows[a.index[k]];
     predicted.push_back(p.x);
     if (const double v = nees(p.x - a.truth[k], p.P); ref.truth && std::isfinite(v))
       nees_values.push_back(v);
   }
-  std::vector<Vec2> direction = a.direction;
+  // Against measurements there is no direction of travel: zero, in place.
   if (!ref.truth) {
-    std::fill(direction.begin(), direction.end(), Vec2::Zero());
+    std::fill(a.direction.begin(), a.direction.end(), Vec2::Zero());
     score.noise = matched_noise(a, times, ref);
   }
-  score.errors = horizon_errors(h, predicted, a.truth, direction);
+  score.errors = horizon_errors(h, predicted, a.truth, a.direction);
   score.unmatched = a.unmatched;
   if (!nees_values.empty()) score.coverage = prediction_coverage(nees_values);
   return score;
@@ -203,26 +210,47 @@ std::optional<HorizonScore> score_horizon(double h, const std::vector<const Pred
 void evaluate_predictions(const RunInput& in, const ReportSettings& settings, RunReport& r) {
   const Reference ref = prediction_reference(in);
   r.horizons_against_truth = ref.truth;
-  std::map<double, std::vector<const PredictionRow*>> by_horizon;
-  std::map<std::pair<PredictorKind, double>, std::vector<const PredictionRow*>> by_source;
-  for (const PredictionRow& p : in.files.predictions) {
-    by_horizon[p.horizon].push_back(&p);
-    by_source[{p.source, p.horizon}].push_back(&p);
+  // By horizon, then by predictor and horizon: each grouping counted first
+  // and filled to its size, and let go before the next (4 M rows of
+  // pointers grown by doubling were copied and held twice over).
+  std::set<double> horizons;
+  {
+    std::map<double, std::vector<const PredictionRow*>> by_horizon;
+    std::map<double, std::size_t> count;
+    for (const PredictionRow& p : in.files.predictions)
+      ++count[p.horizon];
+    for (const auto& [h, n] : count)
+      by_horizon[h].reserve(n);
+    for (const PredictionRow& p : in.files.predictions)
+      by_horizon[p.horizon].push_back(&p);
+    for (const auto& [h, rows] : by_horizon) {
+      horizons.insert(h);
+      if (auto score = score_horizon(h, rows, ref, settings.association))
+        r.horizons.push_back(std::move(*score));
+    }
   }
-  for (const auto& [h, rows] : by_horizon)
-    if (auto score = score_horizon(h, rows, ref, settings.association))
-      r.horizons.push_back(std::move(*score));
-  for (const auto& [key, rows] : by_source)
-    if (auto score = score_horizon(key.second, rows, ref, settings.association))
-      r.horizons_by_source.push_back({key.first, std::move(*score)});
+  {
+    using Key = std::pair<PredictorKind, double>;
+    std::map<Key, std::vector<const PredictionRow*>> by_source;
+    std::map<Key, std::size_t> count;
+    for (const PredictionRow& p : in.files.predictions)
+      ++count[{p.source, p.horizon}];
+    for (const auto& [key, n] : count)
+      by_source[key].reserve(n);
+    for (const PredictionRow& p : in.files.predictions)
+      by_source[{p.source, p.horizon}].push_back(&p);
+    for (const auto& [key, rows] : by_source)
+      if (auto score = score_horizon(key.second, rows, ref, settings.association))
+        r.horizons_by_source.push_back({key.first, std::move(*score)});
+  }
   if (in.files.predictions.empty()) return;
   double want = settings.intercept_horizon;
-  if (std::isnan(want)) want = by_horizon.rbegin()->first;
+  if (std::isnan(want)) want = *horizons.rbegin();
   for (const HorizonScore& h : r.horizons)
     if (std::abs(h.errors.horizon - want) < 1e-9) r.intercept = h.errors;
-  if (!r.intercept && !by_horizon.count(want)) {
+  if (!r.intercept && !horizons.count(want)) {
     std::string have;
-    for (const auto& [h, rows] : by_horizon)
+    for (const double h : horizons)
       have += (have.empty() ? "" : ", ") + seconds(h);
     throw InputError((in.files.dir / "predictions.csv").string(), 0, 0,
                      "no predictions at the interception horizon " + seconds(want) +
@@ -467,7 +495,7 @@ std::string summary_csv(const std::vector<RunReport>& runs) {
     }
     w.end_row();
   }
-  return w.str();
+  return std::move(w.str());
 }
 
 std::string horizons_csv(const std::vector<RunReport>& runs) {
@@ -500,7 +528,7 @@ std::string horizons_csv(const std::vector<RunReport>& runs) {
       coverage_cells(w, score.coverage);
       w.end_row();
     }
-  return w.str();
+  return std::move(w.str());
 }
 
 std::string horizons_by_source_csv(const std::vector<RunReport>& runs) {
@@ -522,7 +550,7 @@ std::string horizons_by_source_csv(const std::vector<RunReport>& runs) {
       coverage_cells(w, score.coverage);
       w.end_row();
     }
-  return w.str();
+  return std::move(w.str());
 }
 
 std::string interception_csv(const std::vector<RunReport>& runs) {
@@ -541,7 +569,7 @@ std::string interception_csv(const std::vector<RunReport>& runs) {
       w.end_row();
     }
   }
-  return w.str();
+  return std::move(w.str());
 }
 
 std::string interception_by_source_csv(const std::vector<RunReport>& runs) {
@@ -556,11 +584,16 @@ std::string interception_by_source_csv(const std::vector<RunReport>& runs) {
       w.end_row();
     }
   }
-  return w.str();
+  return std::move(w.str());
 }
 
 std::string errors_csv(const std::vector<RunReport>& runs) {
-  CsvWriter w;
+  // Room for the rows up front (~140 bytes each): grown by doubling, the
+  // text was copied and zeroed again at every step.
+  std::size_t bytes = 256;
+  for (const RunReport& r : runs)
+    bytes += r.steps.size() * (150 + r.name.size());
+  CsvWriter w(bytes);
   w.header("run,t,status,pe,pn,truth_pe,truth_pn,err_e,err_n,err,raw_pe,raw_pn,raw_err,nees,nis");
   for (const RunReport& r : runs)
     for (const StepError& s : r.steps) {
@@ -574,7 +607,8 @@ std::string errors_csv(const std::vector<RunReport>& runs) {
         w.fixed(v, kDecimals);
       w.end_row();
     }
-  return w.str();
+  // Moved out: str() is the writer's own buffer, and a copy of it was 140 MB at 1 M rows.
+  return std::move(w.str());
 }
 
 std::string consistency_csv(const std::vector<RunReport>& runs) {
@@ -596,7 +630,7 @@ std::string consistency_csv(const std::vector<RunReport>& runs) {
       w.integer(t.mean_inside ? 1 : 0);
       w.end_row();
     }
-  return w.str();
+  return std::move(w.str());
 }
 
 std::string autocorrelation_csv(const std::vector<RunReport>& runs) {
@@ -616,7 +650,7 @@ std::string autocorrelation_csv(const std::vector<RunReport>& runs) {
         w.end_row();
       }
     }
-  return w.str();
+  return std::move(w.str());
 }
 
 namespace {
@@ -714,7 +748,7 @@ std::string paths_csv(const std::vector<RunReport>& runs) {
       w.text(to_string(p.source));
       w.end_row();
     }
-  return w.str();
+  return std::move(w.str());
 }
 
 }  // namespace tsp::eval
