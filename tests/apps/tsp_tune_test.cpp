@@ -146,7 +146,10 @@ TEST_F(TspTune, TunesSeveralLogsAgainstTruthQuietly) {
   EXPECT_EQ(j.at("logs")[0].at("rows").get<int>(), 600);
   EXPECT_EQ(j.at("objective"), "truth-rmse");
   EXPECT_NEAR(j.at("Q")[0][0].get<double>(), std::stod(kv.at("q-ee")), 1e-12);
-  EXPECT_EQ("\"" + j.at("fit_window").get<std::string>() + "\"", kv.at("fit-window"));
+  // Appended, not an operator+ chain: g++ 12 warns falsely (-Wrestrict) on that.
+  std::string quoted_window = "\"";
+  quoted_window.append(j.at("fit_window").get<std::string>()).append("\"");
+  EXPECT_EQ(quoted_window, kv.at("fit-window"));
   EXPECT_EQ(j.at("config"), "j.toml");
   EXPECT_LE(j.at("held_out").at("chosen").get<double>(),
             j.at("held_out").at("start").get<double>());
