@@ -10,7 +10,11 @@
     errors.push('console.error: ' + args.join(' '));
     consoleError.apply(console, args);
   };
-  window.addEventListener('load', () => setTimeout(() => {
+  // The page draws its charts one a task after it has shown; check once
+  // they are all there (body[data-charts-drawn]), or at once without charts.
+  const drawn = () => !document.querySelector('figure.chart') || document.body.dataset.chartsDrawn;
+  const whenDrawn = f => (drawn() ? setTimeout(f, 0) : setTimeout(() => whenDrawn(f), 20));
+  window.addEventListener('load', () => whenDrawn(() => {
     const r = {
       errors: errors,
       innerWidth: window.innerWidth,
@@ -62,5 +66,5 @@
     out.id = 'tsp-check';
     out.textContent = JSON.stringify(r);
     document.body.appendChild(out);
-  }, 0));
+  }));
 })();
