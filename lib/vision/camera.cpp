@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "core/error.hpp"
+#include "io/csv_reader.hpp"
 #include "vision/input_text.hpp"
 
 namespace tsp::vision {
@@ -168,9 +169,10 @@ std::vector<double> xml_matrix(const std::string& file, const tinyxml2::XMLEleme
     const char* word_end = p;
     while (word_end < end && !std::isspace(static_cast<unsigned char>(*word_end)))
       ++word_end;
+    // The number grammar of every tsp input; inf and nan pass here and are
+    // refused with the field's meaning below, as YAML's are.
     double v = 0;
-    const auto [ptr, ec] = std::from_chars(p, word_end, v);
-    if (ec != std::errc() || ptr != word_end)
+    if (parse_number(std::string_view(p, std::size_t(word_end - p)), v) == NumberParse::Malformed)
       throw InputError(
           file, std::size_t(data->GetLineNum()), 0,
           field_error(name, "expected a number, got " + quoted(std::string(p, word_end))));
