@@ -1,5 +1,7 @@
 // tsp-tune: Q, R and the rotation fit's spans from position logs, written as
 // a config that tsp-filter reads (--config), with the tuning table.
+#include <malloc.h>
+
 #include <CLI/CLI.hpp>
 #include <chrono>
 #include <cmath>
@@ -63,6 +65,11 @@ std::string result_json(const tsp::tuning::TuneResult& r, const std::vector<tsp:
 }  // namespace
 
 int main(int argc, char** argv) {
+  // Each candidate's traces (a motion input per row and piece) reused from
+  // the heap, not mapped afresh and faulted in page by page: 7% of a
+  // 20,000-row tune was those faults.
+  mallopt(M_MMAP_THRESHOLD, 32 << 20);
+  mallopt(M_TRIM_THRESHOLD, 1 << 30);
   CLI::App app("", "tsp-tune");
   tsp::cli::TuneCommand cmd;
   tsp::cli::add_tune_options(app, cmd);

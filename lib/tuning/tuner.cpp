@@ -265,8 +265,12 @@ Objective parse_objective(const std::string& name) {
 
 TuningProblem::TuningProblem(const std::vector<const PositionLog*>& logs,
                              const FilterSettings& settings, Objective objective,
-                             const NoiseParameters& parameters, double horizon, bool robust)
-    : logs_(logs), settings_(with_process_noise_given(logs, settings)), parameters_(parameters) {
+                             const NoiseParameters& parameters, double horizon, bool robust,
+                             int threads)
+    : logs_(logs),
+      settings_(with_process_noise_given(logs, settings)),
+      parameters_(parameters),
+      threads_(threads) {
   settings_.fit_source = FitSource::Measurements;  // the smooth objective (METHOD.md item 4)
   // The bank's Tracker on Jets would gate at each trial noise (tuner.hpp).
   if (settings_.model != FilterModel::Circle) settings_.gate = GateSettings::off();
@@ -294,39 +298,50 @@ TuningProblem::TuningProblem(const std::vector<const PositionLog*>& logs,
                        ": the filter fails at the starting Q and R (innovation covariance not "
                        "positive definite); start from other values");
   };
-  for (const PositionLog* log : logs_) {
-    const ResolvedSettings rs = resolve(settings_, *log);
-    if (data_.model != FilterModel::Circle) {
-      data_.resolved.push_back(rs);
-    } else {
-      try {
-        data_.traces.push_back(record_motion(*log, rs));
-      } catch (const std::invalid_argument&) {
-        throw fails_at_start(*log);
-      }
-    }
-    if (objective == Objective::Prediction)
-      data_.targets.push_back(prediction_target(*log, rs, horizon));
-  }
   if (objective == Objective::Prediction && settings_.predictor != "paper") {
     data_.whole_run = true;
     data_.settings = settings_;
     data_.settings.horizons = {horizon};
   }
+  // Each log's trace, outliers and terms on its own (a fifth of a tune ran
+  // here, one log after the other); the results go by index, so they are
+  // the same on any number of threads.
+  const std::size_t n = logs_.size();
+  const bool circle = data_.model == FilterModel::Circle;
+  if (circle)
+    data_.traces.resize(n);
+  else
+    data_.resolved.resize(n);
+  if (objective == Objective::Prediction) data_.targets.resize(n);
+  data_.terms.assign(n, 0);
+  std::vector<std::size_t> outliers(n, 0);
   // The terms do not depend on Q and R: count them once, at the start.
-  NoiseModel<double> start = NoiseModel<double>::from(settings_);
-  if (robust && objective == Objective::Likelihood && data_.model == FilterModel::Circle)
-    for (std::size_t i = 0; i < logs_.size(); ++i)
-      outliers_ += mark_outliers(*logs_[i], data_.traces[i], start);
-  for (std::size_t i = 0; i < logs_.size(); ++i) {
+  const NoiseModel<double> start = NoiseModel<double>::from(settings_);
+  parallel_for(n, threads, [&](std::size_t i) {
+    const PositionLog& log = *logs_[i];
+    const ResolvedSettings rs = resolve(settings_, log);
+    if (!circle) {
+      data_.resolved[i] = rs;
+    } else {
+      try {
+        data_.traces[i] = record_motion(log, rs);
+      } catch (const std::invalid_argument&) {
+        throw fails_at_start(log);
+      }
+    }
+    if (objective == Objective::Prediction) data_.targets[i] = prediction_target(log, rs, horizon);
+    if (robust && objective == Objective::Likelihood && circle)
+      outliers[i] = mark_outliers(log, data_.traces[i], start);
     if (data_.whole_run) {
-      data_.terms.push_back(run_filter(*logs_[i], data_.settings).truth.prediction_count[0]);
-      continue;
+      data_.terms[i] = run_filter(log, data_.settings).truth.prediction_count[0];
+      return;
     }
     const RunScores<double> scores = run_scores(data_, i, start);
-    if (!scores.ok) throw fails_at_start(*logs_[i]);
-    data_.terms.push_back(term_count(objective, scores));
-  }
+    if (!scores.ok) throw fails_at_start(log);
+    data_.terms[i] = term_count(objective, scores);
+  });
+  for (std::size_t k : outliers)
+    outliers_ += k;
   set_lower_bounds();
 }
 
@@ -407,7 +422,8 @@ FilterSettings TuningProblem::settings_for(const std::vector<double>& theta) con
 
 double TuningProblem::evaluate(const std::vector<double>& theta,
                                std::vector<double>* gradient) const {
-  const std::unique_ptr<ceres::FirstOrderFunction> f(make_function(&data_, all_of(size())));
+  const std::unique_ptr<ceres::FirstOrderFunction> f(
+      make_function(&data_, all_of(size()), threads_));
   double cost = kNaN;
   if (gradient) gradient->assign(theta.size(), kNaN);
   if (!f->Evaluate(theta.data(), &cost, gradient ? gradient->data() : nullptr)) return kNaN;
@@ -621,7 +637,8 @@ struct Search {
                 std::vector<double>* theta_out) const {
     const auto t0 = std::chrono::steady_clock::now();
     Candidate c = row(stage, s);
-    const TuningProblem problem(pieces, s, options.objective, parameters, options.horizon, true);
+    const TuningProblem problem(pieces, s, options.objective, parameters, options.horizon, true,
+                                options.threads);
     c.outliers = problem.outliers();
     std::vector<double> theta;
     if (stage == "start") {
@@ -688,15 +705,22 @@ struct Search {
     }
     std::vector<TuningProblem::Solution> solutions(starts.size());
     std::vector<std::string> errors(starts.size());
-    const int per_solve = starts.size() > 1 ? 1 : options.threads;
-    parallel_for(starts.size(), options.threads, [&](std::size_t k) {
+    const auto solve = [&](std::size_t k, int threads) {
       try {
-        solutions[k] = problem.solve(starts[k], options.max_iterations, per_solve);
+        solutions[k] = problem.solve(starts[k], options.max_iterations, threads);
       } catch (const SolverError& e) {
         errors[k] = e.what();
         solutions[k].cost = kNaN;
       }
-    });
+    };
+    // As many starts side by side as there are threads, one thread each;
+    // the starts left over (the third of three on two cores) with every
+    // thread on their pieces, rather than one core idle while it runs.
+    const std::size_t threads = static_cast<std::size_t>(std::max(1, options.threads));
+    const std::size_t together = starts.size() / threads * threads;
+    parallel_for(together, options.threads, [&](std::size_t k) { solve(k, 1); });
+    for (std::size_t k = together; k < starts.size(); ++k)
+      solve(k, options.threads);
     std::size_t best = starts.size();
     int iterations = 0;
     for (std::size_t k = 0; k < starts.size(); ++k) {

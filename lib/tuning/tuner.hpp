@@ -91,10 +91,11 @@ class TuningProblem {
   /// for settings that do not fit a log, SolverError when the filter fails
   /// at the starting noise.
   /// `robust`: the likelihood leaves out the updates that are outliers at
-  /// the start (mark_outliers); the filter still takes them.
+  /// the start (mark_outliers); the filter still takes them. `threads`
+  /// prepare that many logs at a time.
   TuningProblem(const std::vector<const PositionLog*>& logs, const FilterSettings& settings,
                 Objective objective, const NoiseParameters& parameters, double horizon = 1.0,
-                bool robust = false);
+                bool robust = false, int threads = 1);
 
   /// Updates the likelihood leaves out (robust), over all logs.
   std::size_t outliers() const { return outliers_; }
@@ -103,7 +104,8 @@ class TuningProblem {
   /// The free parameters of the settings given (the solver's start).
   std::vector<double> initial() const;
   /// The objective at `theta`; with `gradient`, its derivative by
-  /// ceres::AutoDiffFirstOrderFunction. NaN where the filter fails.
+  /// ceres::AutoDiffFirstOrderFunction. NaN where the filter fails. The
+  /// logs replay on the constructor's `threads`.
   double evaluate(const std::vector<double>& theta, std::vector<double>* gradient = nullptr) const;
   /// The objective of the given logs' subset `which` (indices) at `theta`.
   double evaluate_on(const std::vector<std::size_t>& which, const std::vector<double>& theta) const;
@@ -169,6 +171,7 @@ class TuningProblem {
   std::array<std::string, kSlots> lower_why_{};
   bool noiseless_ = false;  ///< some log's noise estimate is at its floor
   std::size_t outliers_ = 0;
+  int threads_ = 1;  ///< logs replayed at a time by evaluate()
 };
 
 /// One row of the tuning table.

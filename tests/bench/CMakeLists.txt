@@ -8,7 +8,7 @@ set(TSP_BENCH_UZH_FPV_CSV "${TSP_REAL_DATA_DIR}/uzh-fpv/indoor_forward_3.csv"
 
 add_executable(bench_filter bench_filter.cpp)
 target_link_libraries(bench_filter PRIVATE tsp::filter tsp::prediction tsp::pipeline tsp::run tsp::io
-                                           tsp::simulate benchmark::benchmark tsp_warnings)
+                                           tsp::simulate tsp::tuning benchmark::benchmark tsp_warnings)
 target_compile_definitions(bench_filter PRIVATE TSP_BENCH_UZH_FPV_CSV="${TSP_BENCH_UZH_FPV_CSV}")
 
 # The floors beside the tools' throughput in scripts/bench: a plain

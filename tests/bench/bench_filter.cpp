@@ -15,6 +15,7 @@
 // checkout); otherwise it is not registered and a note says so.
 
 #include <benchmark/benchmark.h>
+#include <ceres/jet.h>
 
 #include <cstddef>
 #include <cstdint>
@@ -22,6 +23,7 @@
 #include <filesystem>
 #include <random>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "core/measurement.hpp"
@@ -35,6 +37,7 @@
 #include "prediction/predictor.hpp"
 #include "run/run_writer.hpp"
 #include "simulate/scenario.hpp"
+#include "tuning/replay.hpp"
 
 #ifndef TSP_BENCH_UZH_FPV_CSV
 #define TSP_BENCH_UZH_FPV_CSV ""
@@ -245,6 +248,26 @@ void BM_MatchProcessNoise(benchmark::State& state) {
   state.counters["passes"] = m.passes;
 }
 
+// tsp-tune's inner loop: the EKF replayed over a recorded trace (the fit's
+// decisions fixed), in double and on the one-slot Jet of the default tune
+// (isotropic Q); rows/s.
+template <typename T>
+void BM_Replay(benchmark::State& state) {
+  const SimLog& d = sim_log();
+  static const tsp::tuning::MotionTrace trace = [&] {
+    tsp::ResolvedSettings rs = d.resolved;
+    rs.settings.fit_source = tsp::FitSource::Measurements;
+    return tsp::tuning::record_motion(d.log, rs);
+  }();
+  tsp::NoiseModel<T> noise = tsp::NoiseModel<T>::from(d.settings);
+  if constexpr (!std::is_same_v<T, double>) noise.Q(0, 0).v[0] = noise.Q(1, 1).v[0] = 1.0;
+  for (auto _ : state) {
+    const tsp::tuning::RunScores<T> s = tsp::tuning::replay(d.log, trace, noise);
+    benchmark::DoNotOptimize(s.nll);
+  }
+  set_items(state, d.log.rows.size());
+}
+
 // Parsing the log's CSV text (rows/s; bytes/s of input).
 void BM_ParseLog(benchmark::State& state) {
   const SimLog& d = sim_log();
@@ -266,6 +289,8 @@ void register_all() {
            benchmark::RegisterBenchmark("BM_ModelBank/imm", BM_ModelBank, tsp::FilterModel::Imm),
            benchmark::RegisterBenchmark("BM_TrackerPlusPredictor", BM_TrackerPlusPredictor),
            benchmark::RegisterBenchmark("BM_MatchProcessNoise", BM_MatchProcessNoise),
+           benchmark::RegisterBenchmark("BM_Replay/double", BM_Replay<double>),
+           benchmark::RegisterBenchmark("BM_Replay/jet1", BM_Replay<ceres::Jet<double, 1>>),
        })
     b->Unit(benchmark::kMillisecond);
   // On more than one thread: rates by the wall clock, not the caller's CPU.
