@@ -66,6 +66,24 @@ std::string comparison_table(const std::vector<tsp::eval::RunReport>& reports) {
                               rows);
 }
 
+// The plot script and Chart.js: installed beside the tool
+// (PREFIX/bin/tsp-report, PREFIX/share/tsp/), else where the build left
+// them (the source tree's script, the build tree's copy of Chart.js), so
+// that an installed tsp-report does not need the checkout it was built from.
+tsp::eval::PlotScript plot_script(bool no_js) {
+  tsp::eval::PlotScript script{TSP_PLOT_PYTHON, TSP_PLOT_SCRIPT, no_js ? "" : TSP_CHART_JS};
+  std::error_code ec;
+  const fs::path exe = fs::canonical("/proc/self/exe", ec);
+  if (ec) return script;
+  const fs::path data = exe.parent_path().parent_path() / TSP_INSTALLED_DATA_DIR;
+  if (!fs::is_regular_file(data / "plot-report", ec)) return script;
+  script.script = (data / "plot-report").string();
+  if (!no_js)
+    script.chart_js =
+        fs::is_regular_file(data / "chart.min.js", ec) ? (data / "chart.min.js").string() : "";
+  return script;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -203,8 +221,7 @@ int main(int argc, char** argv) {
       std::vector<tsp::eval::NamedFile> more;
       more.emplace_back("paths.csv", tsp::eval::paths_csv(reports));
       more.emplace_back("report.json", tsp::eval::report_json(reports, sources, cmd.settings));
-      for (tsp::eval::NamedFile& f : tsp::eval::draw_plots(
-               files, more, {TSP_PLOT_PYTHON, TSP_PLOT_SCRIPT, cmd.no_js ? "" : TSP_CHART_JS}))
+      for (tsp::eval::NamedFile& f : tsp::eval::draw_plots(files, more, plot_script(cmd.no_js)))
         files.push_back(std::move(f));
     }
     std::vector<std::string> outputs;

@@ -25,5 +25,24 @@ got=$(PATH=$prefix/bin:$PATH bash -c "source '$prefix/share/bash-completion/comp
   COMP_WORDS=(tsp-filter --jo); COMP_CWORD=1; _tsp_tool; echo \"\${COMPREPLY[*]}\"
   COMP_WORDS=(tsp-filter --model c); COMP_CWORD=2; _tsp_tool; echo \"\${COMPREPLY[*]}\"")
 check test "$got" = $'--jobs\ncircle cv ctrv'
-[ $fail -eq 0 ] && echo "install_test: bin, man1 and completions of 5 tools installed and working"
+# The installed tsp-report runs the installed plot script (share/tsp), with
+# the installed Chart.js, not the checkout's: a stand-in script that says
+# what it was given shows which ran.
+check test -x "$prefix/share/tsp/plot-report"
+run=$prefix/run
+"$prefix/bin/tsp-simulate" --duration 20 --seed 1 -o "$prefix/log.csv" -q
+"$prefix/bin/tsp-filter" "$prefix/log.csv" -o "$run" -q
+# (tsp-report runs it with Debian's python3)
+printf 'import sys\nsys.exit("stand-in plot script ran with " + " ".join(sys.argv[1:]))\n' \
+  >"$prefix/share/tsp/plot-report"
+if "$prefix/bin/tsp-report" "$run" -o "$prefix/report" -q 2>"$prefix/err"; then
+  echo "install_test: tsp-report succeeded with a failing plot script" >&2
+  fail=1
+fi
+check grep -q "plotting failed ($prefix/share/tsp/plot-report): stand-in plot script ran" "$prefix/err"
+if [ -f "$prefix/share/tsp/chart.min.js" ]; then
+  check grep -q -- "--chart-js $prefix/share/tsp/chart.min.js" "$prefix/err"
+fi
+check test ! -e "$prefix/report"
+[ $fail -eq 0 ] && echo "install_test: bin, man1 and completions of 5 tools installed and working; tsp-report plots with share/tsp's script"
 exit $fail
