@@ -74,9 +74,19 @@ RunTables read_run_tables(const fs::path& dir) {
   // The two files side by side, on two threads (reading them was half of
   // tsp-report's time); the track's error first when both have one, as
   // when they were read in turn.
-  auto later = std::async(std::launch::async, [&] { return read_predictions_csv(predictions); });
-  run.track = read_track_csv(track);
-  run.predictions = later.get();
+  // Small files in turn: a thread costs more than it saves there (a fifth
+  // of the fuzzer's time a run folder was starting one).
+  std::error_code ec;
+  const auto size = fs::file_size(predictions, ec);
+  constexpr std::uintmax_t kWorthAThread = 1u << 20;
+  if (ec || size < kWorthAThread) {
+    run.track = read_track_csv(track);
+    run.predictions = read_predictions_csv(predictions);
+  } else {
+    auto later = std::async(std::launch::async, [&] { return read_predictions_csv(predictions); });
+    run.track = read_track_csv(track);
+    run.predictions = later.get();
+  }
   check_prediction_times(run, predictions);
   if (const fs::path smoothed = dir / kSmoothedFile; fs::exists(smoothed))
     run.smoothed = read_smoothed_csv(smoothed);

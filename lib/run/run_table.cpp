@@ -57,7 +57,15 @@ bool RunTable::refill() {
   std::size_t have = carry_;
   std::size_t piece = 0;
   while (true) {
-    if (buf_.size() < have + chunk_) buf_.resize(have + chunk_);
+    // A chunk, or what is left of the file when that is less (and a byte
+    // more, to see its end): a small file does not take a 4 MiB buffer.
+    std::size_t step = chunk_;
+    if (file_size_ > 0) {
+      const std::size_t read_so_far = consumed_ + have;
+      const std::size_t left = file_size_ > read_so_far ? file_size_ - read_so_far : 0;
+      step = std::clamp<std::size_t>(left + 1, std::min<std::size_t>(chunk_, 4096), chunk_);
+    }
+    if (buf_.size() < have + step) buf_.resize(have + step);
     const std::size_t got = std::fread(buf_.data() + have, 1, buf_.size() - have, file_);
     if (got == 0) {
       if (std::ferror(file_)) throw InputError(name_, 0, 0, "read failed");
