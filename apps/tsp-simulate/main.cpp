@@ -84,8 +84,8 @@ int main(int argc, char** argv) {
                 << " outliers, " << seconds(s.duration) << " s\n";
       if (o.wants_video())
         std::cerr << "wrote " << o.video_path << " and its calibration"
-                  << (video.camera.motion != tsp::sim::CameraMotion::Still ? " and pose log" : "")
-                  << "\n";
+                  << (video.camera.motion != tsp::sim::CameraMotion::Still ? ", pose log" : "")
+                  << (video.truth_boxes ? ", truth boxes" : "") << "\n";
     }
     return 0;
   } catch (const tsp::ConfigError& e) {

@@ -96,9 +96,10 @@ void add_video_options(CLI::App& app, SimulateOptions& o) {
   o.camera_motion = sim::camera_motion_name(v.camera.motion);
 
   const std::string video = "Video (a sphere on the true path, seen by a fixed or moving camera)";
-  app.add_option("--video", o.video_path,
-                 "Also write this video (.avi/.mkv), frame k at k/rate, and its calibration")
-      ->group(video);
+  CLI::Option* video_path =
+      app.add_option("--video", o.video_path,
+                     "Also write this video (.avi/.mkv), frame k at k/rate, and its calibration")
+          ->group(video);
   app.add_option("--calib-out", o.calib_out,
                  "The calibration YAML; default: the video's name .yaml")
       ->group(video);
@@ -117,10 +118,23 @@ void add_video_options(CLI::App& app, SimulateOptions& o) {
       ->group(video);
   app.add_option("--camera-motion", o.camera_motion,
                  "still (fixed at --camera-pose), line (flies east from it at --camera-speed) "
-                 "or orbit (circles it at --camera-radius, swaying in yaw and roll); a moving "
+                 "orbit (circles it at --camera-radius, swaying in yaw and roll) or pan (stays "
+                 "at it, sweeping 12 deg either way in yaw every 20 s); a moving or turning "
                  "camera's pose log goes beside the video as NAME.pose.csv "
                  "(t,pe,pn,pu,qw,qx,qy,qz; camera mount 0,0,0)")
-      ->check(CLI::IsMember({"still", "line", "orbit"}))
+      ->check(CLI::IsMember({"still", "line", "orbit", "pan"}))
+      ->group(video);
+  app.add_option("--background", o.background,
+                 "sky (flat) or clutter (clouds, a tree line, a lattice tower with two bright "
+                 "lamps, fixed in the world; on-screen text, a clock and a reticle, fixed in the "
+                 "image)")
+      ->check(CLI::IsMember({"sky", "clutter"}))
+      ->needs(video_path)
+      ->group(video);
+  app.add_flag("--truth-boxes", v.truth_boxes,
+               "Also write the target's box in each frame as NAME.truth_boxes.txt (x y w h "
+               "[px], top-left corner, tab-separated; 0 0 0 0 out of view)")
+      ->needs(video_path)
       ->group(video);
   app.add_option("--camera-speed", v.camera.speed, "Moving camera's speed [m/s]")->group(video);
   app.add_option("--camera-radius", v.camera.radius, "orbit: radius of the circle [m]")
@@ -186,6 +200,7 @@ sim::VideoOptions video(const SimulateOptions& o) {
   v.camera.pitch_deg = p[4];
   v.camera.roll_deg = p[5];
   v.camera.motion = sim::parse_camera_motion(o.camera_motion);
+  v.background = sim::parse_background(o.background);
   v.codec = sim::video_codecs().at(o.codec);
   if (const std::string problem = v.problem(); !problem.empty()) throw ConfigError(problem);
   return v;

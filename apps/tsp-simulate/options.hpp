@@ -27,7 +27,7 @@ struct SimulateOptions {
   bool quiet = false;
   sim::VideoOptions video;  ///< focal, target height and radius, camera speed and radius
   std::string video_path, calib_out, video_size, distortion, camera_pose;
-  std::string codec = "ffv1", camera_motion = "still";
+  std::string codec = "ffv1", camera_motion = "still", background = "sky";
   bool wants_video() const { return !video_path.empty(); }
 };
 

@@ -14,18 +14,22 @@ std::string_view camera_motion_name(CameraMotion motion) {
       return "line";
     case CameraMotion::Orbit:
       return "orbit";
+    case CameraMotion::Pan:
+      return "pan";
   }
   return "?";
 }
 
 CameraMotion parse_camera_motion(std::string_view name) {
-  for (CameraMotion m : {CameraMotion::Still, CameraMotion::Line, CameraMotion::Orbit})
+  for (CameraMotion m :
+       {CameraMotion::Still, CameraMotion::Line, CameraMotion::Orbit, CameraMotion::Pan})
     if (name == camera_motion_name(m)) return m;
-  throw ConfigError("--camera-motion must be one of still, line, orbit, got " + std::string(name));
+  throw ConfigError("--camera-motion must be one of still, line, orbit, pan, got " +
+                    std::string(name));
 }
 
 std::string CameraFlight::problem() const {
-  if (motion == CameraMotion::Still) return "";
+  if (motion == CameraMotion::Still || motion == CameraMotion::Pan) return "";
   if (!(speed >= 0 && std::isfinite(speed))) return "camera-speed: must be 0 or positive";
   if (!(radius > 0)) return "camera-radius: must be positive";
   return "";
@@ -45,6 +49,8 @@ CameraState camera_at(const CameraFlight& flight, double t) {
     c.position += flight.radius * Eigen::Vector3d(std::cos(phi) - 1, std::sin(phi), 0);
     c.yaw_deg += 8.0 * std::sin(phi);
     c.roll_deg += 4.0 * std::sin(2 * phi);
+  } else if (flight.motion == CameraMotion::Pan) {
+    c.yaw_deg += kPanDegrees * std::sin(2 * M_PI * t / kPanPeriod);
   }
   return c;
 }

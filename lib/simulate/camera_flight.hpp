@@ -9,9 +9,13 @@
 //   line   p(t) = p0 + v t e,                      angles fixed (flies east)
 //   orbit  p(t) = p0 + r (cos phi - 1, sin phi, 0), phi = v t / r
 //          yaw(t) = yaw0 + 8 sin phi, roll(t) = roll0 + 4 sin 2 phi  [deg]
+//   pan    p(t) = p0, yaw(t) = yaw0 + 12 sin(2 pi t / 20 s)         [deg]
 //
 // The orbit circles its start (p(0) = p0) and sways in yaw and roll as it
-// goes, so that the attitude changes every frame too.
+// goes, so that the attitude changes every frame too. The pan stands still
+// and sweeps across the scene as an operator following a target does: the
+// background slides through the image by up to 3.8 deg/s (40 px/s at the
+// default 600 px focal length).
 //
 //   CameraFlight flight{.motion = CameraMotion::Orbit, .speed = 2, .radius = 5};
 //   if (const std::string p = flight.problem(); !p.empty()) throw ConfigError(p);
@@ -30,9 +34,13 @@ enum class CameraMotion {
   Still,  ///< fixed at the start pose
   Line,   ///< east at `speed`, attitude fixed
   Orbit,  ///< around the start at `radius` and `speed`, swaying in yaw and roll
+  Pan,    ///< at the start, sweeping in yaw (kPanDegrees either way, every kPanPeriod)
 };
 
-/// The name used on the command line: "still", "line", "orbit".
+inline constexpr double kPanDegrees = 12.0;  ///< pan: yaw amplitude [deg]
+inline constexpr double kPanPeriod = 20.0;   ///< pan: one sweep there and back [s]
+
+/// The name used on the command line: "still", "line", "orbit", "pan".
 std::string_view camera_motion_name(CameraMotion motion);
 /// The inverse of camera_motion_name; throws ConfigError naming
 /// --camera-motion otherwise.

@@ -3,6 +3,7 @@
 #include <Eigen/Geometry>
 #include <cmath>
 #include <cstdio>
+#include <optional>
 
 #include "core/error.hpp"
 #include "vision/camera.hpp"
@@ -51,6 +52,16 @@ vision::SphereScene scene_of(const VideoOptions& o) {
 
 }  // namespace
 
+std::string_view background_name(Background b) {
+  return b == Background::Clutter ? "clutter" : "sky";
+}
+
+Background parse_background(std::string_view name) {
+  for (Background b : {Background::Sky, Background::Clutter})
+    if (name == background_name(b)) return b;
+  throw ConfigError("--background must be sky or clutter, got " + std::string(name));
+}
+
 const std::map<std::string, vision::VideoCodec>& video_codecs() {
   static const std::map<std::string, vision::VideoCodec> codecs = {
       {"ffv1", vision::VideoCodec::ffv1},
@@ -77,11 +88,16 @@ fs::path VideoOptions::pose_log_path() const {
   return fs::path(path).replace_extension(".pose.csv");
 }
 
+fs::path VideoOptions::truth_boxes_path() const {
+  return fs::path(path).replace_extension(".truth_boxes.txt");
+}
+
 void write_video(const Scenario& s, const VideoOptions& o, OutputSet& out) {
   if (const std::string p = o.problem(); !p.empty()) throw ConfigError(p);
   vision::SphereScene scene = scene_of(o);
   const bool moving = o.camera.motion != CameraMotion::Still;
-  const fs::path calib = o.calibration_path(), pose_log = o.pose_log_path();
+  const fs::path calib = o.calibration_path(), pose_log = o.pose_log_path(),
+                 boxes = o.truth_boxes_path();
   const fs::path temp = out.reserve(o.path.string());
   vision::VideoSink sink = [&] {
     try {
@@ -93,6 +109,9 @@ void write_video(const Scenario& s, const VideoOptions& o, OutputSet& out) {
   }();
   out.stage(calib.string(), vision::calibration_yaml(scene.camera));
   if (moving) out.append(pose_log.string(), "t,pe,pn,pu,qw,qx,qy,qz\n");
+  if (o.truth_boxes) out.append(boxes.string(), "");
+  std::optional<vision::Backdrop> backdrop;
+  if (o.background == Background::Clutter) backdrop.emplace(scene.camera);
   cv::Mat frame;
   const std::size_t n = sample_count(s);
   for (std::size_t k = 0; k <= n; ++k) {
@@ -108,7 +127,23 @@ void write_video(const Scenario& s, const VideoOptions& o, OutputSet& out) {
     }
     if (k == n) break;
     const Vec2 q = path_position(s, arc_at(s, double(k) / s.rate));
-    vision::render_sphere(scene, {q.x(), q.y(), o.target_height}, frame);
+    const Eigen::Vector3d target(q.x(), q.y(), o.target_height);
+    cv::Rect box;
+    if (backdrop) {
+      backdrop->draw(scene.pose, t, frame);
+      vision::render_sphere_over(scene, target, frame, &box);
+    } else {
+      vision::render_sphere(scene, target, frame, &box);
+    }
+    if (o.truth_boxes) {
+      char row[96];
+      if (box.empty())
+        std::snprintf(row, sizeof row, "0\t0\t0\t0\n");
+      else
+        std::snprintf(row, sizeof row, "%.1f\t%.1f\t%d\t%d\n", box.x - 0.5, box.y - 0.5, box.width,
+                      box.height);
+      out.append(boxes.string(), row);
+    }
     sink.write(frame);
   }
   sink.close();

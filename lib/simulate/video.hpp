@@ -23,6 +23,7 @@
 #include <filesystem>
 #include <map>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "io/atomic_output.hpp"
@@ -31,6 +32,14 @@
 #include "vision/render.hpp"
 
 namespace tsp::sim {
+
+/// What the sphere is seen against: a flat sky, or the clutter of
+/// vision::Backdrop (trees, a lattice tower with lamps, clouds, the
+/// camera's text and reticle).
+enum class Background { Sky, Clutter };
+/// "sky", "clutter"; parse_background throws ConfigError naming --background.
+std::string_view background_name(Background b);
+Background parse_background(std::string_view name);
 
 struct VideoOptions {
   std::filesystem::path path;         ///< the video (.avi, .mkv)
@@ -42,6 +51,10 @@ struct VideoOptions {
   CameraFlight camera;          ///< the own UAV carrying the camera
   double target_height = 10.0;  ///< the sphere flies at up = this [m]
   double target_radius = 0.5;   ///< [m]
+  Background background = Background::Sky;
+  /// Also write the target's box in each frame beside the video
+  /// (truth_boxes_path()), as the Anti-UAV clips' truth has it.
+  bool truth_boxes = false;
 
   /// Empty when valid, else what is wrong, naming the option (video-size,
   /// focal, target-radius, distortion, camera-speed, camera-radius).
@@ -50,6 +63,12 @@ struct VideoOptions {
   std::filesystem::path calibration_path() const;
   /// A moving camera's pose log: the video's name .pose.csv.
   std::filesystem::path pose_log_path() const;
+  /// The truth boxes: the video's name .truth_boxes.txt, a line a frame,
+  /// `x y w h` [px] tab-separated: the box of the pixels the sphere covers,
+  /// its top-left corner at x, y in tsp's pixel convention (the centre of the
+  /// top-left pixel at 0,0, so its corner at -0.5,-0.5); 0 0 0 0 where it is
+  /// not in view.
+  std::filesystem::path truth_boxes_path() const;
 };
 
 /// The codecs by their --codec names: ffv1, mjpg, mpeg4.

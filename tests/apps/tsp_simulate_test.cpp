@@ -87,6 +87,10 @@ TEST_F(Tool, BadUsageExitsNonZeroWithOneLineAndNoFile) {
       {"-o no-such-folder/out.csv", 1},
       {"--video out.avi --codec h264 -o out.csv", 2},
       {"--video out.avi --calib-out ./out.csv -o out.csv", 1},  // two outputs, one file
+      {"--truth-boxes -o out.csv", 2},                          // boxes of no video
+      {"--background clutter -o out.csv", 2},
+      {"--video out.avi --background trees -o out.csv", 2},
+      {"--video out.avi --camera-motion sweep -o out.csv", 2},
   };
   for (const Case& c : cases) {
     std::string err;

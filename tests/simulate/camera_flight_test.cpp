@@ -83,8 +83,25 @@ TEST(CameraFlight, ProblemNamesTheOptionAndAStillCameraHasNone) {
   EXPECT_EQ(f.problem(), "");
 }
 
+TEST(CameraFlight, PanStaysAtItsStartAndSweepsTwelveDegreesInYawEveryTwentySeconds) {
+  const CameraFlight f = flight(CameraMotion::Pan);
+  EXPECT_EQ(f.problem(), "");
+  for (double t : {0.0, 5.0, 10.0, 15.0, 20.0, 2.5}) {
+    const CameraState c = camera_at(f, t);
+    EXPECT_EQ(c.position, f.start) << t;
+    EXPECT_EQ(c.pitch_deg, 5.0) << t;
+    EXPECT_EQ(c.roll_deg, 1.0) << t;
+  }
+  EXPECT_NEAR(camera_at(f, 0.0).yaw_deg, 80.0, 1e-12);
+  EXPECT_NEAR(camera_at(f, 5.0).yaw_deg, 92.0, 1e-12);   // a quarter: 12 deg left
+  EXPECT_NEAR(camera_at(f, 10.0).yaw_deg, 80.0, 1e-12);  // back through the start
+  EXPECT_NEAR(camera_at(f, 15.0).yaw_deg, 68.0, 1e-12);  // 12 deg right
+  EXPECT_NEAR(camera_at(f, 2.5).yaw_deg, 80.0 + 12.0 * std::sqrt(0.5), 1e-12);
+}
+
 TEST(CameraFlight, MotionNamesRoundTrip) {
-  for (CameraMotion m : {CameraMotion::Still, CameraMotion::Line, CameraMotion::Orbit})
+  for (CameraMotion m :
+       {CameraMotion::Still, CameraMotion::Line, CameraMotion::Orbit, CameraMotion::Pan})
     EXPECT_EQ(tsp::sim::parse_camera_motion(tsp::sim::camera_motion_name(m)), m);
   EXPECT_THROW(tsp::sim::parse_camera_motion("hover"), tsp::ConfigError);
 }
