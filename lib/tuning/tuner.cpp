@@ -44,6 +44,8 @@ FilterSettings with_process_noise_given(const std::vector<const PositionLog*>& l
   if (n > 0) apply_process_noise(s, sum / n);
   return s;
 }
+// Logs of fewer rows than this in all replay on one thread (TuningProblem).
+constexpr std::size_t kRowsWorthThreads = 10000;
 // A held-out block shorter than this many fit windows is mostly start-up.
 constexpr int kWindowsPerBlock = 3;
 // A measurement standard deviation below this is no noise at all [m]: the
@@ -271,6 +273,13 @@ TuningProblem::TuningProblem(const std::vector<const PositionLog*>& logs,
       settings_(with_process_noise_given(logs, settings)),
       parameters_(parameters),
       threads_(threads) {
+  // Threads for logs worth them: a thread started per evaluation costs more
+  // than it saves on a few thousand rows (a 1,200-row tune took 0.13 s on
+  // one and 0.22 s so on a loaded machine).
+  std::size_t rows = 0;
+  for (const PositionLog* log : logs_)
+    rows += log->rows.size();
+  if (rows < kRowsWorthThreads) threads_ = 1;
   settings_.fit_source = FitSource::Measurements;  // the smooth objective (METHOD.md item 4)
   // The bank's Tracker on Jets would gate at each trial noise (tuner.hpp).
   if (settings_.model != FilterModel::Circle) settings_.gate = GateSettings::off();
@@ -317,7 +326,7 @@ TuningProblem::TuningProblem(const std::vector<const PositionLog*>& logs,
   std::vector<std::size_t> outliers(n, 0);
   // The terms do not depend on Q and R: count them once, at the start.
   const NoiseModel<double> start = NoiseModel<double>::from(settings_);
-  parallel_for(n, threads, [&](std::size_t i) {
+  parallel_for(n, threads_, [&](std::size_t i) {
     const PositionLog& log = *logs_[i];
     const ResolvedSettings rs = resolve(settings_, log);
     if (!circle) {
@@ -720,7 +729,7 @@ struct Search {
     const std::size_t together = starts.size() / threads * threads;
     parallel_for(together, options.threads, [&](std::size_t k) { solve(k, 1); });
     for (std::size_t k = together; k < starts.size(); ++k)
-      solve(k, options.threads);
+      solve(k, problem.threads());
     std::size_t best = starts.size();
     int iterations = 0;
     for (std::size_t k = 0; k < starts.size(); ++k) {

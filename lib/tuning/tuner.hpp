@@ -92,11 +92,14 @@ class TuningProblem {
   /// at the starting noise.
   /// `robust`: the likelihood leaves out the updates that are outliers at
   /// the start (mark_outliers); the filter still takes them. `threads`
-  /// prepare that many logs at a time.
+  /// prepare and evaluate that many logs at a time (one below 10,000 rows).
   TuningProblem(const std::vector<const PositionLog*>& logs, const FilterSettings& settings,
                 Objective objective, const NoiseParameters& parameters, double horizon = 1.0,
                 bool robust = false, int threads = 1);
 
+  /// Threads evaluate() replays the logs on: the constructor's, or 1 for
+  /// logs too short to be worth more.
+  int threads() const { return threads_; }
   /// Updates the likelihood leaves out (robust), over all logs.
   std::size_t outliers() const { return outliers_; }
 
