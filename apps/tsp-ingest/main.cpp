@@ -26,12 +26,17 @@ namespace {
 constexpr const char* kName = "tsp-ingest";
 
 void print_summary(const tsp::cli::IngestCli& cli, const tsp::vision::IngestSummary& s,
-                   const tsp::vision::Projection* projection, double decode) {
+                   const tsp::vision::Projection* projection, double decode,
+                   const tsp::vision::ExternalDetections* external) {
   const tsp::vision::VideoStats& v = s.video;
   const tsp::vision::PlacementStats& placed = s.placement;
   std::printf("%s: %s: %zu frames (%dx%d) over %.2f s, %zu detections, %zu gaps\n", kName,
-              cli.video.c_str(), v.frames, v.width, v.height, v.t_last - v.t_first, v.detections,
-              v.gaps);
+              cli.video.empty() ? external->name.c_str() : cli.video.c_str(), v.frames, v.width,
+              v.height, v.t_last - v.t_first, v.detections, v.gaps);
+  if (external)
+    std::printf("  detections from %s (%s, %zu boxes): %s; %zu frames had several\n",
+                external->name.c_str(), tsp::vision::format_name(external->format), external->rows,
+                external->choice.c_str(), external->frames_with_several);
   if (std::isfinite(s.noise.u) && std::isfinite(s.noise.v)) {
     std::printf("  detection noise, from the data: centre %.3f, %.3f px; size %.3f px", s.noise.u,
                 s.noise.v, s.noise.size);
@@ -71,6 +76,26 @@ void print_progress(std::size_t done, std::size_t all) {
   }
 }
 
+// What a run without a video cannot do, and what only a run without one needs.
+void check_video_choices(const tsp::cli::IngestCli& cli) {
+  const tsp::vision::IngestOptions& o = cli.options;
+  // The output must not take the place of the YOLO folder it reads.
+  std::error_code ec;
+  if (std::filesystem::equivalent(o.detections.file, cli.out_dir, ec))
+    throw tsp::ConfigError("output: " + cli.out_dir +
+                           " is the --detections folder; give -o another");
+  if (!cli.video.empty()) {
+    if (!o.detections.frame_size.empty())
+      throw tsp::ConfigError("frame-size: for --detections without a video; the video gives it");
+    return;
+  }
+  if (o.overlay) throw tsp::ConfigError("overlay: draws on the video's frames; give VIDEO");
+  if (cli.benchmark) throw tsp::ConfigError("benchmark: times decoding the video; give VIDEO");
+  if (o.timestamps.empty() && !(o.timing.fps > 0))
+    throw tsp::ConfigError(
+        "fps: without a video, give --fps (or --timestamps) for the frame times");
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -85,11 +110,19 @@ int main(int argc, char** argv) {
     return 2;
   }
 
+  if (cli.video.empty() && cli.options.detections.file.empty()) {
+    std::fprintf(stderr, "%s: error: VIDEO is required (or --detections FILE) (see --help)\n",
+                 kName);
+    return 2;
+  }
+
   try {
     using namespace tsp::vision;
     const IngestOptions& o = cli.options;
     IngestSetup setup = set_up_ingest(o);
-    std::vector<std::filesystem::path> inputs{cli.video};
+    check_video_choices(cli);
+    std::vector<std::filesystem::path> inputs;
+    if (!cli.video.empty()) inputs.push_back(cli.video);
     if (auto* c = app.get_config_ptr(); c && c->count() > 0)
       inputs.emplace_back(c->as<std::string>());
     inputs.insert(inputs.end(), setup.inputs.begin(), setup.inputs.end());
@@ -101,6 +134,9 @@ int main(int argc, char** argv) {
     if (!o.track.empty()) run = tsp::read_run_tables(o.track);
     read_timestamps(o, setup);
     const Projection* projection = setup.projection ? &*setup.projection : nullptr;
+    std::optional<ExternalDetections> external;
+    if (setup.detections) external = read_external_detections(*setup.detections);
+    const std::string input = cli.video.empty() ? o.detections.file : cli.video;
 
     const bool show_progress = !cli.quiet && ::isatty(STDERR_FILENO);
     IngestSinks sinks;
@@ -112,18 +148,28 @@ int main(int argc, char** argv) {
     std::optional<tsp::overlay::OverlayVideo> overlay;
     if (o.overlay) {
       overlay.emplace(out.reserve("overlay.avi"), projection, run ? &*run : nullptr, o.track_tail);
-      sinks.frame = [&](const FrameView& f) { overlay->add(f); };
+      sinks.frame = [&](const FrameView& f) {
+        // A point from a file has no size: marked as a point.
+        if (!f.detection || !std::isnan(f.detection->size)) return overlay->add(f);
+        Detection point = *f.detection;
+        point.size = 0;
+        overlay->add({f.image, &point, f.fps, f.t, f.pose});
+      };
     }
-    const IngestSummary s = ingest(cli.video, *setup.detector, setup.timing, projection, sinks);
+    const IngestSummary s =
+        external ? ingest(cli.video, *external, setup.timing, projection, sinks,
+                          setup.detections->frame_size)
+                 : ingest(cli.video, *setup.detector, setup.timing, projection, sinks);
     if (show_progress) std::fprintf(stderr, "\r%*s\r", 70, "");
     const double decode = cli.benchmark ? decode_fps(cli.video) : 0.0;
 
-    out.stage("summary.json", ingest_summary_json(cli.video, o, s, projection, decode));
+    out.stage("summary.json", ingest_summary_json(input, o, s, projection, decode,
+                                                  external ? &*external : nullptr));
     // Every setting, so that `--config OUTDIR/config.toml` repeats the run.
-    out.stage("config.toml", tsp::cli::config_text(app, cli.video, !o.pose.empty()));
+    out.stage("config.toml", tsp::cli::config_text(app, input, !o.pose.empty()));
     if (overlay) overlay->close();
     out.commit();
-    if (!cli.quiet) print_summary(cli, s, projection, decode);
+    if (!cli.quiet) print_summary(cli, s, projection, decode, external ? &*external : nullptr);
     return 0;
   } catch (const tsp::ConfigError& e) {
     std::fprintf(stderr, "%s: error: %s\n", kName, tsp::printable(e.what()).c_str());

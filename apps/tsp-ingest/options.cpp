@@ -33,6 +33,10 @@ const char* const kIngestDescription =
     "roll,pitch,yaw [deg]; other columns skipped. It is interpolated to each\n"
     "frame's time (position linear, attitude slerp) and must cover the video.\n"
     "\n"
+    "--detections FILE takes another detector's boxes (MOT CSV, YOLO labels, or a\n"
+    "CSV frame,u,v[,w,h][,score]) in place of running one; without VIDEO, frame k\n"
+    "is at --start + k/--fps (or --timestamps).\n"
+    "\n"
     "Example: tsp-ingest clip4.avi -o out/clip4 --mask 0,0,640,90\n";
 
 namespace {
@@ -93,6 +97,33 @@ void add_gate_options(CLI::App& app, tsp::vision::IngestOptions& o) {
   app.add_option("--max-jump", o.gates.max_jump,
                  "farthest from the prediction a detection may be [px]; 0: the window")
       ->group(g_search);
+}
+
+void add_external_options(CLI::App& app, tsp::vision::IngestOptions& o) {
+  const std::string g = "Detections from another detector (in place of --detector)";
+  tsp::vision::ExternalDetectionOptions& d = o.detections;
+  app.add_option("--detections", d.file,
+                 "per-frame boxes or points of another detector: a MOT CSV, a folder of YOLO "
+                 "NAME_<frame>.txt, or a CSV frame,u,v[,w,h][,score]; VIDEO then optional")
+      ->group(g);
+  app.add_option("--detections-format", d.format, "mot, yolo or csv (default: from the content)")
+      ->group(g);
+  app.add_option("--detections-id", d.id,
+                 "MOT: only this track id (default: the highest conf box of each frame)")
+      ->group(g);
+  app.add_option("--detections-class", d.class_id, "YOLO: only this class")->group(g);
+  app.add_option("--detections-first-frame", d.first_frame,
+                 "the file's number of the video's first frame (default: 1 for MOT and YOLO, 0 "
+                 "for CSV)")
+      ->group(g);
+  app.add_option("--detections-origin", d.origin,
+                 "MOT: the number of the top-left pixel in bb_left, bb_top (default 1, the MOT "
+                 "devkit's; 0 for OpenCV boxes)")
+      ->group(g);
+  app.add_option("--frame-size", d.frame_size,
+                 "WxH: the frame without a video (YOLO's normalised boxes need it; default: the "
+                 "calibration's)")
+      ->group(g);
 }
 
 void add_time_options(CLI::App& app, tsp::vision::IngestOptions& o) {
@@ -184,7 +215,9 @@ void add_output_options(CLI::App& app, IngestCli& cli) {
 void add_ingest_options(CLI::App& app, IngestCli& cli) {
   app.get_formatter()->column_width(36);
   app.option_defaults()->always_capture_default();
-  app.add_option("VIDEO", cli.video, "the video to read")->required()->configurable(false);
+  app.add_option("VIDEO", cli.video,
+                 "the video to read (with --detections, optional: then --fps or --timestamps)")
+      ->configurable(false);
   app.add_option("-o,--output", cli.out_dir, "output folder (created if missing)")
       ->required()
       ->configurable(false);
@@ -196,6 +229,7 @@ void add_ingest_options(CLI::App& app, IngestCli& cli) {
 
   add_detector_options(app, cli.options);
   add_gate_options(app, cli.options);
+  add_external_options(app, cli.options);
   add_time_options(app, cli.options);
   add_projection_options(app, cli.options);
   add_noise_options(app, cli.options);

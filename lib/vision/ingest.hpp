@@ -9,6 +9,10 @@
 //   sinks.measurements = [&](std::string_view text) { out.append("measurements.csv", text); };
 //   const IngestSummary s = ingest("clip.avi", detector, timing, &projection, sinks);
 //
+// With detections from another detector (a file, external_detections.hpp)
+// the second entry point takes them in place of a detector; the rest is the
+// same, and without a video the frames are the file's.
+//
 // The target is placed once every frame has been read: the detection noise
 // in the covariance may be estimated from the whole video (auto). The
 // common mistake is to expect measurements.csv before the end of the video.
@@ -21,6 +25,7 @@
 #include "vision/camera.hpp"
 #include "vision/detection.hpp"
 #include "vision/detection_noise.hpp"
+#include "vision/external_detections.hpp"
 #include "vision/placement.hpp"
 #include "vision/sightings.hpp"
 
@@ -61,5 +66,17 @@ struct IngestSummary {
 IngestSummary ingest(const std::filesystem::path& video, Detector& detector,
                      const FrameTiming& timing, const Projection* projection,
                      const IngestSinks& sinks);
+
+/// The same with the boxes of `detections` in place of a detector. With a
+/// `video` (non-empty) its frames give the times, the frame size and the
+/// overlay, and a box on a frame past its end is an InputError at the box's
+/// line. Without one there are no images (no frame sink): frame k is at
+/// timing.times[k] (their count the frames') or start + k / fps (frames up
+/// to the last with a box), in a frame of `frame_size`, else the
+/// calibration's, else unknown. Throws InputError naming the file when
+/// placing by size with points (no box sizes).
+IngestSummary ingest(const std::filesystem::path& video, const ExternalDetections& detections,
+                     const FrameTiming& timing, const Projection* projection,
+                     const IngestSinks& sinks, cv::Size frame_size = {});
 
 }  // namespace tsp::vision

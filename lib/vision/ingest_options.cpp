@@ -122,6 +122,11 @@ IngestSetup set_up_ingest(const IngestOptions& o) {
   const PlacementNoise noise = placement_settings(o);
   setup.timing = o.timing;
   if (!o.timestamps.empty()) setup.inputs.emplace_back(o.timestamps);
+  ExternalSpec detections = check_external_options(o.detections);
+  if (!o.detections.file.empty()) {
+    setup.inputs.emplace_back(o.detections.file);
+    setup.detections = std::move(detections);
+  }
   const CameraMount mount = camera_mount(o);
   if (projection_parts(o) == 3) {
     setup.inputs.emplace_back(o.calib);

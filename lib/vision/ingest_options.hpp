@@ -27,6 +27,7 @@
 
 #include "vision/camera.hpp"
 #include "vision/detection.hpp"
+#include "vision/external_detections.hpp"
 #include "vision/placement.hpp"
 #include "vision/sightings.hpp"
 
@@ -39,6 +40,7 @@ struct IngestOptions {
   BlobSettings blob;                                          ///< polarity from `polarity`
   std::string hsv_min = "0,100,100", hsv_max = "10,255,255";  ///< color: H,S,V
   MotionSettings motion;
+  ExternalDetectionOptions detections;  ///< a file's detections in place of the detector's
   // Gates, morphology and search
   std::vector<std::string> masks;  ///< "x,y,w,h" each
   DetectorSettings gates;          ///< masks from `masks`
@@ -67,6 +69,7 @@ struct IngestSetup {
   FrameTiming timing;                         ///< without the times (read_timestamps)
   std::optional<Projection> projection;       ///< without camera and pose log (read_camera_files)
   std::vector<std::filesystem::path> inputs;  ///< the files it will read, besides the video
+  std::optional<ExternalSpec> detections;     ///< --detections: the file's, not the detector's
 };
 
 /// Checks `o` and builds the detector, the timing and, with all of its

@@ -60,12 +60,24 @@ void add_projection(json& j, const IngestSummary& s, const Projection& projectio
 
 std::string ingest_summary_json(const std::filesystem::path& video, const IngestOptions& options,
                                 const IngestSummary& s, const Projection* projection,
-                                double decode_fps) {
+                                double decode_fps, const ExternalDetections* external) {
   const VideoStats& v = s.video;
   json j;
   j["tool"] = "tsp-ingest";
   j["input"] = absolute_path(video);
-  j["detector"] = options.detector;
+  j["detector"] = external ? "external" : options.detector;
+  if (external) {
+    json e = {{"file", absolute_path(external->name)},
+              {"format", format_name(external->format)},
+              {"boxes_read", external->rows},
+              {"chosen", external->choice},
+              {"frames_with_several", external->frames_with_several},
+              {"first_frame", external->first_frame},
+              {"sizes", external->has_size},
+              {"video", options.detections.file.empty() || video != options.detections.file}};
+    if (external->format == ExternalFormat::mot) e["origin"] = external->origin;
+    j["external_detections"] = e;
+  }
   j["frames"] = v.frames;
   j["detections"] = v.detections;
   j["gaps"] = v.gaps;

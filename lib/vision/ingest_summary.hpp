@@ -18,9 +18,12 @@
 namespace tsp::vision {
 
 /// The JSON text (indented by 2, with a final newline). `decode_fps` > 0
-/// (the --benchmark measure) adds it and the ingest/decode ratio.
+/// (the --benchmark measure) adds it and the ingest/decode ratio. With
+/// `external` (--detections) the detector is "external", and
+/// "external_detections" says which file, its format and how each frame's
+/// box was chosen; `video` is then the detections file when there is no video.
 std::string ingest_summary_json(const std::filesystem::path& video, const IngestOptions& options,
                                 const IngestSummary& s, const Projection* projection,
-                                double decode_fps);
+                                double decode_fps, const ExternalDetections* external = nullptr);
 
 }  // namespace tsp::vision

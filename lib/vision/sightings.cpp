@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <limits>
+#include <utility>
 
 #include "core/error.hpp"
 #include "io/atomic_output.hpp"
@@ -50,9 +51,16 @@ std::string size_text(cv::Size s) {
 
 SightingReader::SightingReader(const std::filesystem::path& video, Detector& detector,
                                const FrameTiming& timing, cv::Size frame_size)
+    : SightingReader(video, DetectionSource(), timing, frame_size) {
+  detector_ = &detector;
+}
+
+SightingReader::SightingReader(const std::filesystem::path& video, DetectionSource source,
+                               const FrameTiming& timing, cv::Size frame_size)
     : name_(video.string()),
       capture_(open_video(video)),
-      detector_(detector),
+      detector_(nullptr),
+      source_(std::move(source)),
       timing_(timing),
       frame_size_(frame_size) {
   stats_.container_fps = capture_.get(cv::CAP_PROP_FPS);
@@ -75,7 +83,7 @@ const Sighting* SightingReader::next() {
   check_size();
   sighting_.frame = stats_.frames;
   sighting_.t = frame_time();
-  sighting_.detection = detector_.detect(image_);
+  sighting_.detection = detector_ ? detector_->detect(image_) : source_(stats_.frames, image_);
   sighting_.detection ? ++stats_.detections : ++stats_.gaps;
   ++stats_.frames;
   return &sighting_;
@@ -141,7 +149,7 @@ void SightingReader::check_end() {
     throw InputError(timing_.times_file, 0, 0,
                      "has " + std::to_string(timing_.times.size()) + " times for " +
                          std::to_string(frames) + " frames");
-  stats_.full_searches = detector_.full_searches();
+  stats_.full_searches = detector_ ? detector_->full_searches() : 0;
 }
 
 std::vector<double> read_frame_times(const std::filesystem::path& path) {

@@ -16,6 +16,7 @@
 
 #include <cstddef>
 #include <filesystem>
+#include <functional>
 #include <opencv2/core.hpp>
 #include <opencv2/videoio.hpp>
 #include <optional>
@@ -62,6 +63,10 @@ struct VideoStats {
   std::string time_source;  ///< "timestamps", "fps" or "container"
 };
 
+/// What finds the target in a frame other than a Detector (detections read
+/// from a file): the frame's index and image in, the detection or a gap out.
+using DetectionSource = std::function<std::optional<Detection>(std::size_t, const cv::Mat&)>;
+
 /// Reads `video` frame by frame and runs `detector` on each. Throws
 /// InputError for a video that cannot be opened, has no frames, stops short
 /// of the frame count its container states, changes size, is not
@@ -71,6 +76,9 @@ class SightingReader {
  public:
   SightingReader(const std::filesystem::path& video, Detector& detector, const FrameTiming& timing,
                  cv::Size frame_size = {});
+  /// The same with the detections from `source` (no full searches).
+  SightingReader(const std::filesystem::path& video, DetectionSource source,
+                 const FrameTiming& timing, cv::Size frame_size = {});
 
   /// The next frame's sighting; nullptr after the last (once the video is
   /// checked whole). Valid until the next call.
@@ -89,7 +97,8 @@ class SightingReader {
 
   std::string name_;
   cv::VideoCapture capture_;
-  Detector& detector_;
+  Detector* detector_;  ///< nullptr: source_
+  DetectionSource source_;
   const FrameTiming& timing_;
   cv::Size frame_size_;
   cv::Mat image_;
