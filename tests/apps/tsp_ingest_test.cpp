@@ -631,3 +631,255 @@ TEST_F(Ingest, RangeBySizeLeavesATargetCutByTheFrameEdgeUnplaced) {
   std::printf("by size, long lens: %zu detected, %zu at the edge not placed, worst error %.3f m\n",
               detected, clipped, worst);
 }
+
+// ---------------------------------------------------------------------------
+// --detections FILE: another detector's boxes in place of running one.
+
+namespace {
+
+// The rendered flight's truth (sim.csv) as pixels through its camera: frame
+// k's target at up = 10 m.
+std::vector<Eigen::Vector2d> truth_pixels(const fs::path& dir) {
+  const auto truth = rows(dir / "sim.csv");
+  const tsp::vision::CameraModel cam = tsp::vision::read_calibration(dir / "sim.yaml");
+  const tsp::vision::CameraPose pose{{0, -60, 0}, 90, 9.5, 0};
+  std::vector<Eigen::Vector2d> uv;
+  for (const auto& row : truth)
+    uv.push_back(*tsp::vision::project(
+        cam, pose, Eigen::Vector3d(std::stod(row[3]), std::stod(row[4]), 10.0)));
+  return uv;
+}
+
+std::string fixed6(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6f", x);
+  return buf;
+}
+
+}  // namespace
+
+TEST_F(Ingest, DetectionsFromTheTruthGiveTheTruthsPositions) {
+  // The truth as another detector would give it: a plain CSV of tsp's
+  // pixels and a MOT file of 5x5 boxes about the same centres (1-based:
+  // bb_left = u + 1.5 - 2.5). Both must come back as those centres and, on
+  // the plane, as the truth's positions; without the video (--fps 25, the
+  // container's rate) as the same rows.
+  simulate();
+  const std::vector<Eigen::Vector2d> uv = truth_pixels(dir_);
+  ASSERT_EQ(uv.size(), 200u);
+  {
+    std::ofstream csv(dir_ / "truth.csv"), mot(dir_ / "truth.txt");
+    csv << "frame,u,v\n";
+    for (std::size_t k = 0; k < uv.size(); ++k) {
+      csv << k << "," << fixed6(uv[k].x()) << "," << fixed6(uv[k].y()) << "\n";
+      mot << k + 1 << ",1," << fixed6(uv[k].x() - 1) << "," << fixed6(uv[k].y() - 1)
+          << ",5,5,1,-1,-1,-1\n";
+    }
+  }
+  const std::string proj = " --calib sim.yaml --camera-pose " + kPose + " --plane-height 10";
+  const auto truth = rows(dir_ / "sim.csv");
+  for (const std::string file : {"truth.csv", "truth.txt"}) {
+    SCOPED_TRACE(file);
+    const std::string out = "out-" + file;
+    const Result r = run(kIngest + " sim.avi -o " + out + " -q --detections " + file + proj);
+    ASSERT_EQ(r.code, 0) << r.err;
+    const auto det = rows(dir_ / out / "detections.csv");
+    const auto meas = rows(dir_ / out / "measurements.csv");
+    ASSERT_EQ(det.size(), 200u);
+    ASSERT_EQ(meas.size(), 200u);
+    double worst_px = 0, worst_m = 0;
+    for (std::size_t k = 0; k < det.size(); ++k) {
+      ASSERT_FALSE(det[k][2].empty()) << k;
+      worst_px = std::max({worst_px, std::fabs(std::stod(det[k][2]) - uv[k].x()),
+                           std::fabs(std::stod(det[k][3]) - uv[k].y())});
+      EXPECT_NEAR(std::stod(meas[k][0]), std::stod(truth[k][0]), 1e-6);
+      worst_m = std::max(worst_m, std::hypot(std::stod(meas[k][1]) - std::stod(truth[k][3]),
+                                             std::stod(meas[k][2]) - std::stod(truth[k][4])));
+    }
+    EXPECT_LE(worst_px, 0.0005 + 1e-6);  // per axis: 3 decimals of the file's 6
+    EXPECT_LT(worst_m, 0.01);            // a thousandth of a pixel is a few mm here
+    std::printf("%s through tsp-ingest: worst centre %.4f px, worst position %.4f m\n",
+                file.c_str(), worst_px, worst_m);
+    const json s = json::parse(slurp(dir_ / out / "summary.json"));
+    EXPECT_EQ(s["detector"], "external");
+    EXPECT_EQ(s["detections"], 200);
+    EXPECT_EQ(s["placed"], 200);
+    EXPECT_EQ(s["external_detections"]["format"], file == "truth.csv" ? "csv" : "mot");
+    EXPECT_EQ(s["external_detections"]["sizes"], file == "truth.txt");
+    // A smooth path without noise: the centre's noise estimate is near 0.
+    EXPECT_LT(s["detection_noise"]["u_px"].get<double>(), 0.01);
+  }
+  // The MOT boxes' size: sqrt(5 * 5), with conf 1.
+  EXPECT_NE(slurp(dir_ / "out-truth.txt" / "detections.csv").find(",5.000,1.00\n"),
+            std::string::npos);
+  // Without the video: frame k at k / 25 s, the same rows.
+  const Result nv = run(kIngest + " -o no-video -q --fps 25 --detections truth.csv" + proj);
+  ASSERT_EQ(nv.code, 0) << nv.err;
+  EXPECT_TRUE(slurp(dir_ / "no-video" / "detections.csv") ==
+              slurp(dir_ / "out-truth.csv" / "detections.csv"));
+  EXPECT_TRUE(slurp(dir_ / "no-video" / "measurements.csv") ==
+              slurp(dir_ / "out-truth.csv" / "measurements.csv"));
+  const json s = json::parse(slurp(dir_ / "no-video" / "summary.json"));
+  EXPECT_EQ(s["time"]["source"], "fps");
+  EXPECT_EQ(s["frame_size"], json::array({640, 480}));  // the calibration's
+  EXPECT_FALSE(s["external_detections"]["video"].get<bool>());
+  EXPECT_EQ(s["input"], fs::absolute(dir_ / "truth.csv").lexically_normal().string());
+  // Its config.toml repeats it, without a video too.
+  const Result again = run(kIngest + " -o again -q --config no-video/config.toml");
+  ASSERT_EQ(again.code, 0) << again.err;
+  EXPECT_TRUE(slurp(dir_ / "again" / "measurements.csv") ==
+              slurp(dir_ / "no-video" / "measurements.csv"));
+}
+
+TEST_F(Ingest, ItsOwnDetectionsReadBackGiveTheSameRun) {
+  // tsp's detections.csv is a plain CSV of centres and sizes: fed back, the
+  // run after detection (timing, placement by size, the noise estimate)
+  // must be the detector's run again.
+  simulate();
+  const std::string proj = " --calib sim.yaml --camera-pose " + kPose +
+                           " --target-size 1 --pixel-sigma auto --size-sigma auto";
+  ASSERT_EQ(run(kIngest + " sim.avi -o blob -q" + proj).code, 0);
+  const Result r = run(kIngest + " sim.avi -o back -q --detections blob/detections.csv" + proj);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(slurp(dir_ / "back" / "detections.csv") == slurp(dir_ / "blob" / "detections.csv"));
+  const auto a = rows(dir_ / "blob" / "measurements.csv");
+  const auto b = rows(dir_ / "back" / "measurements.csv");
+  ASSERT_EQ(a.size(), 200u);
+  ASSERT_EQ(b.size(), a.size());
+  // The file's centres are rounded to 1/1000 px: the positions within a
+  // centimetre, the covariance (from the noise estimated on them) within 2%.
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    ASSERT_EQ(a[k][1].empty(), b[k][1].empty()) << k;
+    if (a[k][1].empty()) continue;
+    EXPECT_EQ(a[k][0], b[k][0]);
+    for (int c = 1; c <= 3; ++c)
+      EXPECT_NEAR(std::stod(a[k][c]), std::stod(b[k][c]), 0.01) << k << "," << c;
+    for (int c = 4; c <= 6; ++c)
+      EXPECT_NEAR(std::stod(a[k][c]), std::stod(b[k][c]), 0.02 * std::fabs(std::stod(a[k][c])))
+          << k << "," << c;
+  }
+  const json sa = json::parse(slurp(dir_ / "blob" / "summary.json"));
+  const json sb = json::parse(slurp(dir_ / "back" / "summary.json"));
+  EXPECT_EQ(sa["placed"], sb["placed"]);
+  EXPECT_NEAR(sa["range"]["median"].get<double>(), sb["range"]["median"].get<double>(), 0.01);
+  EXPECT_NEAR(sa["detection_noise"]["size_px"].get<double>(),
+              sb["detection_noise"]["size_px"].get<double>(), 0.002);
+}
+
+TEST_F(Ingest, OverlayMarksTheFilesDetections) {
+  // Detections 60 px right of the sphere, where no detector sees anything,
+  // against the same 60 px left of it: the two overlays (the same encoder
+  // on the same frames) differ where the file puts each mark, on every frame.
+  simulate();
+  const std::vector<Eigen::Vector2d> uv = truth_pixels(dir_);
+  for (const int side : {60, -60}) {
+    std::ofstream csv(dir_ / ("beside" + std::to_string(side) + ".csv"));
+    csv << "frame,u,v,w,h,score\n";
+    for (std::size_t k = 0; k < uv.size(); ++k)
+      csv << k << "," << fixed6(uv[k].x() + side) << "," << fixed6(uv[k].y()) << ",6,6,0.5\n";
+  }
+  for (const std::string side : {"60", "-60"}) {
+    const Result r = run(kIngest + " sim.avi -o out" + side + " -q --overlay --detections beside" +
+                         side + ".csv");
+    ASSERT_EQ(r.code, 0) << r.err;
+  }
+  cv::VideoCapture right((dir_ / "out60" / "overlay.avi").string());
+  cv::VideoCapture left((dir_ / "out-60" / "overlay.avi").string());
+  ASSERT_TRUE(right.isOpened() && left.isOpened());
+  int frames = 0, marked = 0;
+  cv::Mat a, b, diff;
+  // How much the two overlays differ in a 13 px square about p.
+  auto change_near = [&](const Eigen::Vector2d& p) {
+    const cv::Rect near = cv::Rect(int(p.x()) - 6, int(p.y()) - 6, 13, 13) & cv::Rect({}, a.size());
+    double most = 0;
+    if (near.area() > 0) cv::minMaxLoc(diff(near).reshape(1), nullptr, &most);
+    return most;
+  };
+  for (; right.read(a) && left.read(b); ++frames) {
+    cv::absdiff(a, b, diff);
+    const Eigen::Vector2d p = uv[std::size_t(frames)];
+    marked += change_near(p + Eigen::Vector2d(60, 0)) > 60 &&
+              change_near(p - Eigen::Vector2d(60, 0)) > 60;
+  }
+  EXPECT_EQ(frames, 200);
+  EXPECT_GE(marked, 195);
+}
+
+TEST_F(Ingest, YoloLabelsWithoutAVideo) {
+  // A YOLO run's folder of labels, 1-based, for a 640x480 video at 10 fps:
+  // frame 2's file missing (a gap), two classes on frame 1.
+  fs::create_directory(dir_ / "labels");
+  std::ofstream(dir_ / "labels" / "clip_1.txt")
+      << "0 0.5 0.25 0.1 0.2 0.8\n2 0.1 0.1 0.05 0.05 0.9\n";
+  std::ofstream(dir_ / "labels" / "clip_3.txt") << "0 0.25 0.5 0.05 0.05 0.7\n";
+  const Result r = run(kIngest +
+                       " -o out -q --detections labels --detections-class 0 --frame-size 640x480 "
+                       "--fps 10 --start 5");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(slurp(dir_ / "out" / "detections.csv"),
+            "frame,t,u,v,size,score\n"
+            "0,5.000000,319.500,119.500,78.384,0.80\n"  // 0.5*640-0.5, 0.25*480-0.5, sqrt(64*96)
+            "1,5.100000,,,,\n"
+            "2,5.200000,159.500,239.500,27.713,0.70\n");  // sqrt(32*24)
+  const json s = json::parse(slurp(dir_ / "out" / "summary.json"));
+  EXPECT_EQ(s["frames"], 3);
+  EXPECT_EQ(s["external_detections"]["format"], "yolo");
+  EXPECT_EQ(s["external_detections"]["chosen"],
+            "the highest confidence box of class 0 in each frame");
+}
+
+TEST_F(Ingest, BadDetectionsFailWithOneLineAndWriteNothing) {
+  simulate();
+  {
+    std::ofstream(dir_ / "past.txt") << "1,1,100,100,5,5,1\n201,1,100,100,5,5,1\n";
+    std::ofstream(dir_ / "points.csv") << "frame,u,v\n0,100,100\n";
+    std::ofstream(dir_ / "bad.csv") << "frame,u,v\n0,100,100\n1,abc,100\n";
+    std::ofstream(dir_ / "outside.csv") << "frame,u,v\n0,100,100\n1,100,480\n";
+    std::ofstream(dir_ / "times.txt") << "0\n0.1\n0.2\n";
+    std::ofstream(dir_ / "four.csv") << "frame,u,v\n0,1,1\n3,1,1\n";
+    fs::create_directory(dir_ / "labels");
+    std::ofstream(dir_ / "labels" / "1.txt") << "0 0.5 0.5 0.1 0.1\n";
+  }
+  const std::string proj = " --calib sim.yaml --camera-pose " + kPose;
+  struct Case {
+    std::string args, message;
+    int code;
+  };
+  const std::vector<Case> cases = {
+      {"sim.avi -o out --detections past.txt",
+       "past.txt:2:1: frame 201 is past the video's end (200 frames in sim.avi)", 1},
+      {"sim.avi -o out --detections bad.csv", "bad.csv:3:2: expected a number for u, got 'abc'", 1},
+      {"sim.avi -o out --detections outside.csv",
+       "outside.csv:3:2: the centre 100,480 px lies outside the 640x480 frame", 1},
+      {"sim.avi -o out --detections points.csv --target-size 1" + proj,
+       "points.csv: points without a size", 1},
+      {"sim.avi -o out --detections absent.csv", "absent.csv: cannot be read", 1},
+      {"-o out", "VIDEO is required (or --detections FILE)", 2},
+      {"-o out --detections points.csv", "fps: without a video, give --fps", 2},
+      {"-o out --detections points.csv --fps 25 --overlay", "overlay: draws on the video's", 2},
+      {"-o out --detections points.csv --fps 25 --benchmark", "benchmark:", 2},
+      {"-o out --detections labels --fps 25", "frame-size: YOLO's normalised boxes need", 2},
+      {"-o labels --detections labels --fps 25 --frame-size 640x480", "is the --detections folder",
+       2},
+      {"sim.avi -o out --detections points.csv --frame-size 640x480",
+       "frame-size: for --detections", 2},
+      {"-o out --detections four.csv --timestamps times.txt",
+       "four.csv:3:1: frame 3 is past the last of the 3 times in times.txt", 1},
+      {"-o out --detections points.csv --fps 25 --frame-size 320x240 --plane-height 10" + proj,
+       "points.csv: frame size 320x240 (--frame-size) is not the calibration's 640x480", 1},
+      {"sim.avi -o out --detections-id 3", "detections-id: for --detections FILE", 2},
+      {"sim.avi -o out --detections points.csv --detections-id 3",
+       "detections-id: picks a track of a MOT file", 2},
+      {"sim.avi -o out --detections points.csv --detections-format xml",
+       "detections-format: expected mot, yolo or csv", 2},
+  };
+  for (const Case& c : cases) {
+    const Result r = run(kIngest + " " + c.args);
+    EXPECT_EQ(r.code, c.code) << c.args << ": " << r.err;
+    EXPECT_EQ(r.err.rfind("tsp-ingest: error: ", 0), 0u) << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_NE(r.err.find(c.message), std::string::npos) << c.args << ": " << r.err;
+    EXPECT_FALSE(fs::exists(dir_ / "out")) << c.args;
+  }
+  EXPECT_TRUE(fs::exists(dir_ / "labels" / "1.txt"));
+}
