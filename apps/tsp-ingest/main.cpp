@@ -34,7 +34,7 @@ void print_summary(const tsp::cli::IngestCli& cli, const tsp::vision::IngestSumm
               cli.video.empty() ? external->name.c_str() : cli.video.c_str(), v.frames, v.width,
               v.height, v.t_last - v.t_first, v.detections, v.gaps);
   if (external)
-    std::printf("  detections from %s (%s, %zu boxes): %s; %zu frames had several\n",
+    std::printf("  detections from %s (%s, %zu read): %s; %zu frames had several\n",
                 external->name.c_str(), tsp::vision::format_name(external->format), external->rows,
                 external->choice.c_str(), external->frames_with_several);
   if (std::isfinite(s.noise.u) && std::isfinite(s.noise.v)) {
@@ -84,6 +84,10 @@ void check_video_choices(const tsp::cli::IngestCli& cli) {
   if (std::filesystem::equivalent(o.detections.file, cli.out_dir, ec))
     throw tsp::ConfigError("output: " + cli.out_dir +
                            " is the --detections folder; give -o another");
+  // The detector's masks would not mask the file's boxes: refused, not ignored.
+  if (!o.detections.file.empty() && !o.masks.empty())
+    throw tsp::ConfigError(
+        "mask: masks the detector's search; --detections boxes are taken as the file gives them");
   if (!cli.video.empty()) {
     if (!o.detections.frame_size.empty())
       throw tsp::ConfigError("frame-size: for --detections without a video; the video gives it");

@@ -105,24 +105,32 @@ void add_external_options(CLI::App& app, tsp::vision::IngestOptions& o) {
   app.add_option("--detections", d.file,
                  "per-frame boxes or points of another detector: a MOT CSV, a folder of YOLO "
                  "NAME_<frame>.txt, or a CSV frame,u,v[,w,h][,score]; VIDEO then optional")
+      ->type_name("FILE")
       ->group(g);
   app.add_option("--detections-format", d.format, "mot, yolo or csv (default: from the content)")
+      ->check(CLI::IsMember({"mot", "yolo", "csv"}))
       ->group(g);
   app.add_option("--detections-id", d.id,
                  "MOT: only this track id (default: the highest conf box of each frame)")
+      ->type_name("N")
       ->group(g);
-  app.add_option("--detections-class", d.class_id, "YOLO: only this class")->group(g);
+  app.add_option("--detections-class", d.class_id, "YOLO: only this class")
+      ->type_name("K")
+      ->group(g);
   app.add_option("--detections-first-frame", d.first_frame,
                  "the file's number of the video's first frame (default: 1 for MOT and YOLO, 0 "
                  "for CSV)")
+      ->type_name("N")
       ->group(g);
   app.add_option("--detections-origin", d.origin,
                  "MOT: the number of the top-left pixel in bb_left, bb_top (default 1, the MOT "
                  "devkit's; 0 for OpenCV boxes)")
+      ->type_name("0|1")
       ->group(g);
   app.add_option("--frame-size", d.frame_size,
                  "WxH: the frame without a video (YOLO's normalised boxes need it; default: the "
                  "calibration's)")
+      ->type_name("WxH")
       ->group(g);
 }
 

@@ -871,7 +871,8 @@ TEST_F(Ingest, BadDetectionsFailWithOneLineAndWriteNothing) {
       {"sim.avi -o out --detections points.csv --detections-id 3",
        "detections-id: picks a track of a MOT file", 2},
       {"sim.avi -o out --detections points.csv --detections-format xml",
-       "detections-format: expected mot, yolo or csv", 2},
+       "--detections-format: xml not in {mot,yolo,csv}", 2},
+      {"sim.avi -o out --detections points.csv --mask 0,0,10,10", "mask: masks the detector's", 2},
   };
   for (const Case& c : cases) {
     const Result r = run(kIngest + " " + c.args);
