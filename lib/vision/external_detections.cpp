@@ -63,9 +63,11 @@ cv::Size frame_size_option(const std::string& text) {
 // A cell that must be a whole number (a frame, an id, a class).
 long long whole_cell(const CsvReader& csv, std::size_t i, std::string_view what) {
   const double x = csv.number(i, what);
-  if (x != std::floor(x) || std::fabs(x) > 1e15)
+  if (x != std::floor(x))
     csv.fail(i + 1,
              "expected a whole number for " + std::string(what) + ", got " + quoted(csv.cell(i)));
+  if (std::fabs(x) > 1e15)
+    csv.fail(i + 1, "expected a " + std::string(what) + " below 1e15, got " + quoted(csv.cell(i)));
   return (long long)x;
 }
 
@@ -188,7 +190,8 @@ void read_yolo(const ExternalSpec& spec, ExternalDetections& out) {
       if (csv.size() != 5 && csv.size() != 6)
         csv.fail(std::min<std::size_t>(csv.size(), 6) + 1,
                  "expected 5 or 6 fields (YOLO: class cx cy w h [conf]), got " +
-                     std::to_string(csv.size()));
+                     std::to_string(csv.size()) +
+                     (csv.size() > 6 ? " (a segmentation polygon? boxes are read)" : ""));
       const long long cls = whole_cell(csv, 0, "class");
       if (cls < 0) csv.fail(1, "expected a class 0 or more, got " + quoted(csv.cell(0)));
       ExternalBox b;
