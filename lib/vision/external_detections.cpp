@@ -19,9 +19,10 @@ namespace {
 
 namespace fs = std::filesystem;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-// Frame numbers beyond this (4.6 days at 25 fps) are refused: the rows of
-// a run without a video are one a frame, so memory follows the number.
-constexpr long long kMaxFrame = 10'000'000;
+// Frame numbers beyond this (55 hours at 25 fps) are refused: a run without
+// a video holds a sighting (80 bytes) for every frame up to the last
+// number, so this bounds its memory (400 MB) whatever the file says.
+constexpr long long kMaxFrame = 5'000'000;
 // Pixel coordinates beyond this are no frame's.
 constexpr double kMaxPixel = 1e6;
 
