@@ -225,25 +225,23 @@ void read_plain(const std::string& text, ExternalDetections& out) {
       {"frame", frame}, {"u", u},       {"v", v},
       {"w", w},         {"h", h},       {"size", size},
       {"score", score}, {"t", skipped}, {"confidence", skipped}};
-  std::vector<Column> columns;
-  std::optional<std::size_t> at[skipped];
+  std::optional<std::size_t> field[skipped];  // each column's field, when present
   for (std::size_t i = 0; i < header.size(); ++i) {
     const auto k = known.find(header[i]);
     if (k == known.end())
       csv.fail(i + 1,
                "unknown column " + quoted(header[i]) + "; expected frame,u,v[,w,h][,size][,score]");
     if (k->second != skipped) {
-      if (at[k->second]) csv.fail(i + 1, "column " + quoted(header[i]) + " twice");
-      at[k->second] = i;
+      if (field[k->second]) csv.fail(i + 1, "column " + quoted(header[i]) + " twice");
+      field[k->second] = i;
     }
-    columns.push_back(k->second);
   }
   for (const char* need : {"frame", "u", "v"})
-    if (!at[known[need]])
+    if (!field[known[need]])
       csv.fail(0, std::string("expected a column ") + need + " (header frame,u,v[,w,h][,score])");
-  if (bool(at[w]) != bool(at[h])) csv.fail(0, "expected both of w,h (a box) or neither");
-  if (at[w] && at[size]) csv.fail(*at[size] + 1, "expected w,h or size, not both");
-  out.has_size = at[w] || at[size];
+  if (bool(field[w]) != bool(field[h])) csv.fail(0, "expected both of w,h (a box) or neither");
+  if (field[w] && field[size]) csv.fail(*field[size] + 1, "expected w,h or size, not both");
+  out.has_size = field[w] || field[size];
   std::size_t last = 0;
   bool any = false;
   while (csv.next()) {
@@ -251,35 +249,33 @@ void read_plain(const std::string& text, ExternalDetections& out) {
       csv.fail(std::min(csv.size(), header.size()) + 1,
                "expected " + std::to_string(header.size()) + " fields as the header, got " +
                    std::to_string(csv.size()));
-    const long long n = whole_cell(csv, *at[frame], "frame");
+    const long long n = whole_cell(csv, *field[frame], "frame");
     if (n < 0)
-      csv.fail(*at[frame] + 1, "expected a frame 0 or more, got " + quoted(csv.cell(*at[frame])));
-    const std::size_t k = video_frame(csv, *at[frame], n, out.first_frame);
+      csv.fail(*field[frame] + 1,
+               "expected a frame 0 or more, got " + quoted(csv.cell(*field[frame])));
+    const std::size_t k = video_frame(csv, *field[frame], n, out.first_frame);
     if (any && k < last)
-      csv.fail(*at[frame] + 1, "frame " + std::to_string(n) + " after frame " +
-                                   std::to_string(last + out.first_frame) +
-                                   ": expected frames in increasing order");
+      csv.fail(*field[frame] + 1, "frame " + std::to_string(n) + " after frame " +
+                                      std::to_string(last + out.first_frame) +
+                                      ": expected frames in increasing order");
     last = k;
     any = true;
+    if (csv.cell(*field[u]).empty() && csv.cell(*field[v]).empty()) continue;  // a gap row
     ++out.rows;
-    if (csv.cell(*at[u]).empty() && csv.cell(*at[v]).empty()) {  // a gap row
-      --out.rows;
-      continue;
-    }
     ExternalBox b;
     b.frame = k;
-    b.u = pixel_cell(csv, *at[u], "u");
-    b.v = pixel_cell(csv, *at[v], "v");
+    b.u = pixel_cell(csv, *field[u], "u");
+    b.v = pixel_cell(csv, *field[v], "v");
     b.w = b.h = kNaN;
-    if (at[w]) {
-      b.w = positive_cell(csv, *at[w], "w", kMaxPixel);
-      b.h = positive_cell(csv, *at[h], "h", kMaxPixel);
-    } else if (at[size]) {
-      b.w = b.h = positive_cell(csv, *at[size], "size", kMaxPixel);  // a disc of that diameter
+    if (field[w]) {
+      b.w = positive_cell(csv, *field[w], "w", kMaxPixel);
+      b.h = positive_cell(csv, *field[h], "h", kMaxPixel);
+    } else if (field[size]) {
+      b.w = b.h = positive_cell(csv, *field[size], "size", kMaxPixel);  // a disc of that diameter
     }
-    b.score = at[score] ? csv.number_or_nan(*at[score], "score") : kNaN;
+    b.score = field[score] ? csv.number_or_nan(*field[score], "score") : kNaN;
     b.line = csv.line();
-    b.col = *at[u] + 1;
+    b.col = *field[u] + 1;
     out.boxes.push_back(b);
   }
 }
