@@ -170,7 +170,8 @@ int main(int argc, char** argv) {
     out.stage("summary.json", ingest_summary_json(input, o, s, projection, decode,
                                                   external ? &*external : nullptr));
     // Every setting, so that `--config OUTDIR/config.toml` repeats the run.
-    out.stage("config.toml", tsp::cli::config_text(app, input, !o.pose.empty()));
+    out.stage("config.toml",
+              tsp::cli::config_text(app, cli.video, !o.pose.empty(), o.detections.file));
     if (overlay) overlay->close();
     out.commit();
     if (!cli.quiet) print_summary(cli, s, projection, decode, external ? &*external : nullptr);

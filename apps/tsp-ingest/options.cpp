@@ -247,9 +247,14 @@ void add_ingest_options(CLI::App& app, IngestCli& cli) {
 // Every setting as TOML, leaving out the unset ones (an empty list or
 // string would not read back) and the camera mount of a run without a pose
 // log (a fixed camera refuses one).
-std::string config_text(const CLI::App& app, const std::string& video, bool pose_log) {
-  std::string text = "# tsp-ingest settings of the run on " + video +
-                     "\n# repeat it with: tsp-ingest VIDEO -o OUTDIR --config config.toml\n";
+std::string config_text(const CLI::App& app, const std::string& video, bool pose_log,
+                        const std::string& detections) {
+  std::string text =
+      video.empty() ? "# tsp-ingest settings of the run on " + detections +
+                          " (no video)\n# repeat it with: tsp-ingest -o OUTDIR --config "
+                          "config.toml\n"
+                    : "# tsp-ingest settings of the run on " + video +
+                          "\n# repeat it with: tsp-ingest VIDEO -o OUTDIR --config config.toml\n";
   std::istringstream in(app.config_to_str(true, false));
   for (std::string line; std::getline(in, line);) {
     auto ends = [&](std::string_view tail) {

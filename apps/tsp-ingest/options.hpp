@@ -30,7 +30,9 @@ struct IngestCli {
 void add_ingest_options(CLI::App& app, IngestCli& cli);
 
 /// Every setting as TOML, leaving out the unset ones and, for a run
-/// without a pose log, the camera mount.
-std::string config_text(const CLI::App& app, const std::string& video, bool pose_log);
+/// without a pose log, the camera mount. `video` empty: a run on
+/// --detections alone (named in the comment, and repeated without VIDEO).
+std::string config_text(const CLI::App& app, const std::string& video, bool pose_log,
+                        const std::string& detections = "");
 
 }  // namespace tsp::cli

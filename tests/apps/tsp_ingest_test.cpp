@@ -725,6 +725,12 @@ TEST_F(Ingest, DetectionsFromTheTruthGiveTheTruthsPositions) {
   EXPECT_FALSE(s["external_detections"]["video"].get<bool>());
   EXPECT_EQ(s["input"], fs::absolute(dir_ / "truth.csv").lexically_normal().string());
   // Its config.toml repeats it, without a video too.
+  EXPECT_EQ(
+      slurp(dir_ / "no-video" / "config.toml")
+          .rfind("# tsp-ingest settings of the run on truth.csv (no video)\n# repeat it with: "
+                 "tsp-ingest -o OUTDIR --config config.toml\n",
+                 0),
+      0u);
   const Result again = run(kIngest + " -o again -q --config no-video/config.toml");
   ASSERT_EQ(again.code, 0) << again.err;
   EXPECT_TRUE(slurp(dir_ / "again" / "measurements.csv") ==
