@@ -24,22 +24,41 @@ void require(bool ok, const std::string& what) {
 }
 
 // Mean and std of `plane` on the ring between `inner` and `outer` (both
-// clipped to the image): the target's immediate surroundings.
-void ring_stats(const Plane& plane, const cv::Rect& inner, const cv::Rect& outer, double& mean,
-                double& std) {
-  double sum = 0.0, sum2 = 0.0;
-  std::size_t n = 0;
+// clipped to the image): the target's immediate surroundings, leaving out
+// the pixels `skip` marks (learnt clutter: a reticle's line beside the
+// target is not its background). The std is the second lowest of the
+// ring's four sides' (above, below, left, right), so that an edge across
+// one or two sides (a roof behind the target) is not taken for noise,
+// while texture all round (trees) still is.
+void ring_stats(const Plane& plane, const cv::Rect& inner, const cv::Rect& outer,
+                const cv::Mat& skip, double& mean, double& std) {
+  double sum[4] = {}, sum2[4] = {};
+  std::size_t n[4] = {};
   for (int y = outer.y; y < outer.y + outer.height; ++y) {
     const uchar* row = plane.image.ptr<uchar>(y - plane.origin.y) - plane.origin.x;
+    const uchar* masked = skip.empty() ? nullptr : skip.ptr<uchar>(y);
+    const int side_y = y < inner.y ? 0 : y >= inner.y + inner.height ? 1 : -1;
     for (int x = outer.x; x < outer.x + outer.width; ++x) {
-      if (inner.contains({x, y})) continue;
-      sum += row[x];
-      sum2 += double(row[x]) * row[x];
-      ++n;
+      if (inner.contains({x, y}) || (masked && masked[x])) continue;
+      const int k = side_y >= 0 ? side_y : x < inner.x ? 2 : 3;
+      sum[k] += row[x];
+      sum2[k] += double(row[x]) * row[x];
+      ++n[k];
     }
   }
-  mean = n ? sum / double(n) : 0.0;
-  std = n ? std::sqrt(std::max(0.0, sum2 / double(n) - mean * mean)) : 0.0;
+  double all = 0.0, all_n = 0.0;
+  double stds[4];
+  int sides = 0;
+  for (int k = 0; k < 4; ++k) {
+    all += sum[k];
+    all_n += double(n[k]);
+    if (n[k] < 3) continue;
+    const double m = sum[k] / double(n[k]);
+    stds[sides++] = std::sqrt(std::max(0.0, sum2[k] / double(n[k]) - m * m));
+  }
+  mean = all_n > 0 ? all / all_n : 0.0;
+  std::sort(stds, stds + sides);
+  std = sides == 0 ? 0.0 : stds[std::min(sides - 1, 1)];
 }
 
 // The 8-connected blobs of `binary` (cleared as it goes), their pixels in
@@ -113,12 +132,75 @@ void validate(const DetectorSettings& s) {
   require(s.window >= 0, "window: must not be negative (0 = whole frame)");
   require(s.lost_after >= 1, "lost-after: must be at least 1 frame");
   require(s.max_jump >= 0.0, "max-jump: must not be negative");
+  require(s.clutter_every >= 0, "clutter-every: must not be negative (0 = off)");
+  require(s.clutter_samples >= 1 && s.clutter_samples <= 8, "clutter-samples: must be in 1..8");
+  require(s.clutter_fired >= 1 && s.clutter_fired <= s.clutter_samples,
+          "clutter-fired: must be in 1..clutter-samples");
+  require(s.confirm_frames >= 1, "confirm-frames: must be at least 1");
 }
 
 Detector::Detector(DetectorSettings settings) : settings_(std::move(settings)) {
   validate(settings_);
   if (settings_.close_radius > 0) close_kernel_ = disc(settings_.close_radius);
   if (settings_.open_radius > 0) open_kernel_ = disc(settings_.open_radius);
+  // A pixel's sample bits: shifted one place per sample (the oldest beyond
+  // clutter_samples dropped), and masked when enough of them are set.
+  shift_lut_.create(1, 256, CV_8U);
+  popcount_lut_.create(1, 256, CV_8U);
+  const int keep = (1 << settings_.clutter_samples) - 1;
+  for (int b = 0; b < 256; ++b) {
+    shift_lut_.at<uchar>(b) = uchar((b << 1) & keep);
+    popcount_lut_.at<uchar>(b) =
+        __builtin_popcount(unsigned(b)) >= settings_.clutter_fired ? 255 : 0;
+  }
+}
+
+void Detector::prime(const std::vector<cv::Mat>& frames) {
+  if (settings_.clutter_every == 0 || !learns_clutter()) return;
+  for (const cv::Mat& frame : frames) {
+    if (frame.depth() != CV_8U || (frame.channels() != 1 && frame.channels() != 3))
+      throw InputError("frame", 0, 0, "expected an 8-bit grey or BGR image");
+    const cv::Mat* gray = &frame;
+    if (frame.channels() == 3) {
+      cv::cvtColor(frame, gray_, cv::COLOR_BGR2GRAY);
+      gray = &gray_;
+    }
+    learn_clutter(frame, *gray, nullptr);
+  }
+}
+
+// Samples the whole frame's candidate pixels (those of this frame's
+// whole-frame search when there was one) into the clutter history and
+// remakes the mask.
+void Detector::learn_clutter(const cv::Mat& frame, const cv::Mat& gray,
+                             const cv::Mat* full_binary) {
+  const cv::Rect whole(0, 0, frame.cols, frame.rows);
+  if (!full_binary) {
+    respond(frame, gray, whole, clutter_binary_, clutter_weight_);
+    full_binary = &clutter_binary_;
+  }
+  if (clutter_history_.empty()) clutter_history_ = cv::Mat::zeros(frame.size(), CV_8UC1);
+  // Near the track the pixels keep their history: a target that hovers is
+  // never learnt as clutter (a lamp is learnt before it can be taken for
+  // the target, in the first samples or while the target is elsewhere).
+  cv::Rect keep;
+  const bool tracked = last_ && frames_since_last_ < settings_.lost_after;
+  if (tracked) {
+    const int r = settings_.max_extent;
+    keep = cv::Rect(int(last_->x) - r, int(last_->y) - r, 2 * r + 1, 2 * r + 1) & whole;
+    clutter_history_(keep).copyTo(clutter_keep_);
+  }
+  cv::LUT(clutter_history_, shift_lut_, clutter_history_);
+  // Candidates are 255: their lowest bit is the new sample.
+  cv::Mat fired;
+  cv::bitwise_and(*full_binary, cv::Scalar(1), fired);
+  cv::bitwise_or(clutter_history_, fired, clutter_history_);
+  if (tracked && keep.area() > 0) clutter_keep_.copyTo(clutter_history_(keep));
+  ++clutter_taken_;
+  if (clutter_taken_ < settings_.clutter_fired) return;
+  cv::LUT(clutter_history_, popcount_lut_, clutter_mask_);
+  // The edges of a compressed overlay flicker by a pixel.
+  cv::dilate(clutter_mask_, clutter_mask_, cv::Mat());
 }
 
 std::optional<Detection> Detector::detect(const cv::Mat& frame) {
@@ -166,7 +248,20 @@ std::optional<Detection> Detector::detect(const cv::Mat& frame) {
   } else {
     ++full_searches_;
     grey(whole);
+    full_search_ = true;
     found = search(frame, gray, whole, nullptr);
+  }
+
+  const DetectorSettings& s = settings_;
+  const bool sample =
+      s.clutter_every > 0 && learns_clutter() && frame_index_ % std::size_t(s.clutter_every) == 0;
+  if (found) {
+    ++streak_;
+    const double by_score = found->score / (found->score + s.min_score);
+    const double by_track = std::min(1.0, double(streak_) / s.confirm_frames);
+    found->confidence *= by_score * by_track;
+  } else {
+    streak_ = 0;
   }
 
   if (found) {
@@ -182,15 +277,26 @@ std::optional<Detection> Detector::detect(const cv::Mat& frame) {
   } else {
     ++frames_since_last_;
   }
+  if (sample) {
+    if (!full_search_) grey(whole);
+    learn_clutter(frame, gray, full_search_ ? &full_binary_ : nullptr);
+  }
+  full_search_ = false;
+  ++frame_index_;
   return found;
 }
 
 std::optional<Detection> Detector::search(const cv::Mat& frame, const cv::Mat& gray,
                                           const cv::Rect& roi, const cv::Point2d* predicted) {
   respond(frame, gray, roi, binary_, weight_);
+  if (full_search_) binary_.copyTo(full_binary_);  // the clutter's sample, unmasked
   for (const cv::Rect& m : settings_.masks) {
     const cv::Rect inside = m & roi;
     if (inside.area() > 0) binary_(inside - roi.tl()).setTo(0);
+  }
+  if (!clutter_mask_.empty()) {
+    cv::Mat b = binary_;
+    b.setTo(0, clutter_mask_(roi));
   }
   if (!close_kernel_.empty()) cv::morphologyEx(binary_, binary_, cv::MORPH_CLOSE, close_kernel_);
   if (!open_kernel_.empty()) cv::morphologyEx(binary_, binary_, cv::MORPH_OPEN, open_kernel_);
@@ -236,7 +342,7 @@ std::optional<Detection> Detector::search(const cv::Mat& frame, const cv::Mat& g
     std::size_t plane = 0;
     for (std::size_t k = 0; k < planes; ++k) {
       double m = 0.0, sd = 0.0, contrast = 0.0;
-      ring_stats(planes_[k], inner, outer, m, sd);
+      ring_stats(planes_[k], inner, outer, clutter_mask_, m, sd);
       for (std::size_t q = 0; q < blob.count; ++q)
         contrast = std::max(contrast, std::fabs(planes_[k].at(px[q] + roi.tl()) - m));
       const double sk = contrast / std::max(sd, s.noise_floor);
@@ -249,6 +355,13 @@ std::optional<Detection> Detector::search(const cv::Mat& frame, const cv::Mat& g
     if (best && best_rank >= rank) continue;
     best_rank = rank;
     best = Detection{centre.x, centre.y, std::sqrt(4.0 * area / M_PI), score, area, box};
+    // The track's share of the confidence: 1 at the prediction, falling
+    // off over the window (detect() multiplies in the score and streak).
+    best->confidence =
+        predicted
+            ? std::exp(-0.5 *
+                       std::pow(cv::norm(centre - *predicted) / std::max(1.0, 0.5 * s.window), 2))
+            : 1.0;
     best_blob = &blob;
     best_background = mean;
     // The next candidate's split reuses the channels' buffers.

@@ -39,6 +39,11 @@ struct Detection {
   /// The blob reaches the frame's edge or a mask: part of the target may be
   /// hidden, so its size (and the centre, a little) may be short.
   bool clipped = false;
+  /// How sure the detector is that this is the target, 0..1: the score's
+  /// share (score / (score + min_score)) times the track's (how many frames
+  /// in a row it has been seen, up to `confirm_frames`, and how near the
+  /// prediction it is). README "Detection in clutter".
+  double confidence = 0.0;
 };
 
 /// What every detector shares: where to look, what counts as a target.
@@ -61,6 +66,17 @@ struct DetectorSettings {
   int window = 32;        ///< half-size [px]; 0 = always the whole frame
   int lost_after = 3;     ///< frames without a detection before searching the whole frame
   double max_jump = 0.0;  ///< in the window: the farthest from the prediction [px]; 0 = window
+  // Static clutter (overlay text, a reticle, lamps on a tower): candidate
+  // pixels of the whole frame sampled every `clutter_every` frames (each of
+  // the first `clutter_samples` frames, and every whole-frame search); a
+  // pixel that was a candidate in at least `clutter_fired` of the last
+  // `clutter_samples` samples is masked. Near a moving track the pixels
+  // are not sampled, so the target itself is never learnt as clutter.
+  int clutter_every = 8;    ///< frames between samples; 0 = off
+  int clutter_samples = 8;  ///< samples remembered (1..8)
+  int clutter_fired = 6;    ///< of them a candidate to be masked
+  /// Frames in a row a track needs to reach full confidence.
+  int confirm_frames = 5;
 };
 
 namespace detail {
@@ -90,10 +106,18 @@ class Detector {
   /// The target in `frame` (8-bit, 1 or 3 channels, the same size every
   /// call), or nothing: a gap.
   std::optional<Detection> detect(const cv::Mat& frame);
+  /// Learns the static clutter from the video's first frames before the
+  /// first detect(), so that an overlay is masked from frame 0 on (else the
+  /// first whole-frame search may take the strongest overlay character for
+  /// the target and hold it). Give it the first `clutter_samples` frames.
+  void prime(const std::vector<cv::Mat>& frames);
 
   const DetectorSettings& settings() const { return settings_; }
   /// Frames searched whole (lost or first) so far; the rest used the window.
   std::size_t full_searches() const { return full_searches_; }
+  /// The learnt static clutter: 255 where masked (empty before the first
+  /// sample), in frame pixels.
+  const cv::Mat& clutter_mask() const { return clutter_mask_; }
 
  protected:
   /// Fills `binary` (CV_8U, 0/255: candidate pixels) and `weight` (CV_32F,
@@ -107,6 +131,9 @@ class Detector {
   /// size measured) in the colour channel where it stands out most, not
   /// only in grey.
   virtual bool measures_colour() const { return false; }
+  /// Whether candidate pixels can be learnt as static clutter (not for a
+  /// learnt background: its `respond` must see each frame once).
+  virtual bool learns_clutter() const { return true; }
   /// How far beyond the search region `respond` reads `gray` [px].
   void set_pad(int pad) { pad_ = pad; }
 
@@ -115,6 +142,7 @@ class Detector {
                                   const cv::Point2d* predicted);
   double coverage_diameter(const detail::Plane& plane, const detail::Blob& blob, cv::Point offset,
                            double background, double fallback);
+  void learn_clutter(const cv::Mat& frame, const cv::Mat& gray, const cv::Mat* full_binary);
   DetectorSettings settings_;
   cv::Mat gray_, binary_, weight_, coverage_map_;
   cv::Mat channels_[3];
@@ -126,6 +154,14 @@ class Detector {
   int frames_since_last_ = 0;
   int pad_ = 0;
   std::size_t full_searches_ = 0;
+  // Static clutter: per pixel, the last samples as bits (newest lowest).
+  cv::Mat clutter_history_, clutter_mask_, clutter_binary_, clutter_weight_, clutter_keep_;
+  cv::Mat full_binary_;  ///< a whole-frame search's candidates, before labelling
+  cv::Mat popcount_lut_, shift_lut_;
+  std::size_t frame_index_ = 0;
+  int clutter_taken_ = 0;     ///< samples so far
+  bool full_search_ = false;  ///< this frame is searched whole
+  int streak_ = 0;            ///< frames in a row with a detection
 };
 
 enum class Polarity { bright, dark };
@@ -186,6 +222,7 @@ class MotionDetector final : public Detector {
   void respond(const cv::Mat& frame, const cv::Mat& gray, const cv::Rect& roi, cv::Mat& binary,
                cv::Mat& weight) override;
   bool needs_full_frame() const override { return true; }
+  bool learns_clutter() const override { return false; }
   struct Model;
   std::unique_ptr<Model> model_;
   cv::Mat foreground_;

@@ -61,12 +61,50 @@ SightingReader::SightingReader(const std::filesystem::path& video, Detector& det
   stats_.time_source = !timing.times.empty() ? "timestamps" : timing.fps > 0 ? "fps" : "container";
 }
 
-const Sighting* SightingReader::next() {
+bool SightingReader::read_frame(cv::Mat& image, double& msec) {
   bool ok = false;
   try {
-    ok = capture_.read(image_);
+    ok = capture_.read(image);
   } catch (const cv::Exception& e) {
-    throw InputError(name_, 0, 0, "frame " + std::to_string(stats_.frames) + ": " + e.err);
+    const std::size_t k = stats_.frames + (ahead_.size() - ahead_next_);
+    throw InputError(name_, 0, 0, "frame " + std::to_string(k) + ": " + e.err);
+  }
+  msec = ok ? capture_.get(cv::CAP_PROP_POS_MSEC) : 0.0;
+  return ok && !image.empty();
+}
+
+const Sighting* SightingReader::next() {
+  if (!primed_) {
+    primed_ = true;
+    const int n = detector_.settings().clutter_every > 0 ? detector_.settings().clutter_samples : 0;
+    for (int k = 0; k < n; ++k) {
+      cv::Mat m;
+      double msec = 0.0;
+      if (!read_frame(m, msec)) break;
+      // Frames of another size are refused by check_size when their turn comes.
+      if (!ahead_.empty() && m.size() != ahead_.front().size()) {
+        ahead_.push_back(m);
+        ahead_msec_.push_back(msec);
+        break;
+      }
+      ahead_.push_back(m);
+      ahead_msec_.push_back(msec);
+    }
+    std::vector<cv::Mat> same;
+    for (const cv::Mat& m : ahead_)
+      if (m.size() == ahead_.front().size() && m.type() == ahead_.front().type()) same.push_back(m);
+    if (!same.empty()) detector_.prime(same);
+  }
+  double msec = 0.0;
+  bool ok = false;
+  if (ahead_next_ < ahead_.size()) {
+    image_ = ahead_[ahead_next_];
+    msec = ahead_msec_[ahead_next_];
+    ++ahead_next_;
+    ok = true;
+    if (ahead_next_ == ahead_.size()) ahead_.clear(), ahead_msec_.clear(), ahead_next_ = 0;
+  } else {
+    ok = read_frame(image_, msec);
   }
   if (!ok || image_.empty()) {
     check_end();
@@ -74,7 +112,7 @@ const Sighting* SightingReader::next() {
   }
   check_size();
   sighting_.frame = stats_.frames;
-  sighting_.t = frame_time();
+  sighting_.t = frame_time(msec);
   sighting_.detection = detector_.detect(image_);
   sighting_.detection ? ++stats_.detections : ++stats_.gaps;
   ++stats_.frames;
@@ -99,7 +137,7 @@ void SightingReader::check_size() {
   }
 }
 
-double SightingReader::frame_time() {
+double SightingReader::frame_time(double container_msec) {
   const std::size_t k = stats_.frames;
   const std::vector<double>& times = timing_.times;
   if (!times.empty() && k >= times.size())
@@ -108,7 +146,7 @@ double SightingReader::frame_time() {
         "has " + std::to_string(times.size()) + " times but the video has more frames");
   double t = !times.empty()    ? times[k]
              : timing_.fps > 0 ? timing_.start + double(k) / timing_.fps
-                               : capture_.get(cv::CAP_PROP_POS_MSEC) / 1000.0;
+                               : container_msec / 1000.0;
   // A stream without timestamps (raw MJPEG) gives FFmpeg's "no time"
   // (-7.7e12 s) as the frame's time: no video is 11 days long.
   if (times.empty() && timing_.fps <= 0 && !(std::abs(t) <= kMaxContainerTime))
