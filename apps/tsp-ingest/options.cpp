@@ -93,6 +93,17 @@ void add_gate_options(CLI::App& app, tsp::vision::IngestOptions& o) {
   app.add_option("--max-jump", o.gates.max_jump,
                  "farthest from the prediction a detection may be [px]; 0: the window")
       ->group(g_search);
+  app.add_option("--clutter-every", o.gates.clutter_every,
+                 "static clutter (overlay text, reticle, lamps): sample the candidates every N "
+                 "frames, masking pixels that keep firing; 0: off")
+      ->group(g_search);
+  app.add_option("--clutter-samples", o.gates.clutter_samples,
+                 "static clutter: samples remembered (1..8; the first this many frames are "
+                 "sampled before detection starts)")
+      ->group(g_search);
+  app.add_option("--clutter-fired", o.gates.clutter_fired,
+                 "static clutter: a pixel a candidate in at least this many of them is masked")
+      ->group(g_search);
 }
 
 void add_time_options(CLI::App& app, tsp::vision::IngestOptions& o) {
