@@ -13,9 +13,9 @@ const char* const kIngestDescription =
     "Reads VIDEO (anything OpenCV reads through FFmpeg) frame by frame and finds the\n"
     "target in each: a bright or dark blob on a uniform background (infrared against\n"
     "sky; the default), a colour range, or motion against a learnt background. Writes\n"
-    "into OUTDIR: detections.csv (frame,t,u,v,size,score; a frame without a detection\n"
-    "is a gap row with empty u,v) and summary.json. With --calib, a camera pose\n"
-    "(--camera-pose for a fixed camera, or --pose with the own UAV's pose log and\n"
+    "into OUTDIR: detections.csv (frame,t,u,v,size,score,confidence; a frame without\n"
+    "a detection is a gap row with empty u,v) and summary.json. With --calib, a camera\n"
+    "pose (--camera-pose for a fixed camera, or --pose with the own UAV's pose log and\n"
     "--mount for a moving one) and where along the ray the target is (--plane-height:\n"
     "on that plane; --target-size: at the range its apparent size gives) also\n"
     "measurements.csv, a position log for tsp-filter (t,pe,pn,r_ee,r_en,r_nn, and pu\n"
@@ -40,9 +40,9 @@ namespace {
 void add_detector_options(CLI::App& app, tsp::vision::IngestOptions& o) {
   const std::string g_det = "Detector";
   app.add_option("--detector", o.detector,
-                 "blob (bright/dark on a uniform background), "
-                 "color (HSV range) or motion (MOG2)")
-      ->check(CLI::IsMember({"blob", "color", "motion"}))
+                 "blob (bright/dark on a uniform background), contrast (brighter/darker "
+                 "than every direction around), color (HSV range) or motion (MOG2)")
+      ->check(CLI::IsMember({"blob", "contrast", "color", "motion"}))
       ->group(g_det);
   app.add_option("--polarity", o.polarity, "blob: the target is brighter or darker than around it")
       ->check(CLI::IsMember({"bright", "dark"}))
@@ -51,6 +51,9 @@ void add_detector_options(CLI::App& app, tsp::vision::IngestOptions& o) {
       ->group(g_det);
   app.add_option("--background-radius", o.blob.background_radius,
                  "blob: half-size of the background square, above the target's half-size [px]")
+      ->group(g_det);
+  app.add_option("--contrast-threshold", o.contrast.threshold,
+                 "contrast: least contrast against every neighbouring cell [grey]")
       ->group(g_det);
   app.add_option("--hsv-min", o.hsv_min, "color: lower H,S,V (H 0..180; H above hsv-max wraps)")
       ->group(g_det);

@@ -3,7 +3,7 @@
 # run's options and summary, the synthetic renderer and the video writer.
 # Its headers take cv::Mat, so OpenCV is public (lib/overlay, above it,
 # draws with it), and CsvWriter, the writers' type, makes tsp::io public.
-add_library(tsp_vision detection.cpp camera.cpp pose_log.cpp sightings.cpp detection_noise.cpp
+add_library(tsp_vision detection.cpp contrast_detector.cpp camera.cpp pose_log.cpp sightings.cpp detection_noise.cpp
                        placement.cpp ingest.cpp ingest_options.cpp ingest_summary.cpp
                        video_sink.cpp render.cpp)
 target_include_directories(tsp_vision SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})

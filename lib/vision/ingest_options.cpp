@@ -27,7 +27,12 @@ std::unique_ptr<Detector> make_detector(const IngestOptions& o) {
                                            ColorSettings{{a[0], a[1], a[2]}, {b[0], b[1], b[2]}});
   }
   if (o.detector == "motion") return std::make_unique<MotionDetector>(ds, o.motion);
-  throw ConfigError("detector: expected blob, color or motion, got '" + o.detector + "'");
+  if (o.detector == "contrast") {
+    ContrastSettings contrast = o.contrast;
+    contrast.polarity = blob.polarity;
+    return std::make_unique<ContrastDetector>(ds, contrast);
+  }
+  throw ConfigError("detector: expected blob, contrast, color or motion, got '" + o.detector + "'");
 }
 
 // How many of the projection's three parts are given: the calibration, a

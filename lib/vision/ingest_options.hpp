@@ -26,6 +26,7 @@
 #include <vector>
 
 #include "vision/camera.hpp"
+#include "vision/contrast_detector.hpp"
 #include "vision/detection.hpp"
 #include "vision/placement.hpp"
 #include "vision/sightings.hpp"
@@ -34,11 +35,12 @@ namespace tsp::vision {
 
 struct IngestOptions {
   // Detector
-  std::string detector = "blob";                              ///< blob, color or motion
+  std::string detector = "blob";                              ///< blob, contrast, color or motion
   std::string polarity = "bright";                            ///< blob: bright or dark
   BlobSettings blob;                                          ///< polarity from `polarity`
   std::string hsv_min = "0,100,100", hsv_max = "10,255,255";  ///< color: H,S,V
   MotionSettings motion;
+  ContrastSettings contrast;  ///< polarity from `polarity`
   // Gates, morphology and search
   std::vector<std::string> masks;  ///< "x,y,w,h" each
   DetectorSettings gates;          ///< masks from `masks`

@@ -220,6 +220,7 @@ void write_detection_row(CsvWriter& w, const Sighting& s) {
   w.fixed(d ? d->v : kNaN, 3);
   w.fixed(d ? d->size : kNaN, 3);
   w.fixed(d ? d->score : kNaN, 2);
+  w.fixed(d ? d->confidence : kNaN, 3);
   w.end_row();
 }
 

@@ -108,11 +108,14 @@ class SightingReader {
 /// Frames per second of decoding alone (the reference for ingest speed).
 double decode_fps(const std::filesystem::path& video, std::size_t* frames = nullptr);
 
-/// The header of detections.csv, comma separated.
-inline constexpr const char* kDetectionColumns = "frame,t,u,v,size,score";
+/// The header of detections.csv, comma separated. `confidence` (0..1) came
+/// last, after the first form (frame,t,u,v,size,score): readers take the
+/// columns by name or by position from the left, so both forms read.
+inline constexpr const char* kDetectionColumns = "frame,t,u,v,size,score,confidence";
 
 /// Appends the row of `s` to `w`: frame, t with 6 decimals, u, v and size
-/// with 3, score with 2; a gap has empty u,v,size,score.
+/// with 3, score with 2, confidence with 3; a gap has empty
+/// u,v,size,score,confidence.
 void write_detection_row(CsvWriter& w, const Sighting& s);
 
 }  // namespace tsp::vision

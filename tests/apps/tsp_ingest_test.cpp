@@ -190,7 +190,13 @@ TEST_F(Ingest, FramesWithoutTheTargetAreGapRowsInBothFiles) {
     EXPECT_EQ(det[k][3].empty(), gap);
     EXPECT_EQ(meas[k][1].empty(), gap);
     EXPECT_EQ(meas[k][2].empty(), gap);
-    ASSERT_EQ(det[k].size(), 6u);
+    ASSERT_EQ(det[k].size(), 7u);  // frame,t,u,v,size,score,confidence
+    EXPECT_EQ(det[k][6].empty(), gap);
+    if (!gap) {
+      const double c = std::stod(det[k][6]);
+      EXPECT_GT(c, 0.0);
+      EXPECT_LE(c, 1.0);
+    }
     ASSERT_EQ(meas[k].size(), 6u);
   }
   EXPECT_GT(gaps, 20u);
