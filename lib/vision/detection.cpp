@@ -57,8 +57,16 @@ void ring_stats(const Plane& plane, const cv::Rect& inner, const cv::Rect& outer
     stds[sides++] = std::sqrt(std::max(0.0, sum2[k] / double(n[k]) - m * m));
   }
   mean = all_n > 0 ? all / all_n : 0.0;
-  std::sort(stds, stds + sides);
-  std = sides == 0 ? 0.0 : stds[std::min(sides - 1, 1)];
+  // The second lowest (the lowest when only one side is in the frame); by
+  // hand: std::sort on four doubles draws g++ 12's false -Warray-bounds.
+  double lowest = 1e300, second = 1e300;
+  for (int k = 0; k < sides; ++k) {
+    if (stds[k] < lowest)
+      second = lowest, lowest = stds[k];
+    else if (stds[k] < second)
+      second = stds[k];
+  }
+  std = sides == 0 ? 0.0 : sides == 1 ? lowest : second;
 }
 
 // The 8-connected blobs of `binary` (cleared as it goes), their pixels in

@@ -109,7 +109,8 @@ class Detector {
   /// Learns the static clutter from the video's first frames before the
   /// first detect(), so that an overlay is masked from frame 0 on (else the
   /// first whole-frame search may take the strongest overlay character for
-  /// the target and hold it). Give it the first `clutter_samples` frames.
+  /// the target and hold it). Give it `clutter_samples` frames spread
+  /// over the first second or so (SightingReader: every 4th).
   void prime(const std::vector<cv::Mat>& frames);
 
   const DetectorSettings& settings() const { return settings_; }

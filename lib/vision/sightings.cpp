@@ -61,50 +61,16 @@ SightingReader::SightingReader(const std::filesystem::path& video, Detector& det
   stats_.time_source = !timing.times.empty() ? "timestamps" : timing.fps > 0 ? "fps" : "container";
 }
 
-bool SightingReader::read_frame(cv::Mat& image, double& msec) {
-  bool ok = false;
-  try {
-    ok = capture_.read(image);
-  } catch (const cv::Exception& e) {
-    const std::size_t k = stats_.frames + (ahead_.size() - ahead_next_);
-    throw InputError(name_, 0, 0, "frame " + std::to_string(k) + ": " + e.err);
-  }
-  msec = ok ? capture_.get(cv::CAP_PROP_POS_MSEC) : 0.0;
-  return ok && !image.empty();
-}
-
 const Sighting* SightingReader::next() {
   if (!primed_) {
     primed_ = true;
-    const int n = detector_.settings().clutter_every > 0 ? detector_.settings().clutter_samples : 0;
-    for (int k = 0; k < n; ++k) {
-      cv::Mat m;
-      double msec = 0.0;
-      if (!read_frame(m, msec)) break;
-      // Frames of another size are refused by check_size when their turn comes.
-      if (!ahead_.empty() && m.size() != ahead_.front().size()) {
-        ahead_.push_back(m);
-        ahead_msec_.push_back(msec);
-        break;
-      }
-      ahead_.push_back(m);
-      ahead_msec_.push_back(msec);
-    }
-    std::vector<cv::Mat> same;
-    for (const cv::Mat& m : ahead_)
-      if (m.size() == ahead_.front().size() && m.type() == ahead_.front().type()) same.push_back(m);
-    if (!same.empty()) detector_.prime(same);
+    prime_detector();
   }
-  double msec = 0.0;
   bool ok = false;
-  if (ahead_next_ < ahead_.size()) {
-    image_ = ahead_[ahead_next_];
-    msec = ahead_msec_[ahead_next_];
-    ++ahead_next_;
-    ok = true;
-    if (ahead_next_ == ahead_.size()) ahead_.clear(), ahead_msec_.clear(), ahead_next_ = 0;
-  } else {
-    ok = read_frame(image_, msec);
+  try {
+    ok = capture_.read(image_);
+  } catch (const cv::Exception& e) {
+    throw InputError(name_, 0, 0, "frame " + std::to_string(stats_.frames) + ": " + e.err);
   }
   if (!ok || image_.empty()) {
     check_end();
@@ -112,11 +78,36 @@ const Sighting* SightingReader::next() {
   }
   check_size();
   sighting_.frame = stats_.frames;
-  sighting_.t = frame_time(msec);
+  sighting_.t = frame_time();
   sighting_.detection = detector_.detect(image_);
   sighting_.detection ? ++stats_.detections : ++stats_.gaps;
   ++stats_.frames;
   return &sighting_;
+}
+
+// The static clutter learnt before the first detection, from frames
+// spread over the video's first ones (a second and a bit at 25 fps): close
+// together, a target that starts slowly would stay on the same pixels in
+// most of them and be learnt as clutter. Read by a second decoder, so that
+// no frames are held; a damaged video is left to the main read to report.
+void SightingReader::prime_detector() {
+  const DetectorSettings& s = detector_.settings();
+  if (s.clutter_every <= 0) return;
+  constexpr int kPrimeStep = 4;  // frames between the samples
+  std::vector<cv::Mat> frames;
+  try {
+    cv::VideoCapture ahead = open_video(name_);
+    cv::Mat m;
+    for (int k = 0; int(frames.size()) < s.clutter_samples && ahead.read(m) && !m.empty(); ++k) {
+      if (!frames.empty() &&
+          (m.size() != frames.front().size() || m.type() != frames.front().type()))
+        break;
+      if (k % kPrimeStep == 0) frames.push_back(m.clone());
+    }
+  } catch (const cv::Exception&) {
+  } catch (const InputError&) {
+  }
+  if (!frames.empty()) detector_.prime(frames);
 }
 
 double SightingReader::frame_rate() const {
@@ -137,7 +128,7 @@ void SightingReader::check_size() {
   }
 }
 
-double SightingReader::frame_time(double container_msec) {
+double SightingReader::frame_time() {
   const std::size_t k = stats_.frames;
   const std::vector<double>& times = timing_.times;
   if (!times.empty() && k >= times.size())
@@ -146,7 +137,7 @@ double SightingReader::frame_time(double container_msec) {
         "has " + std::to_string(times.size()) + " times but the video has more frames");
   double t = !times.empty()    ? times[k]
              : timing_.fps > 0 ? timing_.start + double(k) / timing_.fps
-                               : container_msec / 1000.0;
+                               : capture_.get(cv::CAP_PROP_POS_MSEC) / 1000.0;
   // A stream without timestamps (raw MJPEG) gives FFmpeg's "no time"
   // (-7.7e12 s) as the frame's time: no video is 11 days long.
   if (times.empty() && timing_.fps <= 0 && !(std::abs(t) <= kMaxContainerTime))

@@ -83,9 +83,9 @@ class SightingReader {
   double frame_rate() const;
 
  private:
-  bool read_frame(cv::Mat& image, double& msec);
+  void prime_detector();
   void check_size();
-  double frame_time(double container_msec);
+  double frame_time();
   void check_end();
 
   std::string name_;
@@ -97,12 +97,7 @@ class SightingReader {
   Sighting sighting_;
   VideoStats stats_;
   double last_t_ = -1e300;
-  // The first frames, read ahead for the detector to learn the static
-  // clutter from (Detector::prime), with their container times [ms].
-  bool primed_ = false;
-  std::vector<cv::Mat> ahead_;
-  std::vector<double> ahead_msec_;
-  std::size_t ahead_next_ = 0;
+  bool primed_ = false;  ///< the detector has learnt the clutter of the first frames
 };
 
 /// Frames per second of decoding alone (the reference for ingest speed).

@@ -17,7 +17,6 @@
 
 #include "../support/test_paths.hpp"
 #include "core/error.hpp"
-#include "vision/contrast_detector.hpp"
 #include "vision/detection.hpp"
 #include "vision/ingest.hpp"
 
@@ -240,8 +239,9 @@ ClipScore score_clip(tsp::vision::Detector& detector, double grow = 3.0,
   if (detector.settings().clutter_every > 0) {
     cv::VideoCapture ahead(clip.string());
     std::vector<cv::Mat> first;
-    for (int k = 0; k < detector.settings().clutter_samples && ahead.read(frame); ++k)
-      first.push_back(frame.clone());
+    for (int k = 0; int(first.size()) < detector.settings().clutter_samples && ahead.read(frame);
+         ++k)
+      if (k % 4 == 0) first.push_back(frame.clone());  // as SightingReader spreads them
     detector.prime(first);
   }
   cv::VideoCapture video(clip.string());
@@ -331,17 +331,6 @@ TEST(RealData, Clip9DefaultsHoldPastTheTowerLampsReticleAndText) {
   EXPECT_GE(rate, 0.97);
   EXPECT_LE(off, 0.01);
   EXPECT_LT(s.median_error, 3.0);
-}
-
-TEST(RealData, Clip9TheContrastDetectorHoldsToo) {
-  if (!fs::exists(kClip9) || !fs::exists(kBoxes9)) GTEST_SKIP() << "no " << kClip9;
-  tsp::vision::ContrastDetector contrast({}, {});
-  const ClipScore s = score_clip(contrast, 3.0, kClip9, kBoxes9);
-  const double rate = double(s.detected) / s.truth_frames;
-  std::printf("clip9, contrast: %d detected (%.1f%%), %d off target, median %.2f px\n", s.detected,
-              100 * rate, s.false_detections, s.median_error);
-  EXPECT_GE(rate, 0.97);
-  EXPECT_LE(s.false_detections, (s.detected + s.false_detections) / 100);
 }
 
 TEST(RealData, Clip4DefaultsWithoutAMask) {

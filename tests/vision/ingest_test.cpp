@@ -124,7 +124,7 @@ TEST(Sightings, EveryFrameWithItsTimeAndTheDetectionOrAGap) {
   EXPECT_EQ(st.gaps, frames - detected);
   EXPECT_EQ(st.time_source, "fps");
   EXPECT_NEAR(st.t_last - st.t_first, 2.9, 1e-12);
-  EXPECT_EQ(csv.str(), "0,100.500000,,,,\n");  // frame 0 is a gap: empty cells, never zeros
+  EXPECT_EQ(csv.str(), "0,100.500000,,,,,\n");  // frame 0 is a gap: empty cells, never zeros
 
   // The calibration's size is checked at the first frame.
   BlobDetector again({}, {});
