@@ -163,18 +163,16 @@ Detector::Detector(DetectorSettings settings) : settings_(std::move(settings)) {
   }
 }
 
-void Detector::prime(const std::vector<cv::Mat>& frames) {
+void Detector::prime(const cv::Mat& frame) {
   if (settings_.clutter_every == 0 || !learns_clutter()) return;
-  for (const cv::Mat& frame : frames) {
-    if (frame.depth() != CV_8U || (frame.channels() != 1 && frame.channels() != 3))
-      throw InputError("frame", 0, 0, "expected an 8-bit grey or BGR image");
-    const cv::Mat* gray = &frame;
-    if (frame.channels() == 3) {
-      cv::cvtColor(frame, gray_, cv::COLOR_BGR2GRAY);
-      gray = &gray_;
-    }
-    learn_clutter(frame, *gray, nullptr);
+  if (frame.depth() != CV_8U || (frame.channels() != 1 && frame.channels() != 3))
+    throw InputError("frame", 0, 0, "expected an 8-bit grey or BGR image");
+  const cv::Mat* gray = &frame;
+  if (frame.channels() == 3) {
+    cv::cvtColor(frame, gray_, cv::COLOR_BGR2GRAY);
+    gray = &gray_;
   }
+  learn_clutter(frame, *gray, nullptr);
 }
 
 // Samples the whole frame's candidate pixels (those of this frame's

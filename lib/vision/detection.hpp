@@ -106,12 +106,12 @@ class Detector {
   /// The target in `frame` (8-bit, 1 or 3 channels, the same size every
   /// call), or nothing: a gap.
   std::optional<Detection> detect(const cv::Mat& frame);
-  /// Learns the static clutter from the video's first frames before the
-  /// first detect(), so that an overlay is masked from frame 0 on (else the
-  /// first whole-frame search may take the strongest overlay character for
-  /// the target and hold it). Give it `clutter_samples` frames spread
-  /// over the first second or so (SightingReader: every 4th).
-  void prime(const std::vector<cv::Mat>& frames);
+  /// Learns the static clutter from one of the video's first frames, before
+  /// the first detect(), so that an overlay is masked from frame 0 on (else
+  /// the first whole-frame search may take the strongest overlay character
+  /// for the target and hold it). Give it `clutter_samples` frames spread
+  /// over the first second or so (SightingReader: every 4th of the first 32).
+  void prime(const cv::Mat& frame);
 
   const DetectorSettings& settings() const { return settings_; }
   /// Frames searched whole (lost or first) so far; the rest used the window.

@@ -86,28 +86,29 @@ const Sighting* SightingReader::next() {
 }
 
 // The static clutter learnt before the first detection, from frames
-// spread over the video's first ones (a second and a bit at 25 fps): close
-// together, a target that starts slowly would stay on the same pixels in
-// most of them and be learnt as clutter. Read by a second decoder, so that
-// no frames are held; a damaged video is left to the main read to report.
+// spread over the video's first ones (every 4th of the first 32, a second
+// and a bit at 25 fps): close together, a target that starts slowly would
+// stay on the same pixels in most of them and be learnt as clutter. Read
+// by a second decoder into one image, each learnt as it comes: holding 32
+// frames for the main read cost more (4 ms a frame of fresh memory here)
+// than decoding them twice. A damaged video is left to the main read.
 void SightingReader::prime_detector() {
   const DetectorSettings& s = detector_.settings();
   if (s.clutter_every <= 0) return;
   constexpr int kPrimeStep = 4;  // frames between the samples
-  std::vector<cv::Mat> frames;
   try {
     cv::VideoCapture ahead = open_video(name_);
     cv::Mat m;
-    for (int k = 0; int(frames.size()) < s.clutter_samples && ahead.read(m) && !m.empty(); ++k) {
-      if (!frames.empty() &&
-          (m.size() != frames.front().size() || m.type() != frames.front().type()))
-        break;
-      if (k % kPrimeStep == 0) frames.push_back(m.clone());
+    cv::Size size;
+    int type = -1;
+    for (int k = 0, taken = 0; taken < s.clutter_samples && ahead.read(m) && !m.empty(); ++k) {
+      if (k == 0) size = m.size(), type = m.type();
+      if (m.size() != size || m.type() != type) break;  // refused by check_size in its turn
+      if (k % kPrimeStep == 0) detector_.prime(m), ++taken;
     }
   } catch (const cv::Exception&) {
   } catch (const InputError&) {
   }
-  if (!frames.empty()) detector_.prime(frames);
 }
 
 double SightingReader::frame_rate() const {

@@ -125,10 +125,8 @@ TEST(StaticClutter, ALampIsMaskedAndTheMovingTargetFollowed) {
   DetectorSettings s;
   s.clutter_every = 4;
   BlobDetector blob(s, {});
-  std::vector<cv::Mat> first;
   for (int k = 0; k < s.clutter_samples; ++k)
-    first.push_back(scene.frame(k));
-  blob.prime(first);
+    blob.prime(scene.frame(k));
   ASSERT_FALSE(blob.clutter_mask().empty());
   EXPECT_EQ(blob.clutter_mask().at<uchar>(cv::Point(scene.lamp)), 255);
   for (int k = 0; k < 80; ++k) {

@@ -238,11 +238,9 @@ ClipScore score_clip(tsp::vision::Detector& detector, double grow = 3.0,
   cv::Mat frame;
   if (detector.settings().clutter_every > 0) {
     cv::VideoCapture ahead(clip.string());
-    std::vector<cv::Mat> first;
-    for (int k = 0; int(first.size()) < detector.settings().clutter_samples && ahead.read(frame);
+    for (int k = 0, taken = 0; taken < detector.settings().clutter_samples && ahead.read(frame);
          ++k)
-      if (k % 4 == 0) first.push_back(frame.clone());  // as SightingReader spreads them
-    detector.prime(first);
+      if (k % 4 == 0) detector.prime(frame), ++taken;  // as SightingReader spreads them
   }
   cv::VideoCapture video(clip.string());
   ClipScore s;
