@@ -72,7 +72,7 @@ struct DetectorSettings {
   // pixel that was a candidate in at least `clutter_fired` of the last
   // `clutter_samples` samples is masked. Near a moving track the pixels
   // are not sampled, so the target itself is never learnt as clutter.
-  int clutter_every = 25;   ///< frames between samples; 0 = off
+  int clutter_every = 50;   ///< frames between samples; 0 = off
   int clutter_samples = 8;  ///< samples remembered (1..8)
   int clutter_fired = 6;    ///< of them a candidate to be masked
   /// Frames in a row a track needs to reach full confidence.
