@@ -13,6 +13,7 @@
 // A detector keeps state between frames (the last detection, the learnt
 // background): feed it the frames in order, one detector per video.
 
+#include <limits>
 #include <memory>
 #include <opencv2/core.hpp>
 #include <optional>
@@ -42,8 +43,9 @@ struct Detection {
   /// How sure the detector is that this is the target, 0..1: the score's
   /// share (score / (score + min_score)) times the track's (how many frames
   /// in a row it has been seen, up to `confirm_frames`, and how near the
-  /// prediction it is). README "Detection in clutter".
-  double confidence = 0.0;
+  /// prediction it is). README "Detection in clutter". NaN (an empty cell)
+  /// for a detection from elsewhere whose file gives none.
+  double confidence = std::numeric_limits<double>::quiet_NaN();
 };
 
 /// What every detector shares: where to look, what counts as a target.

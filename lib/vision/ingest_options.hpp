@@ -28,6 +28,7 @@
 #include "vision/camera.hpp"
 #include "vision/contrast_detector.hpp"
 #include "vision/detection.hpp"
+#include "vision/external_detections.hpp"
 #include "vision/placement.hpp"
 #include "vision/sightings.hpp"
 
@@ -40,7 +41,8 @@ struct IngestOptions {
   BlobSettings blob;                                          ///< polarity from `polarity`
   std::string hsv_min = "0,100,100", hsv_max = "10,255,255";  ///< color: H,S,V
   MotionSettings motion;
-  ContrastSettings contrast;  ///< polarity from `polarity`
+  ContrastSettings contrast;            ///< polarity from `polarity`
+  ExternalDetectionOptions detections;  ///< a file's detections in place of the detector's
   // Gates, morphology and search
   std::vector<std::string> masks;  ///< "x,y,w,h" each
   DetectorSettings gates;          ///< masks from `masks`
@@ -69,6 +71,7 @@ struct IngestSetup {
   FrameTiming timing;                         ///< without the times (read_timestamps)
   std::optional<Projection> projection;       ///< without camera and pose log (read_camera_files)
   std::vector<std::filesystem::path> inputs;  ///< the files it will read, besides the video
+  std::optional<ExternalSpec> detections;     ///< --detections: the file's, not the detector's
 };
 
 /// Checks `o` and builds the detector, the timing and, with all of its
