@@ -13,9 +13,9 @@ const char* const kIngestDescription =
     "Reads VIDEO (anything OpenCV reads through FFmpeg) frame by frame and finds the\n"
     "target in each: a bright or dark blob on a uniform background (infrared against\n"
     "sky; the default), a colour range, or motion against a learnt background. Writes\n"
-    "into OUTDIR: detections.csv (frame,t,u,v,size,score; a frame without a detection\n"
-    "is a gap row with empty u,v) and summary.json. With --calib, a camera pose\n"
-    "(--camera-pose for a fixed camera, or --pose with the own UAV's pose log and\n"
+    "into OUTDIR: detections.csv (frame,t,u,v,size,score,confidence; a frame without\n"
+    "a detection is a gap row with empty u,v) and summary.json. With --calib, a camera\n"
+    "pose (--camera-pose for a fixed camera, or --pose with the own UAV's pose log and\n"
     "--mount for a moving one) and where along the ray the target is (--plane-height:\n"
     "on that plane; --target-size: at the range its apparent size gives) also\n"
     "measurements.csv, a position log for tsp-filter (t,pe,pn,r_ee,r_en,r_nn, and pu\n"
@@ -44,9 +44,9 @@ namespace {
 void add_detector_options(CLI::App& app, tsp::vision::IngestOptions& o) {
   const std::string g_det = "Detector";
   app.add_option("--detector", o.detector,
-                 "blob (bright/dark on a uniform background), "
-                 "color (HSV range) or motion (MOG2)")
-      ->check(CLI::IsMember({"blob", "color", "motion"}))
+                 "blob (bright/dark on a uniform background), contrast (brighter/darker "
+                 "than every direction around), color (HSV range) or motion (MOG2)")
+      ->check(CLI::IsMember({"blob", "contrast", "color", "motion"}))
       ->group(g_det);
   app.add_option("--polarity", o.polarity, "blob: the target is brighter or darker than around it")
       ->check(CLI::IsMember({"bright", "dark"}))
@@ -55,6 +55,9 @@ void add_detector_options(CLI::App& app, tsp::vision::IngestOptions& o) {
       ->group(g_det);
   app.add_option("--background-radius", o.blob.background_radius,
                  "blob: half-size of the background square, above the target's half-size [px]")
+      ->group(g_det);
+  app.add_option("--contrast-threshold", o.contrast.threshold,
+                 "contrast: least contrast against every neighbouring cell [grey]")
       ->group(g_det);
   app.add_option("--hsv-min", o.hsv_min, "color: lower H,S,V (H 0..180; H above hsv-max wraps)")
       ->group(g_det);
@@ -96,6 +99,17 @@ void add_gate_options(CLI::App& app, tsp::vision::IngestOptions& o) {
       ->group(g_search);
   app.add_option("--max-jump", o.gates.max_jump,
                  "farthest from the prediction a detection may be [px]; 0: the window")
+      ->group(g_search);
+  app.add_option("--clutter-every", o.gates.clutter_every,
+                 "static clutter (overlay text, reticle, lamps): sample the candidates every N "
+                 "frames, masking pixels that keep firing; 0: off")
+      ->group(g_search);
+  app.add_option("--clutter-samples", o.gates.clutter_samples,
+                 "static clutter: samples remembered (1..8; the first this many frames are "
+                 "sampled before detection starts)")
+      ->group(g_search);
+  app.add_option("--clutter-fired", o.gates.clutter_fired,
+                 "static clutter: a pixel a candidate in at least this many of them is masked")
       ->group(g_search);
 }
 

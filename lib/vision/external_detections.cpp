@@ -220,11 +220,11 @@ void read_yolo(const ExternalSpec& spec, ExternalDetections& out) {
 void read_plain(const std::string& text, ExternalDetections& out) {
   CsvReader csv(text, out.name);
   const std::vector<std::string_view> header = csv.read_header("a header frame,u,v");
-  enum Column { frame, u, v, w, h, size, score, skipped };
+  enum Column { frame, u, v, w, h, size, score, confidence, skipped };
   std::map<std::string_view, Column> known = {
       {"frame", frame}, {"u", u},       {"v", v},
       {"w", w},         {"h", h},       {"size", size},
-      {"score", score}, {"t", skipped}, {"confidence", skipped}};
+      {"score", score}, {"t", skipped}, {"confidence", confidence}};
   std::optional<std::size_t> field[skipped];  // each column's field, when present
   for (std::size_t i = 0; i < header.size(); ++i) {
     const auto k = known.find(header[i]);
@@ -274,6 +274,8 @@ void read_plain(const std::string& text, ExternalDetections& out) {
       b.w = b.h = positive_cell(csv, *field[size], "size", kMaxPixel);  // a disc of that diameter
     }
     b.score = field[score] ? csv.number_or_nan(*field[score], "score") : kNaN;
+    // tsp's own detections.csv's confidence, kept so that it reads back the same.
+    b.confidence = field[confidence] ? csv.number_or_nan(*field[confidence], "confidence") : kNaN;
     b.line = csv.line();
     b.col = *field[u] + 1;
     out.boxes.push_back(b);
@@ -404,6 +406,7 @@ std::optional<Detection> ExternalDetections::at(std::size_t k, cv::Size size) co
   d.u = u;
   d.v = v;
   d.score = b.score;
+  d.confidence = b.confidence;
   if (has_size) {
     d.size = box_diameter(w, h);
     d.area = int(std::lround(std::min(w * h, 1e9)));

@@ -28,6 +28,7 @@
 #include <cmath>
 #include <cstddef>
 #include <filesystem>
+#include <limits>
 #include <opencv2/core.hpp>
 #include <optional>
 #include <string>
@@ -71,7 +72,9 @@ struct ExternalBox {
   /// Centre in tsp's pixels, or, normalised (YOLO), in 0..1 of the frame
   /// edge to edge; w, h NaN for a point.
   double u = 0.0, v = 0.0, w = 0.0, h = 0.0;
-  double score = 0.0;                ///< the file's confidence; NaN when it has none
+  double score = 0.0;  ///< the file's confidence; NaN when it has none
+  /// A tsp detections.csv's confidence column (0..1); NaN when absent.
+  double confidence = std::numeric_limits<double>::quiet_NaN();
   std::size_t source = 0, line = 0;  ///< the file (index into `files`) and line
   std::size_t col = 0;               ///< the field of its centre (for messages)
 };

@@ -70,6 +70,10 @@ SightingReader::SightingReader(const std::filesystem::path& video, DetectionSour
 }
 
 const Sighting* SightingReader::next() {
+  if (!primed_) {
+    primed_ = true;
+    prime_detector();
+  }
   bool ok = false;
   try {
     ok = capture_.read(image_);
@@ -87,6 +91,33 @@ const Sighting* SightingReader::next() {
   sighting_.detection ? ++stats_.detections : ++stats_.gaps;
   ++stats_.frames;
   return &sighting_;
+}
+
+// The static clutter learnt before the first detection, from frames
+// spread over the video's first ones (every 4th of the first 32, a second
+// and a bit at 25 fps): close together, a target that starts slowly would
+// stay on the same pixels in most of them and be learnt as clutter. Read
+// by a second decoder into one image, each learnt as it comes: holding 32
+// frames for the main read cost more (4 ms a frame of fresh memory here)
+// than decoding them twice. A damaged video is left to the main read.
+void SightingReader::prime_detector() {
+  if (!detector_) return;  // detections from elsewhere: nothing to learn
+  const DetectorSettings& s = detector_->settings();
+  if (s.clutter_every <= 0) return;
+  constexpr int kPrimeStep = 4;  // frames between the samples
+  try {
+    cv::VideoCapture ahead = open_video(name_);
+    cv::Mat m;
+    cv::Size size;
+    int type = -1;
+    for (int k = 0, taken = 0; taken < s.clutter_samples && ahead.read(m) && !m.empty(); ++k) {
+      if (k == 0) size = m.size(), type = m.type();
+      if (m.size() != size || m.type() != type) break;  // refused by check_size in its turn
+      if (k % kPrimeStep == 0) detector_->prime(m), ++taken;
+    }
+  } catch (const cv::Exception&) {
+  } catch (const InputError&) {
+  }
 }
 
 double SightingReader::frame_rate() const {
@@ -190,6 +221,7 @@ void write_detection_row(CsvWriter& w, const Sighting& s) {
   w.fixed(d ? d->v : kNaN, 3);
   w.fixed(d ? d->size : kNaN, 3);
   w.fixed(d ? d->score : kNaN, 2);
+  w.fixed(d ? d->confidence : kNaN, 3);
   w.end_row();
 }
 

@@ -190,7 +190,13 @@ TEST_F(Ingest, FramesWithoutTheTargetAreGapRowsInBothFiles) {
     EXPECT_EQ(det[k][3].empty(), gap);
     EXPECT_EQ(meas[k][1].empty(), gap);
     EXPECT_EQ(meas[k][2].empty(), gap);
-    ASSERT_EQ(det[k].size(), 6u);
+    ASSERT_EQ(det[k].size(), 7u);  // frame,t,u,v,size,score,confidence
+    EXPECT_EQ(det[k][6].empty(), gap);
+    if (!gap) {
+      const double c = std::stod(det[k][6]);
+      EXPECT_GT(c, 0.0);
+      EXPECT_LE(c, 1.0);
+    }
     ASSERT_EQ(meas[k].size(), 6u);
   }
   EXPECT_GT(gaps, 20u);
@@ -710,7 +716,7 @@ TEST_F(Ingest, DetectionsFromTheTruthGiveTheTruthsPositions) {
     EXPECT_LT(s["detection_noise"]["u_px"].get<double>(), 0.01);
   }
   // The MOT boxes' size: sqrt(5 * 5), with conf 1.
-  EXPECT_NE(slurp(dir_ / "out-truth.txt" / "detections.csv").find(",5.000,1.00\n"),
+  EXPECT_NE(slurp(dir_ / "out-truth.txt" / "detections.csv").find(",5.000,1.00,\n"),
             std::string::npos);
   // Without the video: frame k at k / 25 s, the same rows.
   const Result nv = run(kIngest + " -o no-video -q --fps 25 --detections truth.csv" + proj);
@@ -823,10 +829,10 @@ TEST_F(Ingest, YoloLabelsWithoutAVideo) {
                        "--fps 10 --start 5");
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_EQ(slurp(dir_ / "out" / "detections.csv"),
-            "frame,t,u,v,size,score\n"
-            "0,5.000000,319.500,119.500,78.384,0.80\n"  // 0.5*640-0.5, 0.25*480-0.5, sqrt(64*96)
-            "1,5.100000,,,,\n"
-            "2,5.200000,159.500,239.500,27.713,0.70\n");  // sqrt(32*24)
+            "frame,t,u,v,size,score,confidence\n"        // no confidence: tsp judged none
+            "0,5.000000,319.500,119.500,78.384,0.80,\n"  // 0.5*640-0.5, 0.25*480-0.5, sqrt(64*96)
+            "1,5.100000,,,,,\n"
+            "2,5.200000,159.500,239.500,27.713,0.70,\n");  // sqrt(32*24)
   const json s = json::parse(slurp(dir_ / "out" / "summary.json"));
   EXPECT_EQ(s["frames"], 3);
   EXPECT_EQ(s["external_detections"]["format"], "yolo");

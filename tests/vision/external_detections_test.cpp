@@ -217,6 +217,16 @@ TEST_F(External, PlainCsvInTspsOwnPixels) {
   EXPECT_DOUBLE_EQ(own.at(0, {})->score, 9.5);
   EXPECT_FALSE(own.at(1, {}));
   EXPECT_DOUBLE_EQ(own.at(2, {})->size, 3.5);
+  EXPECT_TRUE(std::isnan(own.at(0, {})->confidence));  // the older form has none
+  // The newer form, with confidence last: read into the detection.
+  const ExternalDetections newer = read("detections.csv",
+                                        "frame,t,u,v,size,score,confidence\n"
+                                        "0,0.000000,12.500,7.250,3.000,9.50,0.625\n"
+                                        "1,0.040000,,,,,\n");
+  EXPECT_EQ(newer.rows, 1u);
+  EXPECT_DOUBLE_EQ(newer.at(0, {})->u, 12.5);
+  EXPECT_DOUBLE_EQ(newer.at(0, {})->confidence, 0.625);
+  EXPECT_FALSE(newer.at(1, {}));
 }
 
 TEST_F(External, ACentreOutsideTheFrameIsRefusedAtItsLine) {
