@@ -176,11 +176,14 @@ cv::Vec3b Backdrop::far(const Eigen::Vector3d& d) const {
     return bgr(50 + 30 * field + 60 * haze, 85 + 35 * field + 50 * haze,
                75 + 30 * field + 40 * haze);
   }
-  // The sky: from the horizon's pale to a deeper blue, with soft clouds.
+  // The sky: from the horizon's haze to a deeper blue, with soft clouds;
+  // in grey (what blob and contrast see) 115 at the horizon to 80 at 30 deg,
+  // the clouds up to 150, below the sphere's 163 as a warm drone stands
+  // above the sky in infrared, but not by much over a cloud.
   const double up = std::min(elevation / 30.0, 1.0);
   const double cloud = std::max(0.0, noise(from_tower / 6.0, elevation / 2.0, seed + 4) - 0.55) * 2;
-  const double b = 200 - 80 * up, g = 170 - 80 * up, r = 140 - 80 * up;
-  return bgr(b + (235 - b) * cloud, g + (235 - g) * cloud, r + (235 - r) * cloud);
+  const double b = 150 - 45 * up, g = 125 - 40 * up, r = 95 - 30 * up;
+  return bgr(b + (170 - b) * cloud, g + (150 - g) * cloud, r + (135 - r) * cloud);
 }
 
 void Backdrop::draw(const CameraPose& pose, double t, cv::Mat& frame) const {
