@@ -229,6 +229,9 @@ std::optional<Detection> Detector::detect(const cv::Mat& frame) {
     cv::cvtColor(frame(r), dst, cv::COLOR_BGR2GRAY);
   };
 
+  const DetectorSettings& s = settings_;
+  const bool sample =
+      s.clutter_every > 0 && learns_clutter() && frame_index_ % std::size_t(s.clutter_every) == 0;
   std::optional<Detection> found;
   const bool tracking = last_ && settings_.window > 0 && frames_since_last_ < settings_.lost_after;
   if (tracking) {
@@ -254,13 +257,10 @@ std::optional<Detection> Detector::detect(const cv::Mat& frame) {
   } else {
     ++full_searches_;
     grey(whole);
-    full_search_ = true;
+    full_search_ = sample;  // its candidates are the sample: no second pass
     found = search(frame, gray, whole, nullptr);
   }
 
-  const DetectorSettings& s = settings_;
-  const bool sample =
-      s.clutter_every > 0 && learns_clutter() && frame_index_ % std::size_t(s.clutter_every) == 0;
   if (found) {
     ++streak_;
     const double by_score = found->score / (found->score + s.min_score);

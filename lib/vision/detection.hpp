@@ -163,7 +163,7 @@ class Detector {
   cv::Mat popcount_lut_, shift_lut_;
   std::size_t frame_index_ = 0;
   int clutter_taken_ = 0;     ///< samples so far
-  bool full_search_ = false;  ///< this frame is searched whole
+  bool full_search_ = false;  ///< this frame is searched whole and sampled for clutter
   int streak_ = 0;            ///< frames in a row with a detection
 };
 

@@ -75,6 +75,22 @@ class Ingest : public ::testing::Test {
                          extra);
     ASSERT_EQ(r.code, 0) << r.err;
   }
+  // Bad usage or input: `tsp-ingest ARGS` exits with `code`, one line that
+  // starts "tsp-ingest: error: " and contains `message`, and no out/.
+  struct Refused {
+    std::string args, message;
+    int code;
+  };
+  void expect_refused(const std::vector<Refused>& cases) const {
+    for (const Refused& c : cases) {
+      const Result r = run(kIngest + " " + c.args);
+      EXPECT_EQ(r.code, c.code) << c.args << ": " << r.err;
+      EXPECT_EQ(r.err.rfind("tsp-ingest: error: ", 0), 0u) << r.err;
+      EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+      EXPECT_NE(r.err.find(c.message), std::string::npos) << c.args << ": " << r.err;
+      EXPECT_FALSE(fs::exists(dir_ / "out")) << c.args;
+    }
+  }
   tsp::testing::Scratch scratch_{"tsp-ingest-test"};
   const fs::path& dir_ = scratch_.work();
 };
@@ -229,11 +245,7 @@ TEST_F(Ingest, BadInputsFailWithOneLineAndWriteNothing) {
   }
   const std::string moving = " --calib sim.yaml --plane-height 10 --pose ";
   const std::string proj = " --camera-pose " + kPose + " --plane-height 10";
-  struct Case {
-    std::string args, message;
-    int code;
-  };
-  const std::vector<Case> cases = {
+  const std::vector<Refused> cases = {
       {"absent.avi -o out", "absent.avi: cannot be read", 1},
       {"not_video.avi -o out", "not_video.avi: not a video", 1},
       {"cut.avi -o out", "cut.avi: truncated", 1},
@@ -264,14 +276,7 @@ TEST_F(Ingest, BadInputsFailWithOneLineAndWriteNothing) {
       {"sim.avi -o out --max-area 0", "max-area", 2},
       {"sim.avi -o sim.avi", "sim.avi", 1},
   };
-  for (const Case& c : cases) {
-    const Result r = run(kIngest + " " + c.args);
-    EXPECT_EQ(r.code, c.code) << c.args << ": " << r.err;
-    EXPECT_EQ(r.err.rfind("tsp-ingest: error: ", 0), 0u) << r.err;
-    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
-    EXPECT_NE(r.err.find(c.message), std::string::npos) << c.args << ": " << r.err;
-    EXPECT_FALSE(fs::exists(dir_ / "out")) << c.args;
-  }
+  expect_refused(cases);
   EXPECT_EQ(slurp(dir_ / "sim.yaml"), yaml);
 }
 
@@ -853,11 +858,7 @@ TEST_F(Ingest, BadDetectionsFailWithOneLineAndWriteNothing) {
     std::ofstream(dir_ / "labels" / "1.txt") << "0 0.5 0.5 0.1 0.1\n";
   }
   const std::string proj = " --calib sim.yaml --camera-pose " + kPose;
-  struct Case {
-    std::string args, message;
-    int code;
-  };
-  const std::vector<Case> cases = {
+  const std::vector<Refused> cases = {
       {"sim.avi -o out --detections past.txt",
        "past.txt:2:1: frame 201 is past the video's end (200 frames in sim.avi)", 1},
       {"sim.avi -o out --detections bad.csv", "bad.csv:3:2: expected a number for u, got 'abc'", 1},
@@ -886,13 +887,6 @@ TEST_F(Ingest, BadDetectionsFailWithOneLineAndWriteNothing) {
        "--detections-format: xml not in {mot,yolo,csv}", 2},
       {"sim.avi -o out --detections points.csv --mask 0,0,10,10", "mask: masks the detector's", 2},
   };
-  for (const Case& c : cases) {
-    const Result r = run(kIngest + " " + c.args);
-    EXPECT_EQ(r.code, c.code) << c.args << ": " << r.err;
-    EXPECT_EQ(r.err.rfind("tsp-ingest: error: ", 0), 0u) << r.err;
-    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
-    EXPECT_NE(r.err.find(c.message), std::string::npos) << c.args << ": " << r.err;
-    EXPECT_FALSE(fs::exists(dir_ / "out")) << c.args;
-  }
+  expect_refused(cases);
   EXPECT_TRUE(fs::exists(dir_ / "labels" / "1.txt"));
 }
